@@ -14,6 +14,7 @@
 //! All quantities are SI (m, N, Pa, s, rad, K) unless a name says otherwise (`_deg`, `_rpm`).
 
 pub mod contact;
+pub mod coupled;
 pub mod error;
 pub mod gear;
 pub mod io;

@@ -335,13 +335,12 @@ fn textured_contact_carries_asperity_load() {
     );
     check_basic(&sol, c.load_per_length);
     assert!(sol.contact_load_ratio > 0.0 && sol.contact_load_ratio < 1.0);
-    // Independent recomputation of the ratio from the fields.
+    // Independent recomputation of the ratio from the fields: each cell carries the share
+    // w = clamp(1 - h / contact_film, 0, 1) of its pressure by asperity contact.
     let (mut pc, mut pt) = (0.0, 0.0);
     for (h, p) in sol.film.iter().zip(&sol.pressure) {
         pt += p;
-        if *h < 0.7e-6 {
-            pc += p;
-        }
+        pc += (1.0 - h / 0.7e-6).clamp(0.0, 1.0) * p;
     }
     assert!((sol.contact_load_ratio - pc / pt).abs() < 1e-12);
     // The texture ripples the pressure far above the smooth peak.

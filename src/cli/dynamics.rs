@@ -96,7 +96,7 @@ pub fn run(args: &DynamicsArgs) -> anyhow::Result<()> {
         seconds: started.elapsed().as_secs_f64(),
     };
     cimt::io::write_json_atomic(&args.output.join("summary.json"), &summary)?;
-    write_timeseries(&args.output.join("timeseries.csv"), &result)?;
+    write_timeseries(&args.output.join("timeseries.csv"), &result, &[])?;
     write_plots(&args.output, &result)?;
     if args.json {
         println!("{}", serde_json::to_string(&summary)?);
@@ -127,9 +127,15 @@ pub fn run(args: &DynamicsArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn write_timeseries(path: &Path, r: &DynamicsResult) -> anyhow::Result<()> {
+/// Writes the time series of a dynamics run (one row per sample) with `extra` columns
+/// (name, one value per sample) appended.
+pub(super) fn write_timeseries(
+    path: &Path,
+    r: &DynamicsResult,
+    extra: &[(&str, &[f64])],
+) -> anyhow::Result<()> {
     let t = &r.series;
-    let header = [
+    let mut header = vec![
         "time",
         "phase",
         "theta_p",
@@ -147,9 +153,10 @@ fn write_timeseries(path: &Path, r: &DynamicsResult) -> anyhow::Result<()> {
         "friction_2",
         "dte",
     ];
+    header.extend(extra.iter().map(|e| e.0));
     let rows: Vec<Vec<f64>> = (0..t.time.len())
         .map(|i| {
-            vec![
+            let mut row = vec![
                 t.time[i],
                 t.phase[i],
                 t.theta_p[i],
@@ -166,14 +173,21 @@ fn write_timeseries(path: &Path, r: &DynamicsResult) -> anyhow::Result<()> {
                 t.friction[0][i],
                 t.friction[1][i],
                 t.dte[i],
-            ]
+            ];
+            row.extend(
+                extra
+                    .iter()
+                    .map(|e| e.1.get(i).copied().unwrap_or(f64::NAN)),
+            );
+            row
         })
         .collect();
     cimt::io::table::write_table_csv(path, &header, &rows)
         .with_context(|| format!("writing {}", path.display()))
 }
 
-fn write_plots(dir: &Path, r: &DynamicsResult) -> anyhow::Result<()> {
+/// Writes the mesh-force, OLOA and DTE plots (svg and png) of a dynamics run into `dir`.
+pub(super) fn write_plots(dir: &Path, r: &DynamicsResult) -> anyhow::Result<()> {
     let t = &r.series;
     let ms: Vec<f64> = t.time.iter().map(|x| x * 1e3).collect();
     let force = LinePlot::new("Dynamic mesh force", "time (ms)", "force (N)", ms.clone())

@@ -19,7 +19,7 @@ use cimt::lubrication::transient::{
     self, MovingTexture, Spread, WindowResult, WindowSettings, amplitude_ramp,
 };
 use cimt::lubrication::{CouetteScheme, FftLineDeformation, LimitingShear, Lubricant, Rheology};
-use cimt::problem::{ContactKind, Flanks, LubricantSection, Model, Problem};
+use cimt::problem::{ContactKind, Model, Problem};
 use cimt::texture::TextureSpec;
 
 use super::{RunFailed, UsageError};
@@ -267,18 +267,6 @@ impl WindowOut {
     }
 }
 
-/// Period of a texture along x, m (None where there is no single one: dimple lattices,
-/// smooth).
-fn texture_period(spec: &TextureSpec) -> Option<f64> {
-    match spec {
-        TextureSpec::Random { wavelength, .. }
-        | TextureSpec::Sine { wavelength, .. }
-        | TextureSpec::SemiEllipse { wavelength, .. } => Some(*wavelength),
-        TextureSpec::Grooves { pitch, .. } => Some(*pitch),
-        _ => None,
-    }
-}
-
 /// The textured flanks of `problem` as moving textures for a window of `duration` s: each
 /// profile is generated with the grid spacing `dx` over the flank coordinates that pass the
 /// domain `[x0, x1]` (m) within the window (pinion seed, gear seed + 1), and stored rotated so
@@ -292,11 +280,7 @@ fn moving_textures(
     seed: u64,
 ) -> anyhow::Result<Vec<MovingTexture>> {
     let spec = &problem.texture.spec;
-    let (p, g) = match problem.texture.flanks {
-        Flanks::Both => (true, true),
-        Flanks::Pinion => (true, false),
-        Flanks::Gear => (false, true),
-    };
+    let (p, g) = problem.textured_flanks();
     let mut out = Vec::new();
     for (on, sd, u) in [(p, seed, contact.u1), (g, seed.wrapping_add(1), contact.u2)] {
         if !on {
@@ -350,45 +334,6 @@ fn result_warnings(h_min: f64, c_m: f64, u1: f64, u2: f64) -> Vec<String> {
     w
 }
 
-/// Maps the `[lubricant]` section onto the solver's [`Lubricant`] (keys: viscosity -> eta0,
-/// roelands_z / pressure_viscosity_coeff -> z, temperature_viscosity_coeff / roelands_s0 -> S0,
-/// temperature -> t0, density -> rho0, density_c1/c2 -> Dowson–Higginson A/B, eyring_stress ->
-/// tau0, limiting_shear_coeff / limiting_shear_stress -> limiting shear, boundary_friction ->
-/// mu_b, thermal_conductivity, specific_heat).
-fn lubricant_of(s: &LubricantSection) -> anyhow::Result<Lubricant> {
-    let limiting_shear = match (s.limiting_shear_coeff, s.limiting_shear_stress) {
-        (Some(lambda), None) => LimitingShear::Proportional { lambda },
-        (None, Some(tau_l)) => LimitingShear::Constant { tau_l },
-        (None, None) => LimitingShear::None,
-        (Some(_), Some(_)) => {
-            return Err(RunFailed(
-                "lubricant: limiting_shear_coeff and limiting_shear_stress together (the \
-                 smaller of the two) is not implemented in the line solver yet; give one"
-                    .into(),
-            )
-            .into());
-        }
-    };
-    let l = Lubricant {
-        eta0: s.viscosity,
-        roelands_z: s.roelands_z(),
-        roelands_s0: s.roelands_s0(),
-        roelands_p0: s.roelands_p0,
-        t0: s.temperature,
-        rho0: s.density,
-        dh_a: s.density_c1,
-        dh_b: s.density_c2,
-        tau0: s.eyring_stress,
-        limiting_shear,
-        mu_boundary: s.boundary_friction,
-        conductivity: s.thermal_conductivity,
-        specific_heat: s.specific_heat,
-        ..Lubricant::default()
-    };
-    l.validate()?;
-    Ok(l)
-}
-
 /// The contact conditions, the LOA position (gear problems) and the load source.
 struct Conditions {
     contact: LineContact,
@@ -425,14 +370,7 @@ fn parse_at(at: &str, pair: &GearPair) -> anyhow::Result<f64> {
 
 fn conditions(problem: &Problem, args: &EhlArgs, lub: Lubricant) -> anyhow::Result<Conditions> {
     let temperature = problem.lubricant.temperature;
-    let solids = match &problem.material {
-        Some(m) => [0, 1].map(|i| SolidThermal {
-            density: m.density.get(i),
-            specific_heat: m.specific_heat.get(i),
-            conductivity: m.thermal_conductivity.get(i),
-        }),
-        None => [SolidThermal::default(); 2],
-    };
+    let solids = problem.solid_thermal();
     if let Some(c) = &problem.contact {
         let [u1, u2] = c.surface_speeds();
         return Ok(Conditions {
@@ -493,32 +431,6 @@ fn conditions(problem: &Problem, args: &EhlArgs, lub: Lubricant) -> anyhow::Resu
         },
         solids,
     })
-}
-
-/// Composite texture `delta` (m, positive = deeper gap) on the solver nodes: minus the sum of
-/// the textured flanks' heights, each generated on the grid (pinion seed, gear seed + 1).
-fn composite_texture(
-    problem: &Problem,
-    nodes: usize,
-    dx: f64,
-    seed: u64,
-) -> anyhow::Result<Vec<f64>> {
-    let spec = &problem.texture.spec;
-    let (p, g) = match problem.texture.flanks {
-        Flanks::Both => (true, true),
-        Flanks::Pinion => (true, false),
-        Flanks::Gear => (false, true),
-    };
-    let mut delta = vec![0.0; nodes];
-    for (on, sd) in [(p, seed), (g, seed.wrapping_add(1))] {
-        if on {
-            let surf = spec.generate(nodes, 1, dx, dx, sd)?;
-            for (d, z) in delta.iter_mut().zip(&surf.heights) {
-                *d -= z;
-            }
-        }
-    }
-    Ok(delta)
 }
 
 /// The ISO/TS 6336-20 rating of a gear problem at LOA position `s` (m): the flash temperature
@@ -604,7 +516,7 @@ pub fn run(args: &EhlArgs) -> anyhow::Result<()> {
     if nodes < 16 {
         return Err(UsageError(format!("invalid --nx = {nodes}: must be >= 16")).into());
     }
-    let lub = lubricant_of(&problem.lubricant)?;
+    let lub = problem.lubricant.lubricant_model()?;
     let cond = conditions(&problem, args, lub)?;
     let textured = !args.smooth && problem.texture.spec != TextureSpec::Smooth;
     let settings = LineSolverSettings {
@@ -629,7 +541,7 @@ pub fn run(args: &EhlArgs) -> anyhow::Result<()> {
     let hertz = cond.contact.hertz()?;
     let dx = settings.dx() * hertz.half_width;
     let texture = if textured {
-        composite_texture(&problem, nodes, dx, args.seed)?
+        problem.composite_texture(nodes, dx, args.seed)?
     } else {
         Vec::new()
     };
@@ -649,15 +561,11 @@ pub fn run(args: &EhlArgs) -> anyhow::Result<()> {
         let domain = (settings.x_start * b, settings.x_end * b);
         let c = &cond.contact;
         let ue = c.entrainment_speed();
-        let (p_on, g_on) = match problem.texture.flanks {
-            Flanks::Both => (true, true),
-            Flanks::Pinion => (true, false),
-            Flanks::Gear => (false, true),
-        };
+        let (p_on, g_on) = problem.textured_flanks();
         // A flank at rest would never pass a period: its speed is floored at 1e-3 u_e for
         // the window length.
         let pass = |len: f64, u: f64| len / u.abs().max(1e-3 * ue);
-        let duration = match texture_period(&problem.texture.spec).filter(|_| textured) {
+        let duration = match problem.texture.spec.profile_period().filter(|_| textured) {
             Some(l) => [(p_on, c.u1), (g_on, c.u2)]
                 .iter()
                 .filter(|f| f.0)

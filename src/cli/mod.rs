@@ -7,6 +7,7 @@ mod contact;
 mod dynamics;
 mod ehl;
 mod mesh;
+mod simulate;
 mod stats;
 mod texture;
 
@@ -43,6 +44,9 @@ pub enum Command {
     Dynamics(dynamics::DynamicsArgs),
     /// One lubricated line contact (thermal, Ree–Eyring EHL) at a gear position or `[contact]`.
     Ehl(ehl::EhlArgs),
+    /// The coupled gear–TEHL simulation (Fig. 3): dynamics and mixed thermal EHL iterated
+    /// until the mesh force converges.
+    Simulate(simulate::SimulateArgs),
 }
 
 /// An error caused by the user's input: printed as is, exit status 2.
@@ -66,6 +70,7 @@ pub fn main() -> i32 {
         Command::Mesh(args) => mesh::run(&args),
         Command::Dynamics(args) => dynamics::run(&args),
         Command::Ehl(args) => ehl::run(&args),
+        Command::Simulate(args) => simulate::run(&args),
     };
     match outcome {
         Ok(()) => 0,

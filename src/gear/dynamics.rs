@@ -426,6 +426,27 @@ impl GearDynamics {
         })
     }
 
+    /// The same model with another friction model (the stiffness table and every other
+    /// precomputed constant are kept): the coupled loop swaps the friction table each
+    /// iteration without re-tabulating the mesh stiffness.
+    pub fn with_friction(&self, friction: FrictionModel) -> Result<Self> {
+        friction.validate()?;
+        let mut m = self.clone();
+        m.spec.friction = friction;
+        Ok(m)
+    }
+
+    /// Inverse masses `1/m_p`, `1/m_g` (kg^-1) and inverse polar moments `1/J_p`, `1/J_g`
+    /// (kg^-1 m^-2), in that order.
+    pub fn inverse_inertias(&self) -> [f64; 4] {
+        [
+            self.inv_mass[0],
+            self.inv_mass[1],
+            self.inv_inertia[0],
+            self.inv_inertia[1],
+        ]
+    }
+
     /// The precomputed single-pair stiffness table (None for a constant stiffness).
     pub fn stiffness_table(&self) -> Option<&StiffnessTable> {
         self.table.as_ref()

@@ -296,8 +296,12 @@ pub struct LineSolution {
     pub viscosity: Vec<f64>,
     /// Mid-film shear stress (signed with u_s; zero in contact cells), Pa.
     pub shear_stress: Vec<f64>,
-    /// True where the cell is asperity contact (`film < contact_film`).
+    /// True where the cell is mostly asperity contact (`contact_weight >= 0.5`).
     pub in_contact: Vec<bool>,
+    /// Asperity-contact weight per cell: 1 at `film <= 0`, 0 at `film >= contact_film`,
+    /// linear in between. A cell carries `weight mu_b p` of boundary friction and
+    /// `(1 - weight)` of its film shear (and C_m).
+    pub contact_weight: Vec<f64>,
     /// Rigid-body film constant h0, m (includes the constant of the log kernel).
     pub h0: f64,
     /// Film at x = 0 (linear interpolation), m.
@@ -1028,7 +1032,23 @@ fn outputs<D: LineDeformation>(
     let pressure: Vec<f64> = out.p.iter().map(|v| v * s.p_h).collect();
     let film: Vec<f64> = out.h.iter().map(|v| v * hs).collect();
     let u_s = c.sliding_speed();
-    let in_contact: Vec<bool> = film.iter().map(|&h| h < settings.contact_film).collect();
+    // Asperity-contact weight of each cell: 1 at h <= 0, 0 at h >= contact_film, linear in
+    // between, so that friction, C_m and the load ratio are continuous functions of the film
+    // (a cell switching from film to contact at one threshold would make them jump with the
+    // load, and the coupled loop of Fig. 3 could not converge on a jumping map).
+    let weight: Vec<f64> = film
+        .iter()
+        .map(|&h| {
+            if settings.contact_film > 0.0 {
+                (1.0 - h / settings.contact_film).clamp(0.0, 1.0)
+            } else if h <= 0.0 {
+                1.0
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let in_contact: Vec<bool> = weight.iter().map(|&w| w >= 0.5).collect();
     let mut viscosity = Vec::with_capacity(n);
     let mut shear = Vec::with_capacity(n);
     let (mut damping, mut boundary, mut film_shear, mut rolling, mut contact_load) =
@@ -1036,10 +1056,11 @@ fn outputs<D: LineDeformation>(
     for i in 0..n {
         let eta_e = m.eta_bar(i, out.p[i], out.h[i]) * l.eta0;
         viscosity.push(eta_e);
-        if in_contact[i] {
+        let chi = weight[i];
+        boundary += chi * l.mu_boundary * pressure[i] * dx;
+        contact_load += chi * pressure[i] * dx;
+        if chi >= 1.0 {
             shear.push(0.0);
-            boundary += l.mu_boundary * pressure[i] * dx;
-            contact_load += pressure[i] * dx;
         } else {
             let eta = l.viscosity(pressure[i], m.temperature(i));
             let tau = match settings.rheology {
@@ -1049,13 +1070,14 @@ fn outputs<D: LineDeformation>(
                 Rheology::ReeEyring => l.shear_stress(eta, u_s, film[i], pressure[i]),
             };
             let tau = tau * u_s.signum() * if u_s == 0.0 { 0.0 } else { 1.0 };
+            let tau = (1.0 - chi) * tau;
             shear.push(tau);
             film_shear += tau * dx;
             // C_m: eta#/h with the eta# consistent with the shear actually carried.
             if u_s != 0.0 {
                 damping += tau / u_s * dx;
             } else {
-                damping += eta_e / film[i] * dx;
+                damping += (1.0 - chi) * eta_e / film[i] * dx;
             }
         }
         let dpdx = if i == 0 {
@@ -1110,6 +1132,7 @@ fn outputs<D: LineDeformation>(
         viscosity,
         shear_stress: shear,
         in_contact,
+        contact_weight: weight,
     }
 }
 

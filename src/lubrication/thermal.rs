@@ -154,7 +154,8 @@ pub struct ThermalSettings {
     pub max_iterations: usize,
     /// Convergence: max change of the temperature rise between iterations, K (default 0.2).
     pub tolerance: f64,
-    /// Under-relaxation of the temperature update, in (0, 1] (default 0.7).
+    /// Under-relaxation of the temperature update, in (0, 1] (default 0.7); halved each time
+    /// the change between iterations grows, down to 1/16 of this value.
     pub relaxation: f64,
 }
 
@@ -190,15 +191,13 @@ pub struct ThermalLineSolution {
     pub converged: bool,
 }
 
-/// Frictional heat flux per node, W/m^2: `|tau u_s|` in film cells, `mu_b p |u_s|` in contact.
+/// Frictional heat flux per node, W/m^2: `|tau u_s|` of the film shear plus
+/// `w mu_b p |u_s|` of the asperity contact (`w` the cell's contact weight).
 pub fn frictional_heat_flux(sol: &LineSolution, u_s: f64, mu_boundary: f64) -> Vec<f64> {
     (0..sol.x.len())
         .map(|i| {
-            if sol.in_contact[i] {
-                mu_boundary * sol.pressure[i] * u_s.abs()
-            } else {
-                (sol.shear_stress[i] * u_s).abs()
-            }
+            let w = sol.contact_weight.get(i).copied().unwrap_or(0.0);
+            w * mu_boundary * sol.pressure[i] * u_s.abs() + (sol.shear_stress[i] * u_s).abs()
         })
         .collect()
 }
@@ -250,6 +249,8 @@ pub fn solve_thermal_line_with<D: LineDeformation>(
     let mut iterations = 0;
     let mut last_change: f64;
     let mut surface = vec![0.0; n];
+    let mut relaxation = thermal.relaxation;
+    let mut previous_change = f64::INFINITY;
     loop {
         let sol = line::solve(&prob, settings, deformation, warm.as_ref())?;
         iterations += 1;
@@ -271,9 +272,20 @@ pub fn solve_thermal_line_with<D: LineDeformation>(
                 surface[i] + film
             })
             .collect();
+        // Adaptive under-relaxation: halve the factor whenever the fixed-point change grows
+        // (the oscillation of the sliding-dominated contacts), down to 1/16 of the setting.
+        let change: f64 = prob
+            .temperature_rise
+            .iter()
+            .zip(&target)
+            .fold(0.0, |a, (t, new)| a.max((new - t).abs()));
+        if change > previous_change {
+            relaxation = (0.5 * relaxation).max(thermal.relaxation / 16.0);
+        }
+        previous_change = change;
         last_change = 0.0;
         for (t, new) in prob.temperature_rise.iter_mut().zip(&target) {
-            let next = *t + thermal.relaxation * (new - *t);
+            let next = *t + relaxation * (new - *t);
             last_change = last_change.max((next - *t).abs());
             *t = next;
         }

@@ -30,6 +30,7 @@ mod ranges;
 mod sections;
 mod texture_section;
 mod to_gear;
+mod to_lubrication;
 mod validate;
 
 use std::path::Path;

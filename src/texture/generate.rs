@@ -117,6 +117,19 @@ pub(crate) fn scale_to_rq(h: &mut [f64], rq: f64) -> Result<()> {
 }
 
 impl TextureSpec {
+    /// The period of the texture profile along x (the rolling direction), m: the wavelength
+    /// of the paper's Cases 1–3 (for Case 1 the correlation wavelength) and the groove pitch;
+    /// `None` where there is no single one (dimple lattices, fractals, smooth).
+    pub fn profile_period(&self) -> Option<f64> {
+        match self {
+            TextureSpec::Random { wavelength, .. }
+            | TextureSpec::Sine { wavelength, .. }
+            | TextureSpec::SemiEllipse { wavelength, .. } => Some(*wavelength),
+            TextureSpec::Grooves { pitch, .. } => Some(*pitch),
+            _ => None,
+        }
+    }
+
     /// The pattern's name as written in a problem file and on the command line
     /// (`pattern = "..."`, `--pattern ...`).
     pub fn name(&self) -> &'static str {

@@ -1,0 +1,627 @@
+//! `cimt simulate`: the coupled gear–TEHL run of Fig. 3 on a gear problem, with summary JSON,
+//! per-position and time-series CSV, a manifest and plots.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::Context;
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+use serde::Serialize;
+
+use cimt::coupled::{
+    CoupledProgress, CoupledResult, CoupledSettings, LineTehl, LineTehlOptions, PositionOutput,
+    WarmStart, simulate_coupled,
+};
+use cimt::gear::{FrictionModel, GearDynamics, GearPair};
+use cimt::io::plot::LinePlot;
+use cimt::problem::{Model, Problem};
+
+use super::{RunFailed, UsageError};
+
+/// The choices `cimt simulate --help` states after the options.
+const AFTER_HELP: &str = "\
+The loop (Fig. 3): dynamics without friction -> dynamic tooth-pair load at [solver] \
+ehl_positions positions (midpoints of equal segments of A-E) -> thermal mixed EHL line solve at \
+every position in parallel -> C_m, F_s, F_r as a friction table -> dynamics from the previous \
+steady state -> ... until Eq. 1's residual sum|F^k - F^(k-1)| / sum F^k < [solver] \
+coupling_tolerance, at most [solver] max_iterations passes.
+C_m handed to the dynamics is limited to the stability limit of the RK4 step (\"damping_limit\" \
+in summary.json; the positions where it applied are listed): near the pitch point Eq. 25 gives \
+far larger values (no shear thinning), which lock the tooth sliding either way. The reported \
+damping_at values are Eq. 25's, unlimited; values at A-E are interpolated between positions \
+(A and E: the nearest position).
+Outputs in DIR: summary.json, positions.csv (one row per position), timeseries.csv (steady \
+periods of the last dynamics run), manifest.json, plots (svg, png).
+Exit status: 0 converged, 1 not converged (outputs still written, \"converged\": false) or not \
+implemented (strip model), 2 bad input.";
+
+/// Arguments of `cimt simulate`.
+#[derive(Debug, Args)]
+#[command(after_help = AFTER_HELP)]
+pub struct SimulateArgs {
+    /// Problem file (TOML) of a gear pair.
+    pub problem: PathBuf,
+    /// Output directory (created if missing).
+    #[arg(short = 'o', long = "output")]
+    pub output: PathBuf,
+    /// Grid nodes of each line solve (overrides `[solver] nx`).
+    #[arg(long)]
+    pub nx: Option<usize>,
+    /// Contact positions along the path (overrides `[solver] ehl_positions`).
+    #[arg(long)]
+    pub positions: Option<usize>,
+    /// Coupling iteration limit (overrides `[solver] max_iterations`).
+    #[arg(long)]
+    pub max_iterations: Option<usize>,
+    /// Textures off (smooth flanks).
+    #[arg(long)]
+    pub smooth: bool,
+    /// Thermal model off.
+    #[arg(long)]
+    pub isothermal: bool,
+    /// Newtonian film (no Ree–Eyring shear thinning).
+    #[arg(long)]
+    pub newtonian: bool,
+    /// Seed of random textures (pinion flank; the gear flank uses seed + 1).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Print the summary as one JSON object on standard output.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Values at the points A–E.
+#[derive(Debug, Clone, Copy, Serialize)]
+#[allow(non_snake_case)]
+struct AtPoints {
+    A: f64,
+    B: f64,
+    C: f64,
+    D: f64,
+    E: f64,
+}
+
+/// Stage timing in summary.json.
+#[derive(Debug, Clone, Serialize)]
+struct Timing {
+    dynamics: f64,
+    tehl: f64,
+    tehl_cpu: f64,
+    total: f64,
+}
+
+/// Settings echoed in summary.json.
+#[derive(Debug, Clone, Serialize)]
+struct RunSettings {
+    model: &'static str,
+    nodes: usize,
+    positions: usize,
+    coupling_tolerance: f64,
+    max_iterations: usize,
+    thermal: bool,
+    rheology: &'static str,
+    texture: &'static str,
+    texture_motion: &'static str,
+    threads: usize,
+}
+
+/// `summary.json` of `cimt simulate`.
+#[derive(Debug, Serialize)]
+struct Summary {
+    converged: bool,
+    coupling_iterations: usize,
+    residual_history: Vec<f64>,
+    residual_converged: bool,
+    periodic: bool,
+    /// Mean |mu| over the positions (uniform in s: the time mean along a pair's path).
+    mean_friction: f64,
+    /// Mean |friction force| of a pair over the positions, N.
+    mean_friction_force: f64,
+    oloa_rms: f64,
+    loa_rms: f64,
+    dmf_max: f64,
+    dmf_mean: f64,
+    static_force: f64,
+    damping_at: AtPoints,
+    friction_at: AtPoints,
+    contact_load_ratio_mean: f64,
+    h_min_min: f64,
+    flash_temperature_max: f64,
+    max_contact_temperature: f64,
+    scuffing_safety_min: Option<f64>,
+    damping_limit: f64,
+    damping_limited_at: Vec<f64>,
+    unconverged_at: Vec<f64>,
+    kept_previous_at: Vec<f64>,
+    settings: RunSettings,
+    stage_seconds: Timing,
+    seconds: f64,
+    warnings: Vec<String>,
+}
+
+/// Linear interpolation of `v` over increasing `s` at `x`, constant beyond the ends.
+fn interp(s: &[f64], v: &[f64], x: f64) -> f64 {
+    let n = s.len();
+    if x <= s[0] {
+        return v[0];
+    }
+    if x >= s[n - 1] {
+        return v[n - 1];
+    }
+    let i = s.partition_point(|&a| a <= x).clamp(1, n - 1);
+    v[i - 1] + (x - s[i - 1]) / (s[i] - s[i - 1]) * (v[i] - v[i - 1])
+}
+
+fn at_points(pair: &GearPair, pos: &[PositionOutput], f: fn(&PositionOutput) -> f64) -> AtPoints {
+    let s: Vec<f64> = pos.iter().map(|p| p.s).collect();
+    let v: Vec<f64> = pos.iter().map(f).collect();
+    AtPoints {
+        A: interp(&s, &v, pair.s_a),
+        B: interp(&s, &v, pair.s_b),
+        C: interp(&s, &v, 0.0),
+        D: interp(&s, &v, pair.s_d),
+        E: interp(&s, &v, pair.s_e),
+    }
+}
+
+/// Runs `cimt simulate`.
+pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
+    let started = std::time::Instant::now();
+    if !args.problem.is_file() {
+        return Err(UsageError(format!(
+            "cannot read the problem file {}: not an existing file",
+            args.problem.display()
+        ))
+        .into());
+    }
+    let problem = Problem::load(&args.problem)?;
+    if problem.is_contact_problem() {
+        return Err(UsageError(
+            "cimt simulate needs a gear problem; this file has a [contact] section (use cimt ehl)"
+                .into(),
+        )
+        .into());
+    }
+    if problem.solver.model == Model::Strip {
+        return Err(RunFailed(
+            "the strip model (x and y, periodic in y) is not implemented yet; set [solver] \
+             model = \"line\""
+                .into(),
+        )
+        .into());
+    }
+    let nodes = args.nx.unwrap_or(problem.solver.nx);
+    if nodes < 16 {
+        return Err(UsageError(format!("invalid --nx = {nodes}: must be >= 16")).into());
+    }
+    let positions = args.positions.unwrap_or(problem.solver.ehl_positions);
+    if positions < 2 {
+        return Err(UsageError(format!("invalid --positions = {positions}: must be >= 2")).into());
+    }
+    let max_iterations = args.max_iterations.unwrap_or(problem.solver.max_iterations);
+    if max_iterations == 0 {
+        return Err(UsageError("invalid --max-iterations = 0: must be >= 1".into()).into());
+    }
+    if args.threads == Some(0) {
+        return Err(UsageError("invalid --threads = 0: must be >= 1".into()).into());
+    }
+    std::fs::create_dir_all(&args.output).map_err(|e| {
+        UsageError(format!(
+            "cannot create -o/--output {}: {e}",
+            args.output.display()
+        ))
+    })?;
+    let options = LineTehlOptions {
+        nodes,
+        smooth: args.smooth,
+        isothermal: args.isothermal || problem.solver.isothermal,
+        newtonian: args.newtonian || problem.solver.newtonian,
+        seed: args.seed,
+    };
+    let tehl = LineTehl::new(&problem, options)?;
+    let pair = GearPair::new(problem.gear_pair_spec()?)?;
+    let model = GearDynamics::new(pair.clone(), problem.dynamics_spec(FrictionModel::None)?)?;
+    let settings = CoupledSettings {
+        positions,
+        tolerance: problem.solver.coupling_tolerance,
+        max_iterations,
+        damping_limit: None,
+        warm_start: WarmStart::FirstPass,
+        dynamics: problem.dynamics_settings(),
+    };
+    let bar = if args.quiet {
+        ProgressBar::hidden()
+    } else {
+        let b = ProgressBar::new((positions * max_iterations) as u64);
+        b.set_style(
+            ProgressStyle::with_template(
+                "{elapsed_precise} [{bar:30}] {pos}/{len} position solves  {msg}",
+            )
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
+        );
+        b
+    };
+    let report = |ev: CoupledProgress| match ev {
+        CoupledProgress::Position { .. } => bar.inc(1),
+        CoupledProgress::Dynamics { iteration } => {
+            bar.set_message(format!("iteration {iteration}: dynamics done"))
+        }
+        CoupledProgress::Residual {
+            iteration,
+            residual,
+        } => bar.set_message(format!("iteration {iteration}: residual {residual:.2e}")),
+    };
+    let threads = args.threads.unwrap_or_else(rayon::current_num_threads);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .context("building the thread pool")?;
+    let result = pool.install(|| simulate_coupled(&model, &tehl, &settings, &report))?;
+    bar.finish_and_clear();
+
+    let summary = summarize(&problem, &pair, &result, &tehl, threads, started);
+    for w in &summary.warnings {
+        eprintln!("warning: {w}");
+    }
+    let dir = &args.output;
+    cimt::io::write_json_atomic(&dir.join("summary.json"), &summary)?;
+    write_positions(&dir.join("positions.csv"), &result.positions)?;
+    let cm = pair_damping(&result);
+    super::dynamics::write_timeseries(
+        &dir.join("timeseries.csv"),
+        &result.dynamics,
+        &[("C_m_1", &cm[0]), ("C_m_2", &cm[1])],
+    )?;
+    super::dynamics::write_plots(dir, &result.dynamics)?;
+    write_plots(dir, &result, &cm)?;
+    write_manifest(dir, &args.problem, &problem)?;
+    if args.json {
+        println!("{}", serde_json::to_string(&summary)?);
+    } else {
+        eprintln!(
+            "{} after {} coupling iterations (residual {:.2e}): mean mu {:.4}, OLOA rms {:.4e} m, \
+             mesh force {:.1} N mean / {:.1} N max, min scuffing safety {}; {:.1} s; wrote {}",
+            if summary.converged {
+                "converged"
+            } else {
+                "NOT converged"
+            },
+            summary.coupling_iterations,
+            summary.residual_history.last().copied().unwrap_or(f64::NAN),
+            summary.mean_friction,
+            summary.oloa_rms,
+            summary.dmf_mean,
+            summary.dmf_max,
+            summary
+                .scuffing_safety_min
+                .map_or("n/a".to_string(), |v| format!("{v:.2}")),
+            summary.seconds,
+            dir.display()
+        );
+    }
+    if !summary.converged {
+        let why = if !result.residual_converged {
+            format!(
+                "the coupling residual stayed above {:.1e} after {} iterations (last {:.2e})",
+                settings.tolerance,
+                result.iterations,
+                result.residual_history.last().copied().unwrap_or(f64::NAN)
+            )
+        } else if !result.dynamics.converged {
+            "the last dynamics run did not become periodic".to_string()
+        } else {
+            format!(
+                "the contact solve did not converge at {} position(s): s = {:?} m",
+                result.unconverged_at.len(),
+                result.unconverged_at
+            )
+        };
+        return Err(RunFailed(format!("not converged: {why}")).into());
+    }
+    Ok(())
+}
+
+fn summarize(
+    problem: &Problem,
+    pair: &GearPair,
+    r: &CoupledResult,
+    tehl: &LineTehl,
+    threads: usize,
+    started: std::time::Instant,
+) -> Summary {
+    let pos = &r.positions;
+    let n = pos.len().max(1) as f64;
+    let loaded: Vec<&PositionOutput> = pos.iter().filter(|p| p.force > 0.0).collect();
+    let t_in = problem.lubricant.temperature;
+    let t_max = pos
+        .iter()
+        .map(|p| p.max_contact_temperature)
+        .fold(t_in, f64::max);
+    let flash = pos
+        .iter()
+        .map(|p| p.flash_temperature_max)
+        .fold(0.0, f64::max);
+    let scuffing = Some((problem.lubricant.scuffing_temperature - t_in) / (t_max - t_in))
+        .filter(|v| v.is_finite());
+    let d = &r.dynamics.summary;
+    let mut warnings = Vec::new();
+    let negative: Vec<f64> = loaded
+        .iter()
+        .filter(|p| p.h_min < 0.0)
+        .map(|p| p.s)
+        .collect();
+    if !negative.is_empty() {
+        warnings.push(format!(
+            "negative minimum film at {} of {} positions (mixed regime not resolved by the line \
+             model at this grid: the surfaces interpenetrate there; friction and load ratio are \
+             not trustworthy there)",
+            negative.len(),
+            pos.len()
+        ));
+    }
+    if !r.damping_limited_at.is_empty() {
+        warnings.push(format!(
+            "C_m limited to {:.3e} N s/m (RK4 stability) at s = {:?} m",
+            r.damping_limit, r.damping_limited_at
+        ));
+    }
+    if !r.kept_previous_at.is_empty() {
+        warnings.push(format!(
+            "contact solve failed in the last pass at s = {:?} m; the previous pass's converged \
+             result (a load within the coupling residual) was used there",
+            r.kept_previous_at
+        ));
+    }
+    if !r.unconverged_at.is_empty() {
+        warnings.push(format!(
+            "contact solve not converged at s = {:?} m",
+            r.unconverged_at
+        ));
+    }
+    let settings = RunSettings {
+        model: "line",
+        nodes: tehl.settings().nodes,
+        positions: pos.len(),
+        coupling_tolerance: problem.solver.coupling_tolerance,
+        max_iterations: r.iterations.max(problem.solver.max_iterations),
+        thermal: pos.iter().any(|p| p.thermal_iterations > 0),
+        rheology: match tehl.settings().rheology {
+            cimt::lubrication::Rheology::Newtonian => "newtonian",
+            cimt::lubrication::Rheology::ReeEyring => "ree_eyring",
+        },
+        texture: if tehl.textured() { "on" } else { "smooth" },
+        texture_motion: "stationary",
+        threads,
+    };
+    Summary {
+        converged: r.converged,
+        coupling_iterations: r.iterations,
+        residual_history: r.residual_history.clone(),
+        residual_converged: r.residual_converged,
+        periodic: r.dynamics.converged,
+        mean_friction: pos.iter().map(|p| p.mu.abs()).sum::<f64>() / n,
+        mean_friction_force: pos.iter().map(|p| p.friction.abs()).sum::<f64>() / n,
+        oloa_rms: d.x_p.rms,
+        loa_rms: d.y_p.rms,
+        dmf_max: d.force_total.max,
+        dmf_mean: d.force_total.mean,
+        static_force: d.static_force,
+        damping_at: at_points(pair, pos, |p| p.c_m),
+        friction_at: at_points(pair, pos, |p| p.mu),
+        contact_load_ratio_mean: loaded.iter().map(|p| p.contact_load_ratio).sum::<f64>()
+            / loaded.len().max(1) as f64,
+        h_min_min: loaded.iter().map(|p| p.h_min).fold(f64::INFINITY, f64::min),
+        flash_temperature_max: flash,
+        max_contact_temperature: t_max,
+        scuffing_safety_min: scuffing,
+        damping_limit: r.damping_limit,
+        damping_limited_at: r.damping_limited_at.clone(),
+        unconverged_at: r.unconverged_at.clone(),
+        kept_previous_at: r.kept_previous_at.clone(),
+        settings,
+        stage_seconds: Timing {
+            dynamics: r.stage_seconds.dynamics,
+            tehl: r.stage_seconds.contact,
+            tehl_cpu: r.stage_seconds.contact_cpu,
+            total: started.elapsed().as_secs_f64(),
+        },
+        seconds: started.elapsed().as_secs_f64(),
+        warnings,
+    }
+}
+
+/// `C_m` of the two tooth-pair slots at every time sample (the limited table value where the
+/// pair carries load, 0 where it does not), N s/m.
+fn pair_damping(r: &CoupledResult) -> [Vec<f64>; 2] {
+    let t = &r.dynamics.series;
+    [0, 1].map(|j| {
+        t.s[j]
+            .iter()
+            .zip(&t.force[j])
+            .map(|(&s, &f)| if f > 0.0 { r.table.eval(s).0 } else { 0.0 })
+            .collect()
+    })
+}
+
+fn write_positions(path: &Path, pos: &[PositionOutput]) -> anyhow::Result<()> {
+    let header = [
+        "s",
+        "force",
+        "sliding_speed",
+        "converged",
+        "mu",
+        "friction",
+        "C_m",
+        "F_s",
+        "F_r",
+        "h_central",
+        "h_min",
+        "p_max",
+        "contact_load_ratio",
+        "flash_temperature_max",
+        "max_contact_temperature",
+        "iterations",
+        "thermal_iterations",
+        "seconds",
+    ];
+    let rows: Vec<Vec<f64>> = pos
+        .iter()
+        .map(|p| {
+            vec![
+                p.s,
+                p.force,
+                p.sliding_speed,
+                f64::from(u8::from(p.converged)),
+                p.mu,
+                p.friction,
+                p.c_m,
+                p.f_s,
+                p.f_r,
+                p.h_central,
+                p.h_min,
+                p.p_max,
+                p.contact_load_ratio,
+                p.flash_temperature_max,
+                p.max_contact_temperature,
+                p.iterations as f64,
+                p.thermal_iterations as f64,
+                p.seconds,
+            ]
+        })
+        .collect();
+    cimt::io::table::write_table_csv(path, &header, &rows)
+        .with_context(|| format!("writing {}", path.display()))
+}
+
+fn write_plots(dir: &Path, r: &CoupledResult, cm: &[Vec<f64>; 2]) -> anyhow::Result<()> {
+    let t = &r.dynamics.series;
+    let ms: Vec<f64> = t.time.iter().map(|x| x * 1e3).collect();
+    let friction = LinePlot::new(
+        "Tooth friction force on the pinion (x)",
+        "time (ms)",
+        "friction (N)",
+        ms.clone(),
+    )
+    .with_series("pair 1", t.friction[0].clone())
+    .with_series("pair 2", t.friction[1].clone());
+    let damping = LinePlot::new(
+        "Film damping C_m fed to the dynamics",
+        "time (ms)",
+        "C_m (N s/m)",
+        ms,
+    )
+    .with_series("pair 1", cm[0].clone())
+    .with_series("pair 2", cm[1].clone());
+    let mm: Vec<f64> = r.positions.iter().map(|p| p.s * 1e3).collect();
+    let mu = LinePlot::new(
+        "Friction coefficient along the path",
+        "s (mm from the pitch point)",
+        "mu (signed with u1 - u2)",
+        mm.clone(),
+    )
+    .with_series("mu", r.positions.iter().map(|p| p.mu).collect());
+    let temp = LinePlot::new(
+        "Flash temperature along the path",
+        "s (mm from the pitch point)",
+        "temperature rise (K)",
+        mm.clone(),
+    )
+    .with_series(
+        "max flash temperature rise",
+        r.positions
+            .iter()
+            .map(|p| p.flash_temperature_max)
+            .collect(),
+    );
+    let film = LinePlot::new(
+        "Film thickness along the path",
+        "s (mm from the pitch point)",
+        "film (µm)",
+        mm,
+    )
+    .with_series(
+        "h_central",
+        r.positions.iter().map(|p| p.h_central * 1e6).collect(),
+    )
+    .with_series("h_min", r.positions.iter().map(|p| p.h_min * 1e6).collect());
+    let it: Vec<f64> = (1..=r.residual_history.len()).map(|k| k as f64).collect();
+    let residual = LinePlot::new(
+        "Coupling residual (Eq. 1)",
+        "iteration",
+        "log10 residual",
+        it,
+    )
+    .with_series(
+        "log10 residual",
+        r.residual_history
+            .iter()
+            .map(|v| v.max(1e-300).log10())
+            .collect(),
+    );
+    for (name, plot) in [
+        ("friction", friction),
+        ("damping", damping),
+        ("friction_along_path", mu),
+        ("flash_temperature", temp),
+        ("film_along_path", film),
+        ("residual", residual),
+    ] {
+        cimt::io::plot::line_plot_svg(&dir.join(format!("{name}.svg")), &plot)?;
+        cimt::io::plot::line_plot_png(&dir.join(format!("{name}.png")), &plot)?;
+    }
+    Ok(())
+}
+
+/// The files of a simulate run, for scripts.
+#[derive(Debug, Serialize)]
+struct Manifest<'a> {
+    cimt_version: &'a str,
+    command: &'a str,
+    problem_file: String,
+    files: Vec<(&'a str, &'a str)>,
+    problem: String,
+}
+
+fn write_manifest(dir: &Path, path: &Path, problem: &Problem) -> anyhow::Result<()> {
+    let m = Manifest {
+        cimt_version: env!("CARGO_PKG_VERSION"),
+        command: "simulate",
+        problem_file: path.display().to_string(),
+        files: vec![
+            ("summary.json", "headline results, settings, warnings"),
+            (
+                "positions.csv",
+                "contact results at each position of the last pass",
+            ),
+            ("timeseries.csv", "steady periods of the last dynamics run"),
+            ("mesh_force.svg", "dynamic mesh force, total and per pair"),
+            ("oloa.svg", "off-line-of-action displacement"),
+            ("dte.svg", "dynamic transmission error"),
+            ("friction.svg", "friction force per pair over time"),
+            (
+                "damping.svg",
+                "C_m per pair over time (as fed to the dynamics)",
+            ),
+            (
+                "friction_along_path.svg",
+                "friction coefficient along the path",
+            ),
+            ("flash_temperature.svg", "flash temperature along the path"),
+            (
+                "film_along_path.svg",
+                "central and minimum film along the path",
+            ),
+            ("residual.svg", "coupling residual history"),
+        ],
+        problem: problem.to_toml_string()?,
+    };
+    cimt::io::write_json_atomic(&dir.join("manifest.json"), &m)?;
+    Ok(())
+}

@@ -1,0 +1,157 @@
+//! What the coupled loop asks of a contact model at one mesh position, and what it gets back.
+
+use serde::Serialize;
+
+use crate::error::Result;
+use crate::gear::FrictionTable;
+
+/// The load and kinematics of one tooth pair at one position of its path of contact.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PositionInput {
+    /// LOA position, m from the pitch point (negative towards A).
+    pub s: f64,
+    /// Dynamic normal force of the tooth pair, N (0 when the teeth are apart).
+    pub force: f64,
+    /// Face width, m.
+    pub face_width: f64,
+    /// Reduced radius of curvature `rho1 rho2 / (rho1 + rho2)`, m.
+    pub radius: f64,
+    /// Pinion surface speed along the path normal, m/s.
+    pub u1: f64,
+    /// Gear surface speed, m/s.
+    pub u2: f64,
+}
+
+impl PositionInput {
+    /// Sliding speed `u1 - u2`, m/s.
+    pub fn sliding_speed(&self) -> f64 {
+        self.u1 - self.u2
+    }
+}
+
+/// The contact model's answer at one position. Forces are for the whole tooth pair (per-width
+/// results times the face width) and signed with the sliding speed `u_s = u1 - u2` as the
+/// lubrication solver reports them; the loop turns them into x-forces on the pinion.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PositionOutput {
+    /// LOA position, m.
+    pub s: f64,
+    /// Normal force of the pair, N.
+    pub force: f64,
+    /// Sliding speed `u1 - u2`, m/s.
+    pub sliding_speed: f64,
+    /// True when the contact solve converged (false also when it failed outright).
+    pub converged: bool,
+    /// Friction force (film shear plus boundary friction), N, signed with `u_s`.
+    pub friction: f64,
+    /// Friction coefficient `friction / force` (signed with `u_s`).
+    pub mu: f64,
+    /// Viscous damping `C_m` of Eq. 25, N s/m.
+    pub c_m: f64,
+    /// Sliding friction `F_s` of Eq. 25, N, signed with `u_s`.
+    pub f_s: f64,
+    /// Rolling friction `F_r` of Eq. 25, N.
+    pub f_r: f64,
+    /// Central film thickness, m.
+    pub h_central: f64,
+    /// Minimum film thickness, m.
+    pub h_min: f64,
+    /// Peak pressure, Pa.
+    pub p_max: f64,
+    /// Fraction of the load carried by asperity contact.
+    pub contact_load_ratio: f64,
+    /// Maximum surface flash-temperature rise, K (0 when isothermal).
+    pub flash_temperature_max: f64,
+    /// Maximum contact temperature, K (bulk temperature when isothermal).
+    pub max_contact_temperature: f64,
+    /// Newton iterations of the last EHL solve.
+    pub iterations: usize,
+    /// Thermal coupling iterations (0 when isothermal).
+    pub thermal_iterations: usize,
+    /// Wall-clock time of this solve, s.
+    pub seconds: f64,
+    /// Why the solve is not to be trusted, if it is not (empty otherwise).
+    pub note: String,
+}
+
+impl PositionOutput {
+    /// The output of an unloaded position (teeth apart): no friction, no damping.
+    pub fn unloaded(input: &PositionInput, bulk_temperature: f64) -> Self {
+        PositionOutput {
+            s: input.s,
+            force: input.force,
+            sliding_speed: input.sliding_speed(),
+            converged: true,
+            friction: 0.0,
+            mu: 0.0,
+            c_m: 0.0,
+            f_s: 0.0,
+            f_r: 0.0,
+            h_central: f64::NAN,
+            h_min: f64::NAN,
+            p_max: 0.0,
+            contact_load_ratio: 0.0,
+            flash_temperature_max: 0.0,
+            max_contact_temperature: bulk_temperature,
+            iterations: 0,
+            thermal_iterations: 0,
+            seconds: 0.0,
+            note: "unloaded".into(),
+        }
+    }
+}
+
+/// A contact model of the coupled loop: solves one position, optionally warm-started from its
+/// own state of the previous iteration at the same position. Implementations must be
+/// deterministic (the same input and warm state give the same output) so that the loop gives
+/// identical results on any number of threads.
+pub trait ContactModel: Sync {
+    /// What the model keeps between iterations at one position (e.g. the converged fields).
+    type State: Send + Sync + Clone;
+
+    /// Solves the contact at `input`.
+    fn solve(
+        &self,
+        input: &PositionInput,
+        warm: Option<&Self::State>,
+    ) -> Result<(PositionOutput, Option<Self::State>)>;
+
+    /// Bulk (inlet) temperature, K, reported for unloaded positions.
+    fn bulk_temperature(&self) -> f64;
+}
+
+/// A contact model that returns a fixed friction table (interpolated at each position), in the
+/// lubrication solver's sign convention: `C_m`, and `F_s`, `F_r` signed with `u_s`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FixedFriction {
+    /// The table: `s` (m), `c_m` (N s/m), `f_s`, `f_r` (N, signed with `u_s`).
+    pub table: FrictionTable,
+}
+
+impl ContactModel for FixedFriction {
+    type State = ();
+
+    fn solve(
+        &self,
+        input: &PositionInput,
+        _warm: Option<&()>,
+    ) -> Result<(PositionOutput, Option<()>)> {
+        let (c_m, f_s, f_r) = self.table.eval(input.s);
+        let mut out = PositionOutput::unloaded(input, self.bulk_temperature());
+        out.c_m = c_m;
+        out.f_s = f_s;
+        out.f_r = f_r;
+        out.friction = f_s;
+        out.mu = if input.force > 0.0 {
+            f_s / input.force
+        } else {
+            0.0
+        };
+        out.note = String::new();
+        Ok((out, None))
+    }
+
+    fn bulk_temperature(&self) -> f64 {
+        0.0
+    }
+}

@@ -1,0 +1,358 @@
+//! The problem's mixed thermal EHL line contact as the contact model of the coupled loop.
+
+use std::time::Instant;
+
+use crate::error::Result;
+use crate::lubrication::line::{self, LineContact, LineProblem, LineSolution, LineSolverSettings};
+use crate::lubrication::thermal::{SolidThermal, ThermalSettings, solve_thermal_line_with};
+use crate::lubrication::transient::amplitude_ramp;
+use crate::lubrication::{CouetteScheme, FftLineDeformation, Lubricant, Rheology};
+use crate::problem::Problem;
+use crate::texture::TextureSpec;
+
+use super::contact_model::{ContactModel, PositionInput, PositionOutput};
+
+/// Under-relaxation of the temperature update of the thermal coupling (the value `cimt ehl`
+/// uses: 0.7 and 0.5 oscillate at the sliding-dominated ends A and E of the paper case).
+pub const THERMAL_RELAXATION: f64 = 0.3;
+/// Convergence of the thermal coupling per position, K (tighter than the library's 0.2 K:
+/// the coupled loop compares mesh forces to 1e-5).
+pub const THERMAL_TOLERANCE: f64 = 0.05;
+/// Maximum thermal coupling iterations per position solve.
+pub const THERMAL_MAX_ITERATIONS: usize = 60;
+
+/// Switches of the line TEHL model (the `cimt ehl` switches).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LineTehlOptions {
+    /// Grid nodes along x (default: `[solver] nx`).
+    pub nodes: usize,
+    /// Textures off.
+    pub smooth: bool,
+    /// Thermal coupling off.
+    pub isothermal: bool,
+    /// Newtonian film (no Ree–Eyring thinning).
+    pub newtonian: bool,
+    /// Seed of random textures (pinion; the gear flank uses seed + 1).
+    pub seed: u64,
+}
+
+impl LineTehlOptions {
+    /// The problem's settings: `[solver] nx`, `[solver] isothermal`, `[solver] newtonian`,
+    /// textures on, seed 1 (the `cimt ehl` default).
+    pub fn of(problem: &Problem) -> Self {
+        LineTehlOptions {
+            nodes: problem.solver.nx,
+            smooth: false,
+            isothermal: problem.solver.isothermal,
+            newtonian: problem.solver.newtonian,
+            seed: 1,
+        }
+    }
+}
+
+/// The flanks' texture as a fixed function of the flank coordinate: the sum of the textured
+/// flanks' height profiles (pinion `seed`, gear `seed + 1`) on a fine grid anchored at the
+/// contact centre, sampled at each solve's nodes by linear interpolation. The texture under
+/// the contact centre is then the same whatever the load (and so the Hertz width and grid
+/// spacing) of a solve: the contact outputs are smooth functions of the load, which the
+/// coupling iteration needs.
+#[derive(Debug, Clone)]
+struct FlankProfile {
+    /// Flank coordinate of sample 0, m.
+    origin: f64,
+    /// Sample spacing, m.
+    spacing: f64,
+    /// Sum of the flank heights, m.
+    heights: Vec<f64>,
+}
+
+/// Samples per texture period of [`FlankProfile`] (linear interpolation of a sine at 64
+/// samples per period: relative error below 1.3e-3).
+const SAMPLES_PER_PERIOD: f64 = 64.0;
+
+impl FlankProfile {
+    fn new(problem: &Problem, seed: u64, half_length: f64, spacing: f64) -> Result<Self> {
+        let n = (2.0 * half_length / spacing).ceil() as usize + 2;
+        let (p, g) = problem.textured_flanks();
+        let mut heights = vec![0.0; n];
+        for (on, sd) in [(p, seed), (g, seed.wrapping_add(1))] {
+            if on {
+                let surf = problem.texture.spec.generate(n, 1, spacing, spacing, sd)?;
+                for (h, z) in heights.iter_mut().zip(&surf.heights) {
+                    *h += z;
+                }
+            }
+        }
+        Ok(FlankProfile {
+            origin: -half_length,
+            spacing,
+            heights,
+        })
+    }
+
+    /// Composite texture `delta = -(sum of heights)` at the flank coordinates `x` (m);
+    /// constant beyond the ends of the profile.
+    fn composite(&self, x: &[f64]) -> Vec<f64> {
+        let n = self.heights.len();
+        x.iter()
+            .map(|&xi| {
+                let t = ((xi - self.origin) / self.spacing).clamp(0.0, (n - 1) as f64);
+                let i = (t.floor() as usize).min(n - 2);
+                let f = t - i as f64;
+                -(self.heights[i] * (1.0 - f) + self.heights[i + 1] * f)
+            })
+            .collect()
+    }
+}
+
+/// The warm state of one position: the last EHL solution and the film temperature rise.
+#[derive(Debug, Clone)]
+pub struct LineTehlState {
+    line: LineSolution,
+    temperature_rise: Vec<f64>,
+}
+
+/// The line model (x only; the texture is a profile across the face width, each flank's
+/// profile generated on the solver grid and superposed into one stationary composite) of a
+/// gear problem, with the flash-temperature coupling of [`solve_thermal_line_with`] unless
+/// isothermal. A textured position is started by continuation in the texture amplitude from
+/// the smooth solution; later iterations start from the previous fields and temperature.
+#[derive(Debug, Clone)]
+pub struct LineTehl {
+    lubricant: Lubricant,
+    solids: [SolidThermal; 2],
+    e_reduced: f64,
+    temperature: f64,
+    settings: LineSolverSettings,
+    options: LineTehlOptions,
+    textured: bool,
+    profile: Option<FlankProfile>,
+}
+
+impl LineTehl {
+    /// Builds the model of `problem` (a gear problem) with `options`.
+    pub fn new(problem: &Problem, options: LineTehlOptions) -> Result<Self> {
+        let textured = !options.smooth && problem.texture.spec != TextureSpec::Smooth;
+        let settings = LineSolverSettings {
+            nodes: options.nodes,
+            x_start: -problem.solver.domain_inlet,
+            x_end: problem.solver.domain_outlet,
+            rheology: if options.newtonian {
+                Rheology::Newtonian
+            } else {
+                Rheology::ReeEyring
+            },
+            couette: if textured {
+                CouetteScheme::FirstOrder
+            } else {
+                CouetteScheme::SecondOrder
+            },
+            ..LineSolverSettings::default()
+        };
+        settings.validate()?;
+        let e_reduced = problem.reduced_modulus()?;
+        let profile = if textured {
+            // The widest contact of the path: twice the static tooth load on one pair at the
+            // largest reduced radius.
+            let pair = crate::gear::GearPair::new(problem.gear_pair_spec()?)?;
+            let op = problem.operating()?;
+            let w = 2.0 * op.torque / pair.base_radius[0] / pair.spec.face_width;
+            let r_max = (0..=64)
+                .map(|k| pair.s_a + (pair.s_e - pair.s_a) * k as f64 / 64.0)
+                .map(|s| pair.point(s, op.speed_rpm).reduced_radius)
+                .fold(0.0, f64::max);
+            let b_max =
+                crate::lubrication::film_formulas::hertz_line(w, r_max, e_reduced)?.half_width;
+            let half_length = 1.5 * b_max * settings.x_start.abs().max(settings.x_end);
+            let spacing = match problem.texture.spec.profile_period() {
+                Some(l) => l / SAMPLES_PER_PERIOD,
+                None => 0.25 * settings.dx() * b_max,
+            };
+            Some(FlankProfile::new(
+                problem,
+                options.seed,
+                half_length,
+                spacing,
+            )?)
+        } else {
+            None
+        };
+        Ok(LineTehl {
+            profile,
+            lubricant: problem.lubricant.lubricant_model()?,
+            solids: problem.solid_thermal(),
+            e_reduced,
+            temperature: problem.lubricant.temperature,
+            settings,
+            options,
+            textured,
+        })
+    }
+
+    /// The solver settings used at every position.
+    pub fn settings(&self) -> &LineSolverSettings {
+        &self.settings
+    }
+
+    /// True when the flanks are textured in this model.
+    pub fn textured(&self) -> bool {
+        self.textured
+    }
+
+    fn thermal(&self) -> ThermalSettings {
+        ThermalSettings {
+            solid1: self.solids[0],
+            solid2: self.solids[1],
+            max_iterations: THERMAL_MAX_ITERATIONS,
+            relaxation: THERMAL_RELAXATION,
+            tolerance: THERMAL_TOLERANCE,
+            ..ThermalSettings::default()
+        }
+    }
+
+    fn solve_once(
+        &self,
+        input: &PositionInput,
+        warm: Option<&LineTehlState>,
+    ) -> Result<(LineSolution, Vec<f64>, f64, usize, bool)> {
+        let contact = LineContact {
+            load_per_length: input.force / input.face_width,
+            radius: input.radius,
+            e_reduced: self.e_reduced,
+            u1: input.u1,
+            u2: input.u2,
+            lubricant: self.lubricant,
+            temperature: self.temperature,
+        };
+        contact.validate()?;
+        let hertz = contact.hertz()?;
+        let n = self.settings.nodes;
+        let b = hertz.half_width;
+        let texture = match &self.profile {
+            Some(f) => {
+                let x: Vec<f64> = (0..n)
+                    .map(|i| (self.settings.x_start + i as f64 * self.settings.dx()) * b)
+                    .collect();
+                f.composite(&x)
+            }
+            None => Vec::new(),
+        };
+        let mut lp = LineProblem {
+            texture,
+            ..LineProblem::smooth(contact.clone())
+        };
+        let mut def = FftLineDeformation::hertzian(n, self.settings.dx())?;
+        let start = match warm {
+            Some(w) => {
+                if !self.options.isothermal {
+                    lp.temperature_rise = w.temperature_rise.clone();
+                }
+                Some(w.line.clone())
+            }
+            None if self.textured => {
+                let (sol, _) = amplitude_ramp(&lp, &self.settings, &mut def)?;
+                sol.converged().then_some(sol)
+            }
+            None => None,
+        };
+        if self.options.isothermal {
+            let sol = line::solve(&lp, &self.settings, &mut def, start.as_ref())?;
+            let ok = sol.converged();
+            return Ok((sol, vec![0.0; n], 0.0, 0, ok));
+        }
+        let t = solve_thermal_line_with(
+            &lp,
+            &self.settings,
+            &self.thermal(),
+            &mut def,
+            start.as_ref(),
+        )?;
+        let flash = t
+            .surface_temperature_rise
+            .iter()
+            .cloned()
+            .fold(0.0, f64::max);
+        Ok((
+            t.line,
+            t.film_temperature_rise,
+            flash,
+            t.iterations,
+            t.converged,
+        ))
+    }
+}
+
+impl ContactModel for LineTehl {
+    type State = LineTehlState;
+
+    fn solve(
+        &self,
+        input: &PositionInput,
+        warm: Option<&LineTehlState>,
+    ) -> Result<(PositionOutput, Option<LineTehlState>)> {
+        let started = Instant::now();
+        let mut attempt = self.solve_once(input, warm)?;
+        let mut note = String::new();
+        if !attempt.4 && warm.is_some() {
+            // A warm start from another load can fail where a cold start does not.
+            let cold = self.solve_once(input, None)?;
+            if cold.4 {
+                attempt = cold;
+            }
+        }
+        let (sol, rise, flash, thermal_iterations, converged) = attempt;
+        if !converged {
+            note = format!(
+                "EHL {:?} after {} iterations (residual {:.2e}){}",
+                sol.status,
+                sol.iterations,
+                sol.residual,
+                if sol.converged() && !self.options.isothermal {
+                    "; the thermal coupling did not converge"
+                } else {
+                    ""
+                }
+            );
+        } else if sol.min_film < 0.0 {
+            note = format!(
+                "negative minimum film {:.3e} m: mixed regime not resolved at this grid",
+                sol.min_film
+            );
+        }
+        let w = input.face_width;
+        let out = PositionOutput {
+            s: input.s,
+            force: input.force,
+            sliding_speed: input.sliding_speed(),
+            converged,
+            friction: sol.friction_force * w,
+            mu: sol.friction_coefficient,
+            c_m: sol.damping * w,
+            f_s: sol.sliding_friction * w,
+            f_r: sol.rolling_friction * w,
+            h_central: sol.central_film,
+            h_min: sol.min_film,
+            p_max: sol.peak_pressure,
+            contact_load_ratio: sol.contact_load_ratio,
+            flash_temperature_max: flash,
+            max_contact_temperature: self.temperature + flash,
+            iterations: sol.iterations,
+            thermal_iterations,
+            seconds: started.elapsed().as_secs_f64(),
+            note,
+        };
+        let state = if converged {
+            Some(LineTehlState {
+                line: sol,
+                temperature_rise: rise,
+            })
+        } else {
+            None
+        };
+        Ok((out, state))
+    }
+
+    fn bulk_temperature(&self) -> f64 {
+        self.temperature
+    }
+}

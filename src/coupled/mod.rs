@@ -1,0 +1,29 @@
+//! The coupled gear–TEHL simulation (paper Fig. 3, MODEL.md §5).
+//!
+//! The loop alternates the 6-DoF gear dynamics ([`crate::gear::GearDynamics`]) and a contact
+//! model solved at a fixed set of positions on the path of contact:
+//!
+//! 1. start with `F_s = 0`, `C_m = 0` (no friction) and integrate the dynamics to the periodic
+//!    steady state;
+//! 2. give every position its dynamic tooth-pair load, reduced radius and surface speeds;
+//! 3. solve the contact model at every position in parallel (rayon), warm-started from the
+//!    previous iteration's solution at the same position;
+//! 4. feed `C_m`, `F_s`, `F_r` back into the dynamics as a [`crate::gear::FrictionTable`] and
+//!    integrate again from the previous steady state;
+//! 5. stop when Eq. 1's residual `Σ|F^k - F^(k-1)| / Σ F^k` over the positions is below the
+//!    tolerance, or report non-convergence after the iteration limit.
+//!
+//! The contact model is a trait ([`ContactModel`]): [`LineTehl`] is the mixed thermal EHL line
+//! solver of the problem; [`FixedFriction`] returns a given table (for checks: it must
+//! reproduce the dynamics run with that table exactly).
+
+mod contact_model;
+mod line_tehl;
+mod simulation;
+
+pub use contact_model::{ContactModel, FixedFriction, PositionInput, PositionOutput};
+pub use line_tehl::{LineTehl, LineTehlOptions};
+pub use simulation::{
+    CoupledProgress, CoupledResult, CoupledSettings, StageSeconds, WarmStart, damping_limit,
+    simulate_coupled,
+};

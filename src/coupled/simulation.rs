@@ -1,0 +1,363 @@
+//! The iteration of Fig. 3: dynamics -> loads at the positions -> contact model -> friction
+//! table -> dynamics, until the mesh force converges (Eq. 1).
+
+use std::time::Instant;
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::error::{CimtError, Result};
+use crate::gear::{DynamicsResult, FrictionModel, FrictionTable, GearDynamics, SolverSettings};
+
+use super::contact_model::{ContactModel, PositionInput, PositionOutput};
+
+/// Settings of the coupled loop.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CoupledSettings {
+    /// Contact-model positions over the path of contact (at the midpoints of equal segments of
+    /// [s_A, s_E], so neither the path ends nor, in general, the pitch point itself), >= 2.
+    pub positions: usize,
+    /// Convergence tolerance of Eq. 1's residual `Σ|F^k - F^(k-1)| / Σ F^k` (default 1e-5).
+    pub tolerance: f64,
+    /// Maximum contact-model passes (default 30).
+    pub max_iterations: usize,
+    /// Upper limit of the `C_m` handed to the dynamics, N s/m; `None`: the stability limit of
+    /// the explicit integrator ([`damping_limit`]).
+    pub damping_limit: Option<f64>,
+    /// Which solution each position's contact solve starts from.
+    pub warm_start: WarmStart,
+    /// Dynamics integration settings.
+    pub dynamics: SolverSettings,
+}
+
+/// Where a position's contact solve starts from in the passes after the first.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum WarmStart {
+    /// The first pass's converged solution at the same position (default). Each position's
+    /// result is then a function of its load alone, so the loop is a true fixed-point
+    /// iteration. (In the mixed regime the solution depends on the start: starting from the
+    /// previous pass, the paper case's residual cycles between 1e-4 and 1e-3 indefinitely.)
+    #[default]
+    FirstPass,
+    /// The previous pass's solution at the same position.
+    Previous,
+}
+
+/// One event of a running coupled simulation, for progress displays.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum CoupledProgress {
+    /// A dynamics run finished (`iteration` 0 is the friction-free start).
+    Dynamics {
+        /// Coupling iteration.
+        iteration: usize,
+    },
+    /// A contact position finished.
+    Position {
+        /// Coupling iteration (1-based).
+        iteration: usize,
+        /// Positions finished in this iteration.
+        done: usize,
+        /// Positions per iteration.
+        total: usize,
+    },
+    /// Eq. 1's residual after a dynamics run.
+    Residual {
+        /// Coupling iteration.
+        iteration: usize,
+        /// The residual.
+        residual: f64,
+    },
+}
+
+/// Wall-clock seconds per stage of the loop.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct StageSeconds {
+    /// Dynamics integrations.
+    pub dynamics: f64,
+    /// Contact-model solves (wall clock of the parallel passes).
+    pub contact: f64,
+    /// Sum of the per-position solve times (CPU-like; divide by `contact` for the speed-up).
+    pub contact_cpu: f64,
+}
+
+/// Result of [`simulate_coupled`].
+#[derive(Debug, Clone, Serialize)]
+pub struct CoupledResult {
+    /// True when Eq. 1's residual fell below the tolerance within the iteration limit, every
+    /// dynamics run became periodic and every position's contact solve converged.
+    pub converged: bool,
+    /// True when the residual criterion alone was met.
+    pub residual_converged: bool,
+    /// Contact-model passes performed.
+    pub iterations: usize,
+    /// Eq. 1's residual after each contact-model pass and the dynamics run that followed.
+    pub residual_history: Vec<f64>,
+    /// The positions' outputs of the last pass (lubrication solver's sign convention).
+    pub positions: Vec<PositionOutput>,
+    /// The friction table of the last pass as fed to the dynamics (x-forces on the pinion,
+    /// `C_m` limited).
+    pub table: FrictionTable,
+    /// The `C_m` limit applied, N s/m.
+    pub damping_limit: f64,
+    /// Positions (m) whose `C_m` was cut to the limit in the last pass.
+    pub damping_limited_at: Vec<f64>,
+    /// Positions (m) whose contact solve did not converge in the last pass and has no
+    /// earlier converged result.
+    pub unconverged_at: Vec<f64>,
+    /// Positions (m) whose contact solve did not converge in the last pass, where the
+    /// previous pass's converged result was kept.
+    pub kept_previous_at: Vec<f64>,
+    /// The last dynamics run.
+    pub dynamics: DynamicsResult,
+    /// Wall-clock seconds per stage.
+    pub stage_seconds: StageSeconds,
+}
+
+/// Stability limit of `C_m` for the explicit fixed-step integrator, N s/m: a damper `C_m` on
+/// the sliding-velocity perturbation `du_s = rho1 theta_p' + x_p' - rho2 theta_g' - x_g'` has
+/// the rate `C_m / m_s` with `1/m_s = rho1^2/J_p + 1/m_p + rho2^2/J_g + 1/m_g`; RK4 is stable
+/// up to a rate of 2.78/dt. The limit is `m_s,min / dt` (rate 1/dt: the damped sliding
+/// perturbation dies within one step, which is what a larger damper does too: it locks the
+/// tooth sliding). Near the pitch point Eq. 25 gives far larger values (pure rolling: no
+/// shear thinning), which the integrator could not carry.
+pub fn damping_limit(model: &GearDynamics, steps_per_period: usize) -> f64 {
+    let [imp, img, ijp, ijg] = model.inverse_inertias();
+    let pair = &model.pair;
+    let (r1, r2) = pair.curvature_radii(pair.s_e);
+    let (q1, q2) = pair.curvature_radii(pair.s_a);
+    let inv =
+        (r1 * r1 * ijp + imp + r2 * r2 * ijg + img).max(q1 * q1 * ijp + imp + q2 * q2 * ijg + img);
+    let dt = 1.0 / (model.mesh_frequency * steps_per_period as f64);
+    1.0 / (inv * dt)
+}
+
+/// The pair's force at `s` from the path samples (linear interpolation, 0 outside).
+fn force_at(path: &[(f64, f64)], s: f64) -> f64 {
+    if path.is_empty() || s < path[0].0 || s > path[path.len() - 1].0 {
+        return 0.0;
+    }
+    let i = path.partition_point(|p| p.0 <= s).clamp(1, path.len() - 1);
+    let (a, b) = (path[i - 1], path[i]);
+    if b.0 == a.0 {
+        return a.1;
+    }
+    a.1 + (s - a.0) / (b.0 - a.0) * (b.1 - a.1)
+}
+
+fn loads(result: &DynamicsResult, model: &GearDynamics, s: &[f64]) -> Vec<f64> {
+    let mut path: Vec<(f64, f64)> = result
+        .load_along_path(&model.pair)
+        .iter()
+        .map(|p| (p.s, p.force))
+        .collect();
+    path.sort_by(|a, b| a.0.total_cmp(&b.0));
+    s.iter().map(|&x| force_at(&path, x).max(0.0)).collect()
+}
+
+/// Eq. 1: `Σ|F^k - F^(k-1)| / Σ F^k`.
+fn residual(new: &[f64], old: &[f64]) -> f64 {
+    let num: f64 = new.iter().zip(old).map(|(a, b)| (a - b).abs()).sum();
+    let den: f64 = new.iter().sum();
+    if den > 0.0 { num / den } else { f64::INFINITY }
+}
+
+/// Runs the loop of Fig. 3 for `model` (the dynamics, whose friction model is replaced) with
+/// the contact model `contact`. `progress` is called from worker threads.
+pub fn simulate_coupled<M: ContactModel>(
+    model: &GearDynamics,
+    contact: &M,
+    settings: &CoupledSettings,
+    progress: &(dyn Fn(CoupledProgress) + Sync),
+) -> Result<CoupledResult> {
+    if settings.positions < 2 {
+        return Err(CimtError::invalid(
+            "solver.ehl_positions",
+            settings.positions,
+            "must be >= 2",
+        ));
+    }
+    if !(settings.tolerance.is_finite() && settings.tolerance > 0.0) {
+        return Err(CimtError::invalid(
+            "solver.coupling_tolerance",
+            settings.tolerance,
+            "must be > 0",
+        ));
+    }
+    if settings.max_iterations == 0 {
+        return Err(CimtError::invalid(
+            "solver.max_iterations",
+            0,
+            "must be >= 1",
+        ));
+    }
+    let pair = &model.pair;
+    let rpm = model.spec.speed_rpm;
+    let n = settings.positions;
+    let ds = (pair.s_e - pair.s_a) / n as f64;
+    let s: Vec<f64> = (0..n).map(|k| pair.s_a + (k as f64 + 0.5) * ds).collect();
+    let limit = settings
+        .damping_limit
+        .unwrap_or_else(|| damping_limit(model, settings.dynamics.steps_per_period));
+    let mut stages = StageSeconds::default();
+
+    let t0 = Instant::now();
+    let mut current = model.with_friction(FrictionModel::None)?;
+    let mut result = current.simulate(&settings.dynamics)?;
+    stages.dynamics += t0.elapsed().as_secs_f64();
+    progress(CoupledProgress::Dynamics { iteration: 0 });
+    let mut all_periodic = result.converged;
+
+    let mut states: Vec<Option<M::State>> = vec![None; n];
+    let mut history = Vec::new();
+    let mut outputs: Vec<PositionOutput> = Vec::new();
+    let mut table = FrictionTable {
+        s: s.clone(),
+        c_m: vec![0.0; n],
+        f_s: vec![0.0; n],
+        f_r: vec![0.0; n],
+    };
+    let mut limited = Vec::new();
+    let mut kept = Vec::new();
+    let mut residual_converged = false;
+    let mut iterations = 0;
+    let mut force = loads(&result, &current, &s);
+    let face_width = pair.spec.face_width;
+    while iterations < settings.max_iterations {
+        iterations += 1;
+        let inputs: Vec<PositionInput> = s
+            .iter()
+            .zip(&force)
+            .map(|(&si, &f)| {
+                let p = pair.point(si, rpm);
+                PositionInput {
+                    s: si,
+                    force: f,
+                    face_width,
+                    radius: p.reduced_radius,
+                    u1: p.u1,
+                    u2: p.u2,
+                }
+            })
+            .collect();
+        let done = std::sync::atomic::AtomicUsize::new(0);
+        kept.clear();
+        let t1 = Instant::now();
+        let solved: Vec<Result<(PositionOutput, Option<M::State>)>> = inputs
+            .par_iter()
+            .zip(states.par_iter())
+            .map(|(inp, warm)| {
+                let r = if inp.force <= 0.0 {
+                    Ok((
+                        PositionOutput::unloaded(inp, contact.bulk_temperature()),
+                        None,
+                    ))
+                } else {
+                    contact.solve(inp, warm.as_ref())
+                };
+                let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                progress(CoupledProgress::Position {
+                    iteration: iterations,
+                    done: k,
+                    total: n,
+                });
+                r
+            })
+            .collect();
+        stages.contact += t1.elapsed().as_secs_f64();
+        let previous = std::mem::take(&mut outputs);
+        outputs = Vec::with_capacity(n);
+        for (k, r) in solved.into_iter().enumerate() {
+            let (mut out, state) = r?;
+            // A failed solve is no information about the load: keep the previous pass's
+            // converged result at that position (flagged), rather than feed noise back.
+            if let Some(p) = previous.get(k).filter(|p| p.converged && !out.converged) {
+                let note = format!(
+                    "kept the previous pass's result (this pass: {}; load {:.1} N)",
+                    out.note, out.force
+                );
+                stages.contact_cpu += out.seconds;
+                out = p.clone();
+                out.note = note;
+                out.seconds = 0.0;
+                kept.push(out.s);
+            }
+            stages.contact_cpu += out.seconds;
+            if state.is_some()
+                && (settings.warm_start == WarmStart::Previous || states[k].is_none())
+            {
+                states[k] = state;
+            }
+            outputs.push(out);
+        }
+        limited.clear();
+        for (k, o) in outputs.iter().enumerate() {
+            let c = if o.c_m.is_finite() {
+                o.c_m
+            } else {
+                f64::INFINITY
+            };
+            if c > limit {
+                limited.push(o.s);
+            }
+            table.c_m[k] = c.min(limit);
+            // Friction opposes the pinion's sliding relative to the gear; rolling friction
+            // opposes the surfaces' motion (+x): both are x-forces -F on the pinion.
+            table.f_s[k] = -o.f_s;
+            table.f_r[k] = -o.f_r;
+        }
+        let t2 = Instant::now();
+        current = current.with_friction(FrictionModel::Table(table.clone()))?;
+        result = current.simulate_from(result.final_state, &settings.dynamics)?;
+        stages.dynamics += t2.elapsed().as_secs_f64();
+        all_periodic &= result.converged;
+        progress(CoupledProgress::Dynamics {
+            iteration: iterations,
+        });
+        let new_force = loads(&result, &current, &s);
+        let r = residual(&new_force, &force);
+        history.push(r);
+        progress(CoupledProgress::Residual {
+            iteration: iterations,
+            residual: r,
+        });
+        force = new_force;
+        if r < settings.tolerance {
+            residual_converged = true;
+            break;
+        }
+    }
+    let unconverged_at: Vec<f64> = outputs
+        .iter()
+        .filter(|o| !o.converged)
+        .map(|o| o.s)
+        .collect();
+    Ok(CoupledResult {
+        converged: residual_converged && all_periodic && unconverged_at.is_empty(),
+        residual_converged,
+        iterations,
+        residual_history: history,
+        positions: outputs,
+        table,
+        damping_limit: limit,
+        damping_limited_at: limited,
+        unconverged_at,
+        kept_previous_at: kept,
+        dynamics: result,
+        stage_seconds: stages,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn interpolation_and_residual() {
+        let path = [(0.0, 0.0), (1.0, 10.0), (2.0, 30.0)];
+        assert_eq!(force_at(&path, 0.5), 5.0);
+        assert_eq!(force_at(&path, 1.5), 20.0);
+        assert_eq!(force_at(&path, 2.5), 0.0);
+        assert!((residual(&[10.0, 20.0], &[11.0, 18.0]) - 0.1).abs() < 1e-15);
+    }
+}

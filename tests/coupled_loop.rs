@@ -1,0 +1,200 @@
+//! The coupled gear–TEHL loop (Fig. 3): convergence, the fixed-table identity, thread
+//! independence and physical consistency, on small grids.
+
+use cimt::coupled::{
+    ContactModel, CoupledResult, CoupledSettings, FixedFriction, LineTehl, LineTehlOptions,
+    PositionInput, WarmStart, simulate_coupled,
+};
+use cimt::gear::{FrictionModel, FrictionTable, GearDynamics, GearPair};
+use cimt::problem::Problem;
+use cimt::texture::TextureSpec;
+
+/// The paper case with a smooth texture and a reduced dynamics grid.
+fn small_problem(texture: TextureSpec) -> Problem {
+    let mut p = Problem::paper_case();
+    p.texture.spec = texture;
+    p.solver.steps_per_mesh_period = 1000;
+    p.solver.nx = 192;
+    p
+}
+
+fn dynamics(problem: &Problem) -> GearDynamics {
+    let pair = GearPair::new(problem.gear_pair_spec().unwrap()).unwrap();
+    GearDynamics::new(pair, problem.dynamics_spec(FrictionModel::None).unwrap()).unwrap()
+}
+
+fn settings(problem: &Problem, positions: usize) -> CoupledSettings {
+    CoupledSettings {
+        positions,
+        tolerance: 1e-5,
+        max_iterations: problem.solver.max_iterations,
+        damping_limit: None,
+        warm_start: WarmStart::FirstPass,
+        dynamics: problem.dynamics_settings(),
+    }
+}
+
+fn run_smooth(threads: usize) -> CoupledResult {
+    let problem = small_problem(TextureSpec::Smooth);
+    let model = dynamics(&problem);
+    let tehl = LineTehl::new(&problem, LineTehlOptions::of(&problem)).unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    pool.install(|| simulate_coupled(&model, &tehl, &settings(&problem, 8), &|_| {}))
+        .unwrap()
+}
+
+/// Smooth paper case, 8 positions, 192 nodes: the residual falls below 1e-5 within the
+/// iteration limit and decreases monotonically after the first pass; the result does not
+/// depend on the number of threads (bit-identical); friction changes sign with sliding at
+/// the pitch point; the mean friction coefficient is in the band of lubricated steel gears.
+#[test]
+fn smooth_paper_case_converges_identically_on_one_and_two_threads() {
+    let one = run_smooth(1);
+    let two = run_smooth(2);
+    assert!(
+        one.converged,
+        "history {:?} periodic {} unconverged {:?}",
+        one.residual_history, one.dynamics.converged, one.unconverged_at
+    );
+    let h = &one.residual_history;
+    assert!(*h.last().unwrap() < 1e-5, "{h:?}");
+    assert!(h.len() <= 30);
+    for w in h.windows(2).skip(1) {
+        assert!(w[1] < w[0], "residual not decreasing: {h:?}");
+    }
+    // 1 vs 2 threads: identical to the last bit.
+    assert_eq!(one.residual_history, two.residual_history);
+    assert_eq!(one.table, two.table);
+    assert_eq!(
+        one.dynamics.summary.x_p.rms.to_bits(),
+        two.dynamics.summary.x_p.rms.to_bits()
+    );
+    // Friction opposes sliding: mu has the sign of u1 - u2 (negative before the pitch point,
+    // positive after it), and the pitch point lies between two positions of opposite sign.
+    for p in &one.positions {
+        assert!(p.mu * p.sliding_speed > 0.0, "s {} mu {}", p.s, p.mu);
+    }
+    let mean: f64 =
+        one.positions.iter().map(|p| p.mu.abs()).sum::<f64>() / one.positions.len() as f64;
+    assert!((0.01..=0.12).contains(&mean), "mean friction {mean}");
+    // The pinion x-force table opposes the pinion's sliding: -F_s.
+    for (k, p) in one.positions.iter().enumerate() {
+        assert_eq!(one.table.f_s[k], -p.f_s);
+    }
+}
+
+/// With the contact model replaced by a fixed table, the loop adds nothing: its dynamics is
+/// the dynamics run with that table (x-forces -F_s, -F_r on the pinion) to within the
+/// periodicity tolerance (measured 1e-9 relative; asserted 1e-7), and the second pass's
+/// residual is at round-off level.
+#[test]
+fn fixed_friction_table_reproduces_the_table_dynamics_run() {
+    let problem = small_problem(TextureSpec::Smooth);
+    let model = dynamics(&problem);
+    let pair = &model.pair;
+    let s: Vec<f64> = (0..5)
+        .map(|k| pair.s_a + (pair.s_e - pair.s_a) * k as f64 / 4.0)
+        .collect();
+    // Lubrication sign: F_s has the sign of u1 - u2 (that of s).
+    let table = FrictionTable {
+        s: s.clone(),
+        c_m: vec![200.0, 900.0, 3000.0, 900.0, 150.0],
+        f_s: s
+            .iter()
+            .map(|&x| 300.0 * (x / pair.s_e).clamp(-1.0, 1.0))
+            .collect(),
+        f_r: vec![200.0; 5],
+    };
+    let fixed = FixedFriction {
+        table: table.clone(),
+    };
+    let r = simulate_coupled(&model, &fixed, &settings(&problem, 40), &|_| {}).unwrap();
+    assert!(r.residual_converged, "{:?}", r.residual_history);
+    assert!(r.iterations <= 3, "{:?}", r.residual_history);
+    assert!(*r.residual_history.last().unwrap() < 1e-7);
+    let dyn_table = FrictionTable {
+        s: r.table.s.clone(),
+        c_m: r.table.c_m.clone(),
+        f_s: r.table.f_s.clone(),
+        f_r: r.table.f_r.clone(),
+    };
+    // The loop's table at its positions is the fixed table (negated forces).
+    for (k, &x) in dyn_table.s.iter().enumerate() {
+        let (c, fs, fr) = table.eval(x);
+        assert!((dyn_table.c_m[k] - c).abs() < 1e-12 * c.max(1.0));
+        assert!((dyn_table.f_s[k] + fs).abs() < 1e-12 * fs.abs().max(1.0));
+        assert!((dyn_table.f_r[k] + fr).abs() < 1e-12);
+    }
+    let direct = model
+        .with_friction(FrictionModel::Table(dyn_table))
+        .unwrap()
+        .simulate(&problem.dynamics_settings())
+        .unwrap();
+    let a = &r.dynamics.summary;
+    let b = &direct.summary;
+    for (x, y, what) in [
+        (a.x_p.rms, b.x_p.rms, "OLOA rms"),
+        (a.y_p.rms, b.y_p.rms, "LOA rms"),
+        (a.force_total.max, b.force_total.max, "DMF max"),
+        (a.force_total.mean, b.force_total.mean, "DMF mean"),
+    ] {
+        assert!(
+            (x - y).abs() <= 1e-7 * y.abs(),
+            "{what}: loop {x} direct {y}"
+        );
+    }
+}
+
+/// At the same load and kinematics (half-way between B and the pitch point, static load of
+/// one pair) the smooth pair carries no load by asperity contact, and the paper's Cases 1
+/// and 2 (L = 20 µm, Rq = 1 µm) carry some (asserted > 1e-3 of the load; measured 0.15 and
+/// 0.12 at 256 nodes). Case 3 (semi-ellipses meeting in cusps) carries none either in this
+/// model: its rounded crests are flattened and the film stays positive (asserted h_min > 0;
+/// measured 0.22–0.39 µm along the path), so the issue's "smooth below every textured
+/// case" does not hold for Case 3 here (see the closing note).
+#[test]
+fn textured_cases_carry_more_asperity_load_than_smooth() {
+    let base = small_problem(TextureSpec::Smooth);
+    let pair = GearPair::new(base.gear_pair_spec().unwrap()).unwrap();
+    let s = 0.5 * pair.s_b;
+    let p = pair.point(s, 1000.0);
+    let input = PositionInput {
+        s,
+        force: 500.0 / pair.base_radius[0],
+        face_width: pair.spec.face_width,
+        radius: p.reduced_radius,
+        u1: p.u1,
+        u2: p.u2,
+    };
+    let solve = |spec: TextureSpec| {
+        let mut pr = base.clone();
+        pr.texture.spec = spec;
+        pr.solver.nx = 256;
+        let m = LineTehl::new(&pr, LineTehlOptions::of(&pr)).unwrap();
+        m.solve(&input, None).unwrap().0
+    };
+    let smooth = solve(TextureSpec::Smooth);
+    assert!(smooth.converged);
+    assert!(
+        smooth.contact_load_ratio < 1e-12,
+        "smooth {}",
+        smooth.contact_load_ratio
+    );
+    let case = |name: &str| {
+        let spec = Problem::load(format!("problems/{name}"))
+            .unwrap()
+            .texture
+            .spec;
+        solve(spec)
+    };
+    for name in ["paper-case-1.toml", "paper-case-2.toml"] {
+        let r = case(name).contact_load_ratio;
+        assert!(r > 1e-3 && r <= 1.0, "{name}: {r}");
+    }
+    let c3 = case("paper-case-3.toml");
+    assert!(c3.h_min > 0.0, "Case 3 h_min {}", c3.h_min);
+    assert!(c3.contact_load_ratio < 1e-12);
+}
