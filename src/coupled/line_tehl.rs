@@ -110,6 +110,10 @@ impl FlankProfile {
 pub struct LineTehlState {
     line: LineSolution,
     temperature_rise: Vec<f64>,
+    /// Hertz half-width of the solve that made this state, m: later solves from it keep its
+    /// physical grid (nodes at the same flank coordinates, so the sampled texture is the
+    /// same whatever the load).
+    half_width: f64,
 }
 
 /// The line model (x only; the texture is a profile across the face width, each flank's
@@ -214,7 +218,7 @@ impl LineTehl {
         &self,
         input: &PositionInput,
         warm: Option<&LineTehlState>,
-    ) -> Result<(LineSolution, Vec<f64>, f64, usize, bool)> {
+    ) -> Result<(LineSolution, Vec<f64>, f64, usize, bool, f64)> {
         let contact = LineContact {
             load_per_length: input.force / input.face_width,
             radius: input.radius,
@@ -228,10 +232,18 @@ impl LineTehl {
         let hertz = contact.hertz()?;
         let n = self.settings.nodes;
         let b = hertz.half_width;
+        // The physical grid of the warm state (or of this load's Hertz width): the domain in
+        // Hertz units is scaled so that the nodes sit at the same flank coordinates.
+        let b_grid = warm.map_or(b, |w| w.half_width);
+        let settings = LineSolverSettings {
+            x_start: self.settings.x_start * b_grid / b,
+            x_end: self.settings.x_end * b_grid / b,
+            ..self.settings.clone()
+        };
         let texture = match &self.profile {
             Some(f) => {
                 let x: Vec<f64> = (0..n)
-                    .map(|i| (self.settings.x_start + i as f64 * self.settings.dx()) * b)
+                    .map(|i| (settings.x_start + i as f64 * settings.dx()) * b)
                     .collect();
                 f.composite(&x)
             }
@@ -241,7 +253,7 @@ impl LineTehl {
             texture,
             ..LineProblem::smooth(contact.clone())
         };
-        let mut def = FftLineDeformation::hertzian(n, self.settings.dx())?;
+        let mut def = FftLineDeformation::hertzian(n, settings.dx())?;
         let start = match warm {
             Some(w) => {
                 if !self.options.isothermal {
@@ -250,23 +262,17 @@ impl LineTehl {
                 Some(w.line.clone())
             }
             None if self.textured => {
-                let (sol, _) = amplitude_ramp(&lp, &self.settings, &mut def)?;
+                let (sol, _) = amplitude_ramp(&lp, &settings, &mut def)?;
                 sol.converged().then_some(sol)
             }
             None => None,
         };
         if self.options.isothermal {
-            let sol = line::solve(&lp, &self.settings, &mut def, start.as_ref())?;
+            let sol = line::solve(&lp, &settings, &mut def, start.as_ref())?;
             let ok = sol.converged();
-            return Ok((sol, vec![0.0; n], 0.0, 0, ok));
+            return Ok((sol, vec![0.0; n], 0.0, 0, ok, b_grid));
         }
-        let t = solve_thermal_line_with(
-            &lp,
-            &self.settings,
-            &self.thermal(),
-            &mut def,
-            start.as_ref(),
-        )?;
+        let t = solve_thermal_line_with(&lp, &settings, &self.thermal(), &mut def, start.as_ref())?;
         let flash = t
             .surface_temperature_rise
             .iter()
@@ -278,6 +284,7 @@ impl LineTehl {
             flash,
             t.iterations,
             t.converged,
+            b_grid,
         ))
     }
 }
@@ -300,7 +307,7 @@ impl ContactModel for LineTehl {
                 attempt = cold;
             }
         }
-        let (sol, rise, flash, thermal_iterations, converged) = attempt;
+        let (sol, rise, flash, thermal_iterations, converged, half_width) = attempt;
         if !converged {
             note = format!(
                 "EHL {:?} after {} iterations (residual {:.2e}){}",
@@ -345,6 +352,7 @@ impl ContactModel for LineTehl {
             Some(LineTehlState {
                 line: sol,
                 temperature_rise: rise,
+                half_width,
             })
         } else {
             None

@@ -1,0 +1,114 @@
+//! Command-line contract of `cimt simulate` (INTERFACE.md): outputs, keys, exit status.
+
+use std::process::Command;
+
+fn cimt() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_cimt"))
+}
+
+/// The smooth paper case on a small grid (6 positions, 160 nodes) converges, prints one JSON
+/// object with the contract's keys and writes every file the manifest lists.
+#[test]
+fn smooth_paper_case_writes_the_contract_outputs() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = cimt()
+        .args([
+            "simulate",
+            "problems/paper-smooth.toml",
+            "--positions",
+            "6",
+            "--nx",
+            "160",
+            "--quiet",
+            "--json",
+            "-o",
+        ])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
+    for key in [
+        "converged",
+        "coupling_iterations",
+        "residual_history",
+        "mean_friction",
+        "oloa_rms",
+        "loa_rms",
+        "dmf_max",
+        "dmf_mean",
+        "damping_at",
+        "friction_at",
+        "scuffing_safety_min",
+        "seconds",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(v["converged"], true);
+    let hist = v["residual_history"].as_array().unwrap();
+    assert!(hist.last().unwrap().as_f64().unwrap() < 1e-5);
+    assert_eq!(
+        hist.len() as u64,
+        v["coupling_iterations"].as_u64().unwrap()
+    );
+    // The mean mesh force equals the static force T / r_b1 within 1 % (friction moments
+    // shift it slightly).
+    let dmf = v["dmf_mean"].as_f64().unwrap();
+    let f0 = v["static_force"].as_f64().unwrap();
+    assert!((dmf - f0).abs() < 0.01 * f0, "{dmf} vs {f0}");
+    // Friction changes sign through the pitch point (A before, E after).
+    let mu = |p: &str| v["friction_at"][p].as_f64().unwrap();
+    assert!(mu("A") < 0.0 && mu("E") > 0.0);
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("manifest.json")).unwrap())
+            .unwrap();
+    for f in manifest["files"].as_array().unwrap() {
+        let name = f[0].as_str().unwrap();
+        assert!(dir.path().join(name).is_file(), "missing {name}");
+    }
+    let ts = std::fs::read_to_string(dir.path().join("timeseries.csv")).unwrap();
+    let header = ts.lines().next().unwrap();
+    for col in [
+        "time",
+        "theta_p",
+        "x_p",
+        "F_T_1",
+        "friction_1",
+        "C_m_1",
+        "C_m_2",
+    ] {
+        assert!(header.split(',').any(|c| c == col), "{col} not in {header}");
+    }
+    let pos = std::fs::read_to_string(dir.path().join("positions.csv")).unwrap();
+    assert_eq!(pos.lines().count(), 7);
+}
+
+/// The paper's printed 116 mm centre distance is rejected with exit status 2, naming the field.
+#[test]
+fn inconsistent_centre_distance_exits_2_naming_the_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string("problems/paper-case.toml")
+        .unwrap()
+        .replace("center_distance = 0.135", "center_distance = 0.116");
+    let path = dir.path().join("bad.toml");
+    std::fs::write(&path, text).unwrap();
+    let out = cimt()
+        .arg("simulate")
+        .arg(&path)
+        .arg("-o")
+        .arg(dir.path().join("out"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("gear.center_distance"), "{stderr}");
+    // A contact problem is not a gear problem.
+    let out = cimt()
+        .args(["simulate", "problems/ball-on-disc-mourier.toml", "-o"])
+        .arg(dir.path().join("out2"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("[contact]"));
+}
