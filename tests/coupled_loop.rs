@@ -198,3 +198,23 @@ fn textured_cases_carry_more_asperity_load_than_smooth() {
     assert!(c3.h_min > 0.0, "Case 3 h_min {}", c3.h_min);
     assert!(c3.contact_load_ratio < 1e-12);
 }
+
+/// The paper case itself (Case 2 texture, L = 20 µm, Rq = 1 µm; 8 positions, 192 nodes):
+/// the loop converges below 1e-5 within its iteration limit, the residual decreases after the
+/// first pass, and the mean friction coefficient lies in the lubricated-steel band.
+#[test]
+fn textured_paper_case_converges() {
+    let problem = small_problem(Problem::paper_case().texture.spec);
+    let model = dynamics(&problem);
+    let tehl = LineTehl::new(&problem, LineTehlOptions::of(&problem)).unwrap();
+    assert!(tehl.textured());
+    let r = simulate_coupled(&model, &tehl, &settings(&problem, 8), &|_| {}).unwrap();
+    let h = &r.residual_history;
+    assert!(r.residual_converged, "{h:?}");
+    assert!(*h.last().unwrap() < 1e-5 && h.len() <= 30, "{h:?}");
+    for w in h.windows(2).skip(1) {
+        assert!(w[1] < w[0], "residual not decreasing: {h:?}");
+    }
+    let mean: f64 = r.positions.iter().map(|p| p.mu.abs()).sum::<f64>() / r.positions.len() as f64;
+    assert!((0.01..=0.12).contains(&mean), "mean friction {mean}");
+}
