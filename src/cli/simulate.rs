@@ -9,8 +9,8 @@ use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 
 use cimt::coupled::{
-    CoupledProgress, CoupledResult, CoupledSettings, LineTehl, LineTehlOptions, PositionOutput,
-    WarmStart, simulate_coupled,
+    CoupledMetrics, CoupledProgress, CoupledResult, LineTehl, LineTehlOptions, PositionOutput,
+    coupled_settings, simulate_coupled,
 };
 use cimt::gear::{FrictionModel, GearDynamics, GearPair};
 use cimt::io::plot::LinePlot;
@@ -227,14 +227,9 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let tehl = LineTehl::new(&problem, options)?;
     let pair = GearPair::new(problem.gear_pair_spec()?)?;
     let model = GearDynamics::new(pair.clone(), problem.dynamics_spec(FrictionModel::None)?)?;
-    let settings = CoupledSettings {
-        positions,
-        tolerance: problem.solver.coupling_tolerance,
-        max_iterations,
-        damping_limit: None,
-        warm_start: WarmStart::FirstPass,
-        dynamics: problem.dynamics_settings(),
-    };
+    let mut settings = coupled_settings(&problem);
+    settings.positions = positions;
+    settings.max_iterations = max_iterations;
     let bar = if args.quiet {
         ProgressBar::hidden()
     } else {
@@ -337,32 +332,21 @@ fn summarize(
     started: std::time::Instant,
 ) -> Summary {
     let pos = &r.positions;
-    let n = pos.len().max(1) as f64;
-    let loaded: Vec<&PositionOutput> = pos.iter().filter(|p| p.force > 0.0).collect();
-    let t_in = problem.lubricant.temperature;
-    let t_max = pos
-        .iter()
-        .map(|p| p.max_contact_temperature)
-        .fold(t_in, f64::max);
-    let flash = pos
-        .iter()
-        .map(|p| p.flash_temperature_max)
-        .fold(0.0, f64::max);
-    let scuffing = Some((problem.lubricant.scuffing_temperature - t_in) / (t_max - t_in))
-        .filter(|v| v.is_finite());
-    let d = &r.dynamics.summary;
+    let m = CoupledMetrics::of(
+        r,
+        problem.lubricant.temperature,
+        problem.lubricant.scuffing_temperature,
+    );
     let mut warnings = Vec::new();
-    let negative: Vec<f64> = loaded
+    let negative = pos
         .iter()
-        .filter(|p| p.h_min < 0.0)
-        .map(|p| p.s)
-        .collect();
-    if !negative.is_empty() {
+        .filter(|p| p.force > 0.0 && p.h_min < 0.0)
+        .count();
+    if negative > 0 {
         warnings.push(format!(
-            "negative minimum film at {} of {} positions (mixed regime not resolved by the line \
-             model at this grid: the surfaces interpenetrate there; friction and load ratio are \
-             not trustworthy there)",
-            negative.len(),
+            "negative minimum film at {negative} of {} positions (mixed regime not resolved by \
+             the line model at this grid: the surfaces interpenetrate there; friction and load \
+             ratio are not trustworthy there)",
             pos.len()
         ));
     }
@@ -406,21 +390,20 @@ fn summarize(
         residual_history: r.residual_history.clone(),
         residual_converged: r.residual_converged,
         periodic: r.dynamics.converged,
-        mean_friction: pos.iter().map(|p| p.mu.abs()).sum::<f64>() / n,
-        mean_friction_force: pos.iter().map(|p| p.friction.abs()).sum::<f64>() / n,
-        oloa_rms: d.x_p.rms,
-        loa_rms: d.y_p.rms,
-        dmf_max: d.force_total.max,
-        dmf_mean: d.force_total.mean,
-        static_force: d.static_force,
+        mean_friction: m.mean_friction,
+        mean_friction_force: m.mean_friction_force,
+        oloa_rms: m.oloa_rms,
+        loa_rms: m.loa_rms,
+        dmf_max: m.dmf_max,
+        dmf_mean: m.dmf_mean,
+        static_force: m.static_force,
         damping_at: at_points(pair, pos, |p| p.c_m),
         friction_at: at_points(pair, pos, |p| p.mu),
-        contact_load_ratio_mean: loaded.iter().map(|p| p.contact_load_ratio).sum::<f64>()
-            / loaded.len().max(1) as f64,
-        h_min_min: loaded.iter().map(|p| p.h_min).fold(f64::INFINITY, f64::min),
-        flash_temperature_max: flash,
-        max_contact_temperature: t_max,
-        scuffing_safety_min: scuffing,
+        contact_load_ratio_mean: m.contact_load_ratio_mean,
+        h_min_min: m.h_min_min,
+        flash_temperature_max: m.flash_temperature_max,
+        max_contact_temperature: m.max_contact_temperature,
+        scuffing_safety_min: m.scuffing_safety_min,
         damping_limit: r.damping_limit,
         damping_limited_at: r.damping_limited_at.clone(),
         unconverged_at: r.unconverged_at.clone(),

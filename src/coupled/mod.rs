@@ -19,10 +19,12 @@
 
 mod contact_model;
 mod line_tehl;
+mod metrics;
 mod simulation;
 
 pub use contact_model::{ContactModel, FixedFriction, PositionInput, PositionOutput};
 pub use line_tehl::{LineTehl, LineTehlOptions};
+pub use metrics::{CoupledMetrics, coupled_settings, simulate_problem};
 pub use simulation::{
     CoupledProgress, CoupledResult, CoupledSettings, StageSeconds, WarmStart, damping_limit,
     simulate_coupled,

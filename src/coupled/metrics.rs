@@ -1,0 +1,132 @@
+//! Headline numbers of a coupled run, and the whole run of a problem file in one call (for
+//! sweeps and the optimizer).
+
+use serde::Serialize;
+
+use crate::error::{CimtError, Result};
+use crate::gear::{FrictionModel, GearDynamics, GearPair};
+use crate::problem::{Model, Problem};
+
+use super::contact_model::PositionOutput;
+use super::line_tehl::{LineTehl, LineTehlOptions};
+use super::simulation::{
+    CoupledProgress, CoupledResult, CoupledSettings, WarmStart, simulate_coupled,
+};
+
+/// Headline numbers of a coupled run (SI units).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CoupledMetrics {
+    /// The run converged (see [`CoupledResult::converged`]).
+    pub converged: bool,
+    /// Contact-model passes.
+    pub coupling_iterations: usize,
+    /// Mean |mu| over the positions (uniform in s: the time mean along a pair's path).
+    pub mean_friction: f64,
+    /// Mean |friction force| of a tooth pair over the positions, N.
+    pub mean_friction_force: f64,
+    /// RMS of the pinion's off-line-of-action displacement over the steady periods, m.
+    pub oloa_rms: f64,
+    /// RMS of the pinion's line-of-action displacement, m.
+    pub loa_rms: f64,
+    /// Maximum total dynamic mesh force, N.
+    pub dmf_max: f64,
+    /// Mean total dynamic mesh force, N.
+    pub dmf_mean: f64,
+    /// Static mesh force T / r_b1, N.
+    pub static_force: f64,
+    /// Mean asperity load ratio over the loaded positions.
+    pub contact_load_ratio_mean: f64,
+    /// Smallest minimum film over the loaded positions, m.
+    pub h_min_min: f64,
+    /// Largest flash-temperature rise, K.
+    pub flash_temperature_max: f64,
+    /// Largest contact temperature, K.
+    pub max_contact_temperature: f64,
+    /// `(T_scuffing - T_bulk) / (T_max - T_bulk)` (None without a temperature rise).
+    pub scuffing_safety_min: Option<f64>,
+}
+
+impl CoupledMetrics {
+    /// The metrics of `r` with the lubricant's bulk and scuffing temperatures (K).
+    pub fn of(r: &CoupledResult, bulk_temperature: f64, scuffing_temperature: f64) -> Self {
+        let pos = &r.positions;
+        let n = pos.len().max(1) as f64;
+        let loaded: Vec<&PositionOutput> = pos.iter().filter(|p| p.force > 0.0).collect();
+        let t_max = pos
+            .iter()
+            .map(|p| p.max_contact_temperature)
+            .fold(bulk_temperature, f64::max);
+        let d = &r.dynamics.summary;
+        CoupledMetrics {
+            converged: r.converged,
+            coupling_iterations: r.iterations,
+            mean_friction: pos.iter().map(|p| p.mu.abs()).sum::<f64>() / n,
+            mean_friction_force: pos.iter().map(|p| p.friction.abs()).sum::<f64>() / n,
+            oloa_rms: d.x_p.rms,
+            loa_rms: d.y_p.rms,
+            dmf_max: d.force_total.max,
+            dmf_mean: d.force_total.mean,
+            static_force: d.static_force,
+            contact_load_ratio_mean: loaded.iter().map(|p| p.contact_load_ratio).sum::<f64>()
+                / loaded.len().max(1) as f64,
+            h_min_min: loaded.iter().map(|p| p.h_min).fold(f64::INFINITY, f64::min),
+            flash_temperature_max: pos
+                .iter()
+                .map(|p| p.flash_temperature_max)
+                .fold(0.0, f64::max),
+            max_contact_temperature: t_max,
+            scuffing_safety_min: Some(
+                (scuffing_temperature - bulk_temperature) / (t_max - bulk_temperature),
+            )
+            .filter(|v| v.is_finite()),
+        }
+    }
+}
+
+/// The coupled settings of a problem: `[solver] ehl_positions`, `coupling_tolerance`,
+/// `max_iterations`, the dynamics settings, first-pass warm starts, automatic `C_m` limit.
+pub fn coupled_settings(problem: &Problem) -> CoupledSettings {
+    CoupledSettings {
+        positions: problem.solver.ehl_positions,
+        tolerance: problem.solver.coupling_tolerance,
+        max_iterations: problem.solver.max_iterations,
+        damping_limit: None,
+        warm_start: WarmStart::FirstPass,
+        dynamics: problem.dynamics_settings(),
+    }
+}
+
+/// Runs the coupled simulation of a gear problem with the line TEHL model and `options`,
+/// with [`coupled_settings`] (positions overridden by `positions` when given).
+///
+/// Errors: a contact problem (`[contact]`) or `solver.model = "strip"` (not implemented) is
+/// an invalid parameter naming the field; other errors as the parts report them.
+pub fn simulate_problem(
+    problem: &Problem,
+    options: LineTehlOptions,
+    positions: Option<usize>,
+    progress: &(dyn Fn(CoupledProgress) + Sync),
+) -> Result<CoupledResult> {
+    if problem.is_contact_problem() {
+        return Err(CimtError::invalid(
+            "contact",
+            "a [contact] section",
+            "a gear problem (no [contact]) for the coupled simulation",
+        ));
+    }
+    if problem.solver.model == Model::Strip {
+        return Err(CimtError::invalid(
+            "solver.model",
+            "strip",
+            "\"line\" (the strip model is not implemented yet)",
+        ));
+    }
+    let tehl = LineTehl::new(problem, options)?;
+    let pair = GearPair::new(problem.gear_pair_spec()?)?;
+    let model = GearDynamics::new(pair, problem.dynamics_spec(FrictionModel::None)?)?;
+    let mut settings = coupled_settings(problem);
+    if let Some(n) = positions {
+        settings.positions = n;
+    }
+    simulate_coupled(&model, &tehl, &settings, progress)
+}
