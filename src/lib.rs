@@ -18,6 +18,7 @@ pub mod error;
 pub mod gear;
 pub mod io;
 pub mod lubrication;
+pub mod optimize;
 pub mod problem;
 pub mod texture;
 

@@ -25,6 +25,7 @@
 //! be pointed, interfere with the mating base circle or hit the mating root.
 
 mod involute;
+pub mod overrides;
 mod per_gear;
 mod ranges;
 mod sections;

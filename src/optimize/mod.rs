@@ -1,0 +1,24 @@
+//! The texture optimizer and design-of-experiments core.
+//!
+//! A [`plan::Plan`] (TOML) names the problem (a problem file, or an analytic test function),
+//! the [`space::DesignSpace`] (continuous variables with bounds, categorical patterns, fixed
+//! fields), the objectives (weighted sum or Pareto), the constraints (linear manufacturing
+//! constraints in [`constraints`], evaluator-side margins such as scuffing safety), the
+//! optimizer and the DOE. Designs are evaluated through the [`evaluator::Evaluator`] trait, so
+//! the search is independent of the (expensive) coupled simulation.
+//!
+//! * [`doe`]: full factorial, maximin Latin hypercube, scrambled Sobol;
+//! * [`runner`]: parallel evaluation of a point list into `results.csv` (flushed per row,
+//!   resumable, shardable, mergeable);
+//! * [`local`], [`global`]: Nelder–Mead and particle swarm on argmin, multi-start;
+//! * [`surrogate`]: the quadratic model and its clarabel trust-region SOCP step;
+//! * [`search`]: the driver (budget, penalty, final feasibility filter, confirmation).
+
+pub mod constraints;
+pub mod evaluator;
+pub mod plan;
+pub mod space;
+
+pub use evaluator::{AnalyticEvaluator, AnalyticFunction, Evaluation, Evaluator, Fidelity};
+pub use plan::Plan;
+pub use space::{Design, DesignSpace, Variable};
