@@ -15,9 +15,14 @@
 //! * [`search`]: the driver (budget, penalty, final feasibility filter, confirmation).
 
 pub mod constraints;
+pub mod doe;
 pub mod evaluator;
 pub mod plan;
+pub mod progress;
+pub mod runner;
+pub mod score;
 pub mod space;
+pub mod surrogate;
 
 pub use evaluator::{AnalyticEvaluator, AnalyticFunction, Evaluation, Evaluator, Fidelity};
 pub use plan::Plan;
