@@ -17,13 +17,19 @@
 pub mod constraints;
 pub mod doe;
 pub mod evaluator;
+pub mod global;
+pub mod local;
 pub mod plan;
 pub mod progress;
 pub mod runner;
 pub mod score;
+pub mod search;
+pub mod session;
 pub mod space;
 pub mod surrogate;
 
 pub use evaluator::{AnalyticEvaluator, AnalyticFunction, Evaluation, Evaluator, Fidelity};
 pub use plan::Plan;
+pub use search::{Best, OptimizeResult, optimize};
+pub use session::{Phase, Record};
 pub use space::{Design, DesignSpace, Variable};

@@ -41,6 +41,8 @@ pub struct Score {
     pub margins: Vec<(String, f64)>,
     /// Dimensionless violation (0 when feasible).
     pub violation: f64,
+    /// The part of `violation` due to the linear constraints.
+    pub linear_violation: f64,
     /// Penalized search cost.
     pub cost: f64,
     /// Feasible, converged and with a finite objective.
@@ -114,6 +116,7 @@ impl Scoring {
             violation += (-m / c.scale).max(0.0);
             margins.push((name, m));
         }
+        let linear_violation = violation;
         if let Some(s) = self.min_scuffing_safety {
             let m = e
                 .objectives
@@ -140,8 +143,18 @@ impl Scoring {
             feasible: violation == 0.0 && e.converged && objective.is_finite(),
             margins,
             violation,
+            linear_violation,
             cost,
         }
+    }
+}
+
+impl Score {
+    /// The value the surrogate models: the objective plus the penalty of the non-linear
+    /// constraints only (the linear ones enter the trust-region program exactly).
+    pub fn model_value(&self) -> f64 {
+        self.objective
+            + PENALTY * (1.0 + self.objective.abs()) * (self.violation - self.linear_violation)
     }
 }
 

@@ -1,0 +1,278 @@
+//! The optimizer driver: splits the evaluation budget over the patterns, runs the chosen
+//! method on each (at the screening fidelity), confirms the leaders at the confirm fidelity,
+//! and reports the best feasible design, the history and the Pareto front.
+//!
+//! Budget: `optimizer.budget` evaluator calls in total, counted exactly (a repeated design is
+//! served from the cache and not counted). `confirm_top` calls are reserved for the
+//! confirmation when the confirm fidelity differs from the screening one; the rest is split
+//! equally over the patterns (earlier patterns get the remainder), and what a pattern leaves
+//! unused passes to the next.
+//!
+//! Constraints: the search minimizes the penalized cost (see [`crate::optimize::score`]);
+//! the reported best is the feasible, converged evaluation with the lowest weighted
+//! objective, preferring confirmed evaluations. With no feasible evaluation there is no best.
+//!
+//! Determinism: evaluations run one at a time in a fixed order and every random choice is
+//! seeded, so the same plan and seed give the same history and best.
+
+use std::collections::BTreeMap;
+
+use serde::Serialize;
+
+use crate::error::Result;
+use crate::optimize::evaluator::{Evaluator, Fidelity};
+use crate::optimize::global;
+use crate::optimize::local::{self, LocalSettings, SurrogateStats};
+use crate::optimize::plan::{Method, ObjectiveMode, OptimizerSection};
+use crate::optimize::score::{Scoring, pareto_front};
+use crate::optimize::session::{Phase, Record, Session};
+use crate::optimize::space::Design;
+
+/// The best design found.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Best {
+    /// The design.
+    pub design: Design,
+    /// Every figure the evaluator returned for it.
+    pub objectives: BTreeMap<String, f64>,
+    /// Its weighted objective.
+    pub objective: f64,
+    /// Constraint margins by name (all >= 0).
+    pub margins: Vec<(String, f64)>,
+    /// Fidelity of the evaluation.
+    pub fidelity: Fidelity,
+    /// 1-based evaluation number in the history.
+    pub evaluation: usize,
+}
+
+/// Per-pattern summary.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PatternSummary {
+    /// Pattern (or `None`).
+    pub pattern: Option<String>,
+    /// Evaluations spent on it (search and surrogate).
+    pub evaluations: usize,
+    /// Best feasible weighted objective at the screening fidelity.
+    pub best_objective: Option<f64>,
+    /// Whether its search met the tolerance before its budget share ran out.
+    pub converged: bool,
+}
+
+/// Result of [`optimize`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct OptimizeResult {
+    /// The best feasible design, if any evaluation was feasible.
+    pub best: Option<Best>,
+    /// Every evaluator call in order.
+    pub history: Vec<Record>,
+    /// Per pattern.
+    pub patterns: Vec<PatternSummary>,
+    /// True when every pattern's search converged.
+    pub converged: bool,
+    /// Positions in `history` of the non-dominated feasible screening evaluations (Pareto
+    /// mode; empty otherwise), sorted by the first objective.
+    pub pareto: Vec<usize>,
+    /// The Pareto objectives (objectives with weight > 0).
+    pub pareto_objectives: Vec<String>,
+    /// Surrogate statistics.
+    pub surrogate: SurrogateStats,
+}
+
+impl OptimizeResult {
+    /// Evaluator calls made.
+    pub fn evaluations(&self) -> usize {
+        self.history.len()
+    }
+
+    /// Best-so-far feasible weighted objective after each evaluation (`NaN` before the first
+    /// feasible one), for convergence plots.
+    pub fn best_so_far(&self) -> Vec<f64> {
+        let mut best = f64::NAN;
+        self.history
+            .iter()
+            .map(|r| {
+                if r.score.feasible && !(r.score.objective >= best) {
+                    best = r.score.objective;
+                }
+                best
+            })
+            .collect()
+    }
+}
+
+/// Runs the optimizer of `settings` on `scoring`'s space with `evaluator`; `observer` sees
+/// every evaluation as it is made.
+pub fn optimize(
+    scoring: &Scoring,
+    settings: &OptimizerSection,
+    evaluator: &dyn Evaluator,
+    observer: &mut dyn FnMut(&Record),
+) -> Result<OptimizeResult> {
+    let confirm = if settings.confirm_fidelity != settings.screen_fidelity {
+        settings.confirm_top.min(settings.budget)
+    } else {
+        0
+    };
+    let search_budget = settings.budget - confirm;
+    let levels = scoring.space.pattern_levels();
+    let mut session = Session::new(
+        evaluator,
+        scoring,
+        settings.budget,
+        settings.screen_fidelity,
+        observer,
+    );
+    let local_settings = LocalSettings {
+        tolerance: settings.tolerance,
+        surrogate: settings.surrogate,
+        initial_size: local::MAX_SIZE,
+    };
+    let mut stats = SurrogateStats::default();
+    let mut patterns = Vec::new();
+    for (k, pattern) in levels.iter().enumerate() {
+        let start_used = session.used();
+        let share = (search_budget - start_used) / (levels.len() - k);
+        session.limit = start_used + share;
+        let p = pattern.as_deref();
+        let d = scoring.space.active(p).len();
+        let seed = settings.seed.wrapping_add(k as u64);
+        let converged = match settings.method {
+            Method::NelderMead => {
+                local::local_search(&mut session, p, &vec![0.5; d], &local_settings, &mut stats)?
+            }
+            Method::ParticleSwarm => global::particle_swarm(
+                &mut session,
+                p,
+                d,
+                settings.particles,
+                seed,
+                &local_settings,
+                &mut stats,
+            )?,
+            Method::MultiStart => global::multi_start(
+                &mut session,
+                p,
+                d,
+                settings.starts,
+                seed,
+                &local_settings,
+                &mut stats,
+            )?,
+        };
+        let best_objective = session
+            .records(p)
+            .filter(|r| r.score.feasible)
+            .map(|r| r.score.objective)
+            .fold(None, |b: Option<f64>, v| Some(b.map_or(v, |b| b.min(v))));
+        patterns.push(PatternSummary {
+            pattern: pattern.clone(),
+            evaluations: session.used() - start_used,
+            best_objective,
+            converged,
+        });
+    }
+    // Confirmation of the leaders.
+    session.limit = settings.budget;
+    if confirm > 0 {
+        let mut leaders: Vec<&Record> = session
+            .history()
+            .iter()
+            .filter(|r| r.score.feasible && r.fidelity == settings.screen_fidelity)
+            .collect();
+        leaders.sort_by(|a, b| {
+            a.score
+                .objective
+                .total_cmp(&b.score.objective)
+                .then(a.number.cmp(&b.number))
+        });
+        let picks: Vec<(Option<String>, Vec<f64>)> = leaders
+            .iter()
+            .take(confirm)
+            .map(|r| (r.design.pattern.clone(), r.unit.clone()))
+            .collect();
+        for (p, u) in picks {
+            session.eval_at(p.as_deref(), &u, Phase::Confirm, settings.confirm_fidelity);
+        }
+    }
+    let history = session.into_history();
+    let pick = |fid: Fidelity| {
+        history
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| r.score.feasible && r.fidelity == fid)
+            .min_by(|a, b| {
+                a.1.score
+                    .objective
+                    .total_cmp(&b.1.score.objective)
+                    .then(a.1.number.cmp(&b.1.number))
+            })
+            .map(|(k, _)| k)
+    };
+    let best_k = if confirm > 0 {
+        pick(settings.confirm_fidelity).or_else(|| pick(settings.screen_fidelity))
+    } else {
+        pick(settings.screen_fidelity)
+    };
+    let best = best_k.map(|k| {
+        let r = &history[k];
+        Best {
+            design: r.design.clone(),
+            objectives: r
+                .evaluation
+                .as_ref()
+                .map(|e| e.objectives.clone())
+                .unwrap_or_default(),
+            objective: r.score.objective,
+            margins: r.score.margins.clone(),
+            fidelity: r.fidelity,
+            evaluation: r.number,
+        }
+    });
+    let pareto_objectives: Vec<String> = scoring
+        .weights
+        .iter()
+        .filter(|(_, w)| *w > 0.0)
+        .map(|(n, _)| n.clone())
+        .collect();
+    let pareto = if scoring.mode == ObjectiveMode::Pareto {
+        let cand: Vec<usize> = (0..history.len())
+            .filter(|&k| {
+                history[k].score.feasible && history[k].fidelity == settings.screen_fidelity
+            })
+            .collect();
+        let pts: Vec<Vec<f64>> = cand
+            .iter()
+            .map(|&k| {
+                let e = history[k]
+                    .evaluation
+                    .as_ref()
+                    .expect("feasible records are evaluated");
+                pareto_objectives
+                    .iter()
+                    .map(|n| e.objectives.get(n).copied().unwrap_or(f64::NAN))
+                    .collect()
+            })
+            .collect();
+        let mut front: Vec<usize> = pareto_front(&pts).into_iter().map(|i| cand[i]).collect();
+        let first = |k: usize| {
+            history[k]
+                .evaluation
+                .as_ref()
+                .and_then(|e| e.objectives.get(&pareto_objectives[0]).copied())
+                .unwrap_or(f64::NAN)
+        };
+        front.sort_by(|&a, &b| first(a).total_cmp(&first(b)).then(a.cmp(&b)));
+        front
+    } else {
+        vec![]
+    };
+    Ok(OptimizeResult {
+        converged: patterns.iter().all(|p| p.converged),
+        best,
+        history,
+        patterns,
+        pareto,
+        pareto_objectives,
+        surrogate: stats,
+    })
+}

@@ -1,0 +1,262 @@
+//! The optimizer on analytic functions with known (constrained) optima, placed in the plan
+//! format: optimum reached within 1e-4, the reported best never violates a constraint, the
+//! budget is counted exactly, the strip confirmation replaces the biased line screening, and
+//! the same plan and seed give the same history.
+
+use std::path::Path;
+
+use cimt::optimize::evaluator::ANALYTIC_LINE_BIAS;
+use cimt::optimize::score::Scoring;
+use cimt::optimize::{OptimizeResult, Plan, optimize};
+
+fn plan(text: &str) -> Plan {
+    Plan::from_toml_str(text, Path::new(".")).unwrap()
+}
+
+fn run(p: &Plan) -> OptimizeResult {
+    let scoring = Scoring::from_plan(p);
+    let eval = p.analytic_evaluator().unwrap();
+    optimize(&scoring, &p.optimizer, &eval, &mut |_| {}).unwrap()
+}
+
+fn value(r: &OptimizeResult, name: &str) -> f64 {
+    r.best.as_ref().unwrap().design.value(name).unwrap()
+}
+
+fn assert_feasible(r: &OptimizeResult) {
+    let best = r.best.as_ref().expect("a feasible best");
+    for (n, m) in &best.margins {
+        assert!(*m >= 0.0, "best violates {n}: margin {m}");
+    }
+}
+
+const CONSTRAINED: &str = r#"
+[problem]
+analytic = "constrained-quadratic"
+[space]
+variables = [ { name = "x0", lower = -2.0, upper = 2.0 }, { name = "x1", lower = -2.0, upper = 2.0 } ]
+[objectives]
+weights = { f = 1.0 }
+[[constraints.linear]]
+name = "sum"
+coefficients = { x0 = 1.0, x1 = 1.0 }
+upper = 2.0
+[optimizer]
+method = "nelder-mead"
+budget = 300
+seed = 3
+"#;
+
+/// f = (x0 - 1)^2 + (x1 - 2)^2 with x0 + x1 <= 2: optimum (0.5, 1.5), f = 0.5, the constraint
+/// active (KKT multiplier 1).
+#[test]
+fn constrained_quadratic_reaches_the_projection_of_the_free_optimum() {
+    let p = plan(CONSTRAINED);
+    let r = run(&p);
+    assert_feasible(&r);
+    let (x0, x1) = (value(&r, "x0"), value(&r, "x1"));
+    assert!(
+        (x0 - 0.5).abs() < 1e-4 && (x1 - 1.5).abs() < 1e-4,
+        "({x0}, {x1})"
+    );
+    let best = r.best.as_ref().unwrap();
+    assert_eq!(
+        best.fidelity,
+        cimt::optimize::Fidelity::Strip,
+        "confirmed at strip"
+    );
+    // The strip value is exact: no line bias left in the reported objective.
+    assert!(
+        (best.objective - 0.5).abs() < 2e-4,
+        "f = {}",
+        best.objective
+    );
+    // Pinned work: 66 evaluations when written (63 search + surrogate, 3 confirmations).
+    assert!(r.evaluations() <= 100, "evaluations: {}", r.evaluations());
+    assert!(r.converged, "stopped by the tolerance, not the budget");
+    assert!(r.surrogate.steps > 0, "surrogate used");
+    assert!(r.surrogate.accepted > 0, "a surrogate step helped");
+    assert!(
+        r.surrogate.max_solver_violation <= 1e-8,
+        "clarabel violation {}",
+        r.surrogate.max_solver_violation
+    );
+    eprintln!(
+        "constrained quadratic: ({x0}, {x1}), {} evaluations, surrogate {:?}",
+        r.evaluations(),
+        r.surrogate
+    );
+}
+
+/// The same plan without surrogate steps: the penalty search alone still ends feasible.
+#[test]
+fn penalty_search_without_surrogate_never_reports_an_infeasible_best() {
+    let p = plan(&CONSTRAINED.replace("budget = 300", "budget = 40\nsurrogate = false"));
+    let r = run(&p);
+    assert_feasible(&r);
+    assert_eq!(r.evaluations(), 40, "the whole budget is used, exactly");
+}
+
+/// Rosenbrock in a box whose upper x0 bound 0.5 cuts off the free optimum (1, 1): the
+/// constrained optimum is x0 = 0.5, x1 = 0.25, f = 0.25.
+#[test]
+fn rosenbrock_with_an_active_bound() {
+    let p = plan(
+        r#"
+[problem]
+analytic = "rosenbrock"
+[space]
+variables = [ { name = "x0", lower = -2.0, upper = 0.5 }, { name = "x1", lower = -2.0, upper = 2.0 } ]
+[objectives]
+weights = { f = 1.0 }
+[optimizer]
+budget = 600
+confirm_top = 0
+"#,
+    );
+    let r = run(&p);
+    let (x0, x1) = (value(&r, "x0"), value(&r, "x1"));
+    assert!(
+        (x0 - 0.5).abs() < 1e-4 && (x1 - 0.25).abs() < 1e-4,
+        "({x0}, {x1})"
+    );
+    let f = r.best.as_ref().unwrap().objective - ANALYTIC_LINE_BIAS;
+    assert!((f - 0.25).abs() < 1e-4, "f = {f}");
+    eprintln!(
+        "rosenbrock bound: ({x0}, {x1}) in {} evaluations",
+        r.evaluations()
+    );
+}
+
+/// Rosenbrock free in [-2, 2]^2 with the particle swarm then Nelder–Mead: optimum (1, 1).
+#[test]
+fn rosenbrock_in_a_box_by_particle_swarm_is_reproducible() {
+    let text = r#"
+[problem]
+analytic = "rosenbrock"
+[space]
+variables = [ { name = "x0", lower = -2.0, upper = 2.0 }, { name = "x1", lower = -2.0, upper = 2.0 } ]
+[objectives]
+weights = { f = 1.0 }
+[optimizer]
+method = "particle-swarm"
+budget = 800
+seed = 42
+particles = 10
+"#;
+    let p = plan(text);
+    let r = run(&p);
+    let (x0, x1) = (value(&r, "x0"), value(&r, "x1"));
+    assert!(
+        (x0 - 1.0).abs() < 1e-4 && (x1 - 1.0).abs() < 1e-4,
+        "({x0}, {x1})"
+    );
+    let again = run(&p);
+    assert_eq!(r.history.len(), again.history.len());
+    for (a, b) in r.history.iter().zip(&again.history) {
+        assert_eq!(a.design, b.design, "evaluation {}", a.number);
+        assert_eq!(a.score.cost.to_bits(), b.score.cost.to_bits());
+    }
+    assert_eq!(r.best, again.best);
+    let other = run(&plan(&text.replace("seed = 42", "seed = 43")));
+    assert_ne!(
+        r.history[..20]
+            .iter()
+            .map(|h| h.design.clone())
+            .collect::<Vec<_>>(),
+        other.history[..20]
+            .iter()
+            .map(|h| h.design.clone())
+            .collect::<Vec<_>>(),
+        "the seed drives the swarm"
+    );
+    eprintln!(
+        "rosenbrock pso: ({x0}, {x1}) in {} evaluations",
+        r.evaluations()
+    );
+}
+
+/// Two patterns: sphere about x0 = 0.3 plus 0.1 (random) or 0.3 (semi-ellipse): random wins
+/// with f = 0.1 at x0 = 0.3, found by the multi-start.
+#[test]
+fn categorical_pattern_choice_picks_the_better_pattern() {
+    let p = plan(
+        r#"
+[problem]
+analytic = "pattern-sphere"
+center = { "texture.rq" = 0.3 }
+[space]
+patterns = ["semi-ellipse", "random"]
+variables = [ { name = "texture.rq", lower = 0.0, upper = 1.0 } ]
+[objectives]
+weights = { f = 1.0 }
+[optimizer]
+method = "multi-start"
+starts = 3
+budget = 300
+"#,
+    );
+    let r = run(&p);
+    let best = r.best.as_ref().unwrap();
+    assert_eq!(best.design.pattern.as_deref(), Some("random"));
+    assert!((value(&r, "texture.rq") - 0.3).abs() < 1e-4);
+    assert!(
+        (best.objective - 0.1).abs() < 1e-8,
+        "f = {}",
+        best.objective
+    );
+    let semi = &r.patterns[0];
+    assert_eq!(semi.pattern.as_deref(), Some("semi-ellipse"));
+    assert!((semi.best_objective.unwrap() - 0.3 - ANALYTIC_LINE_BIAS).abs() < 1e-8);
+    let again = run(&p);
+    assert_eq!(r.best, again.best, "same seed, same best");
+}
+
+/// Pareto mode: f = (x0 - 1)^2 (sphere about 1), g = x0^2: the true front is x0 in [0, 1],
+/// so no evaluated point there can be dominated and every one must be on the reported front;
+/// a point outside is dominated by the evaluated points between it and the segment.
+#[test]
+fn pareto_front_of_two_spheres_is_the_segment_between_their_centres() {
+    let p = plan(
+        r#"
+[problem]
+analytic = "sphere"
+center = { x0 = 1.0 }
+[space]
+variables = [ { name = "x0", lower = -1.0, upper = 2.0 } ]
+[objectives]
+mode = "pareto"
+weights = { f = 1.0, g = 1.0 }
+[optimizer]
+method = "multi-start"
+starts = 4
+budget = 120
+"#,
+    );
+    let r = run(&p);
+    assert!(r.pareto.len() >= 4, "front of {}", r.pareto.len());
+    let mut inside = 0;
+    for (k, h) in r.history.iter().enumerate() {
+        let x = h.design.value("x0").unwrap();
+        if (0.0..=1.0).contains(&x) && h.fidelity == cimt::optimize::Fidelity::Line {
+            inside += 1;
+            assert!(
+                r.pareto.contains(&k),
+                "x0 = {x} is Pareto-optimal but not on the front"
+            );
+        }
+        if x < 0.0
+            && r.history
+                .iter()
+                .any(|o| (0.0..=-x).contains(&o.design.value("x0").unwrap()))
+        {
+            assert!(
+                !r.pareto.contains(&k),
+                "x0 = {x} is dominated by a point in [0, -x0]"
+            );
+        }
+    }
+    assert!(inside >= 4);
+    // The weighted optimum of f + g is x0 = 0.5.
+    assert!((value(&r, "x0") - 0.5).abs() < 1e-4);
+}
