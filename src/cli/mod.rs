@@ -4,9 +4,11 @@
 //! (the message names the field or flag and the accepted range).
 
 mod contact;
+mod doe;
 mod dynamics;
 mod ehl;
 mod mesh;
+mod optimize;
 mod stats;
 mod texture;
 
@@ -43,6 +45,10 @@ pub enum Command {
     Dynamics(dynamics::DynamicsArgs),
     /// One lubricated line contact (thermal, Ree–Eyring EHL) at a gear position or `[contact]`.
     Ehl(ehl::EhlArgs),
+    /// Search a plan's design space for the best texture; write best.json, history and maps.
+    Optimize(optimize::OptimizeArgs),
+    /// Run a plan's design of experiments into results.csv (or `doe merge` shards).
+    Doe(doe::DoeArgs),
 }
 
 /// An error caused by the user's input: printed as is, exit status 2.
@@ -66,6 +72,8 @@ pub fn main() -> i32 {
         Command::Mesh(args) => mesh::run(&args),
         Command::Dynamics(args) => dynamics::run(&args),
         Command::Ehl(args) => ehl::run(&args),
+        Command::Optimize(args) => optimize::run(&args),
+        Command::Doe(args) => doe::run(&args),
     };
     match outcome {
         Ok(()) => 0,

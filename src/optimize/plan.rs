@@ -604,7 +604,37 @@ impl Plan {
                 }
             }
         }
-        constraints::check_feasible(&space, &self.linear_constraints())?;
+        let linear = self.linear_constraints();
+        let applies = |prefix: &str| linear.iter().any(|l| l.name.starts_with(prefix));
+        for (set, prefix, field, needs) in [
+            (
+                c.min_feature_size.is_some(),
+                "min_feature_size",
+                "constraints.min_feature_size",
+                "a feature-size field (texture.diameter, texture.width, texture.minor) among the variables or fixed fields",
+            ),
+            (
+                c.max_depth_to_diameter.is_some(),
+                "max_depth_to_diameter",
+                "constraints.max_depth_to_diameter",
+                "texture.depth and a feature-size field among the variables or fixed fields",
+            ),
+            (
+                c.density_range.is_some(),
+                "density_",
+                "constraints.density_range",
+                "texture.density among the variables or fixed fields",
+            ),
+        ] {
+            if set && !applies(prefix) {
+                return Err(CimtError::invalid(
+                    field,
+                    "(given)",
+                    format!("applies to nothing here: it needs {needs}"),
+                ));
+            }
+        }
+        constraints::check_feasible(&space, &linear)?;
         // Optimizer.
         let o = &self.optimizer;
         if o.budget == 0 {
