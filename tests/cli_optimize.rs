@@ -1,0 +1,328 @@
+//! Command-line contract of `cimt optimize` and `cimt doe`: the shipped analytic plans reach
+//! their known optima and write their files, bad plans exit 2 naming the field, a
+//! problem-file plan stops with exit 1 until the simulation evaluator is connected, shards
+//! merged equal the whole run, and the same plan gives the same history.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn cimt(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_cimt"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn plan(name: &str) -> String {
+    root()
+        .join("problems/plans")
+        .join(name)
+        .display()
+        .to_string()
+}
+
+fn ok(out: &Output) -> serde_json::Value {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("one JSON object on stdout")
+}
+
+fn s(p: &Path) -> String {
+    p.display().to_string()
+}
+
+/// A CSV file's rows without the columns named in `drop`.
+fn csv_rows(path: &Path, drop: &[&str]) -> Vec<Vec<String>> {
+    let mut r = csv::Reader::from_path(path).unwrap();
+    let header: Vec<String> = r.headers().unwrap().iter().map(str::to_string).collect();
+    let keep: Vec<usize> = (0..header.len())
+        .filter(|&i| !drop.contains(&header[i].as_str()))
+        .collect();
+    r.records()
+        .map(|rec| {
+            let rec = rec.unwrap();
+            keep.iter().map(|&i| rec[i].to_string()).collect()
+        })
+        .collect()
+}
+
+#[test]
+fn optimize_the_constrained_analytic_plan() {
+    let dir = tempfile::tempdir().unwrap();
+    let j = ok(&cimt(&[
+        "optimize",
+        &plan("analytic-constrained.toml"),
+        "-o",
+        &s(dir.path()),
+        "--json",
+    ]));
+    let x0 = j["design"]["values"]["x0"].as_f64().unwrap();
+    let x1 = j["design"]["values"]["x1"].as_f64().unwrap();
+    assert!(
+        (x0 - 0.5).abs() < 1e-4 && (x1 - 1.5).abs() < 1e-4,
+        "({x0}, {x1})"
+    );
+    assert!(j["constraint_margins"]["sum"].as_f64().unwrap() >= 0.0);
+    assert_eq!(j["fidelity"], "strip");
+    assert!((j["objective"].as_f64().unwrap() - 0.5).abs() < 2e-4);
+    let n = j["evaluations"].as_u64().unwrap() as usize;
+    assert!(n <= 200);
+    let best: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("best.json")).unwrap()).unwrap();
+    assert_eq!(best, j, "best.json == stdout");
+    let hist = csv_rows(&dir.path().join("history.csv"), &[]);
+    assert_eq!(hist.len(), n, "one history row per evaluation");
+    assert!(dir.path().join("convergence.png").metadata().unwrap().len() > 1000);
+
+    // Same plan and seed: same history (apart from the timings).
+    let again = tempfile::tempdir().unwrap();
+    ok(&cimt(&[
+        "optimize",
+        &plan("analytic-constrained.toml"),
+        "-o",
+        &s(again.path()),
+        "--json",
+    ]));
+    assert_eq!(
+        csv_rows(&dir.path().join("history.csv"), &["seconds"]),
+        csv_rows(&again.path().join("history.csv"), &["seconds"])
+    );
+}
+
+#[test]
+fn optimize_exports_the_best_texture_in_every_format() {
+    let dir = tempfile::tempdir().unwrap();
+    let j = ok(&cimt(&[
+        "optimize",
+        &plan("analytic-texture.toml"),
+        "-o",
+        &s(dir.path()),
+        "--json",
+    ]));
+    assert_eq!(
+        j["design"]["pattern"], "sine",
+        "sine (offset 0.2) beats semi-ellipse (0.3)"
+    );
+    let rq = j["design"]["values"]["texture.rq"].as_f64().unwrap();
+    let l = j["design"]["values"]["texture.wavelength"]
+        .as_f64()
+        .unwrap();
+    // Optimum rq = 0.8 um, L = 30 um; 1e-4 in the sphere's scaled units (1 um, 10 um).
+    assert!(
+        (rq - 0.8e-6).abs() < 1e-10 && (l - 30e-6).abs() < 1e-9,
+        "rq {rq}, L {l}"
+    );
+    for ext in ["npy", "csv", "png", "x3p"] {
+        let map = dir.path().join(format!("best_texture.{ext}"));
+        let side: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(format!("{}.json", map.display())).unwrap())
+                .unwrap();
+        assert_eq!(side["generator"], "sine", "{ext}");
+        assert_eq!(side["parameters"]["wavelength"].as_f64(), Some(l), "{ext}");
+        let sq = side["statistics"]["sq"].as_f64().unwrap();
+        assert!(
+            (sq - rq).abs() < 1e-12 * 1e6 * rq,
+            "{ext}: Sq {sq} vs rq {rq}"
+        );
+    }
+}
+
+#[test]
+fn pareto_mode_writes_the_front() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("pareto.toml");
+    std::fs::write(
+        &p,
+        r#"
+[problem]
+analytic = "sphere"
+center = { x0 = 1.0, x1 = 1.0 }
+[space]
+variables = [ { name = "x0", lower = -1.0, upper = 2.0 }, { name = "x1", lower = -1.0, upper = 2.0 } ]
+[objectives]
+mode = "pareto"
+weights = { f = 1.0, g = 1.0 }
+[optimizer]
+budget = 80
+"#,
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    ok(&cimt(&["optimize", &s(&p), "-o", &s(&out), "--json"]));
+    let front = csv_rows(&out.join("pareto.csv"), &[]);
+    assert!(front.len() >= 2);
+    // Sorted by the first objective f (column 3: evaluation, pattern, x0, x1, f, g).
+    let f: Vec<f64> = front.iter().map(|r| r[4].parse().unwrap()).collect();
+    assert!(f.windows(2).all(|w| w[0] <= w[1]), "{f:?}");
+    assert!(out.join("pareto.png").exists());
+}
+
+#[test]
+fn problem_file_plans_wait_for_the_simulation_evaluator() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("paper.toml");
+    std::fs::write(
+        &p,
+        format!(
+            r#"
+[problem]
+file = "{}"
+[space]
+patterns = ["sine", "semi-ellipse"]
+variables = [ {{ name = "texture.wavelength", lower = 10e-6, upper = 80e-6 }} ]
+[objectives]
+weights = {{ mean_friction = 1.0 }}
+"#,
+            root().join("problems/paper-case.toml").display()
+        ),
+    )
+    .unwrap();
+    let out = cimt(&["optimize", &s(&p), "-o", &s(&dir.path().join("o"))]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("simulation evaluator not connected"));
+}
+
+#[test]
+fn bad_plans_exit_2_naming_the_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = std::fs::read_to_string(plan("analytic-constrained.toml")).unwrap();
+    let cases: Vec<(String, &str)> = vec![
+        (
+            base.replace(
+                "{ name = \"x0\", lower = -2.0, upper = 2.0 }",
+                "{ name = \"x0\", lower = 1.0, upper = 1.0 }",
+            ),
+            "space.variables[0] (x0).upper",
+        ),
+        (
+            base.replace("[space]", "[space]\npatterns = [\"zigzag\"]"),
+            "space.patterns",
+        ),
+        (
+            base.replace("upper = 2.0\n\n[optimizer]", "upper = -5.0\n\n[optimizer]"),
+            "`constraints`",
+        ),
+        (
+            base.replace("budget = 200", "budget = 0"),
+            "optimizer.budget",
+        ),
+        (
+            base.replace("weights = { f = 1.0 }", "weights = { friction = 1.0 }"),
+            "objectives.weights.friction",
+        ),
+        (
+            base.replace("weights = { f = 1.0 }", "weights = { f = -1.0 }"),
+            "objectives.weights.f",
+        ),
+        (base.replace("seed = 1", "seed = 1\nspeed = 2"), "speed"),
+        (
+            base.replace(
+                "analytic = \"constrained-quadratic\"",
+                "analytic = \"himmelblau\"",
+            ),
+            "problem.analytic",
+        ),
+    ];
+    for (k, (text, field)) in cases.iter().enumerate() {
+        let p = dir.path().join(format!("bad{k}.toml"));
+        std::fs::write(&p, text).unwrap();
+        for cmd in ["optimize", "doe"] {
+            let out = cimt(&[cmd, &s(&p), "-o", &s(&dir.path().join(format!("o{k}")))]);
+            let err = String::from_utf8_lossy(&out.stderr);
+            assert_eq!(out.status.code(), Some(2), "{cmd} case {k}: {err}");
+            if cmd == "optimize" || *field != "optimizer.budget" {
+                assert!(
+                    err.contains(field),
+                    "{cmd} case {k}: expected {field} in {err}"
+                );
+            }
+        }
+    }
+    // A plan without [doe] is fine for optimize but not for doe.
+    let out = cimt(&[
+        "doe",
+        &plan("analytic-constrained.toml"),
+        "-o",
+        &s(&dir.path().join("od")),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("`doe`"));
+    let out = cimt(&[
+        "doe",
+        &plan("analytic-doe.toml"),
+        "-o",
+        &s(&dir.path().join("os")),
+        "--shard",
+        "3/2",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--shard"));
+}
+
+#[test]
+fn doe_shards_merged_equal_the_whole_and_resume_skips_done_points() {
+    let dir = tempfile::tempdir().unwrap();
+    let whole = dir.path().join("whole");
+    let j = ok(&cimt(&[
+        "doe",
+        &plan("analytic-doe.toml"),
+        "-o",
+        &s(&whole),
+        "--json",
+    ]));
+    assert_eq!(
+        (j["points"].as_u64(), j["evaluated"].as_u64()),
+        (Some(128), Some(128))
+    );
+    // Best: random (offset 0.1) near rq = 0.8 um, L = 30 um.
+    let best = j["best_index"].as_u64().unwrap();
+    assert!(best < 64, "a random-pattern point (indices 0..64): {best}");
+    let again = ok(&cimt(&[
+        "doe",
+        &plan("analytic-doe.toml"),
+        "-o",
+        &s(&whole),
+        "--resume",
+        "--json",
+    ]));
+    assert_eq!(
+        (again["evaluated"].as_u64(), again["skipped"].as_u64()),
+        (Some(0), Some(128))
+    );
+    let mut shard_dirs = Vec::new();
+    for k in 1..=3 {
+        let d = dir.path().join(format!("shard{k}"));
+        let j = ok(&cimt(&[
+            "doe",
+            &plan("analytic-doe.toml"),
+            "-o",
+            &s(&d),
+            "--shard",
+            &format!("{k}/3"),
+            "--json",
+        ]));
+        assert_eq!(
+            j["evaluated"].as_u64().unwrap() as usize,
+            (0..128).filter(|i| i % 3 == k - 1).count()
+        );
+        shard_dirs.push(s(&d));
+    }
+    let merged = dir.path().join("merged");
+    let mut args = vec!["doe", "merge"];
+    args.extend(shard_dirs.iter().map(String::as_str));
+    let m = s(&merged);
+    args.extend(["-o", &m, "--json"]);
+    let j = ok(&cimt(&args));
+    assert_eq!(j["rows"].as_u64(), Some(128));
+    assert_eq!(
+        csv_rows(&merged.join("results.csv"), &["seconds"]),
+        csv_rows(&whole.join("results.csv"), &["seconds"])
+    );
+}
