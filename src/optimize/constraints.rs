@@ -286,7 +286,7 @@ mod tests {
             coefficients: vec![("x".into(), -1.0)],
             upper: -1.5,
         };
-        check_feasible(&space(), &[ge.clone()]).unwrap();
+        check_feasible(&space(), std::slice::from_ref(&ge)).unwrap();
         assert!(check_feasible(&space(), &[ge, sum_le(2.0)]).is_err());
     }
 }

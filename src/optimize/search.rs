@@ -91,7 +91,7 @@ impl OptimizeResult {
         self.history
             .iter()
             .map(|r| {
-                if r.score.feasible && !(r.score.objective >= best) {
+                if r.score.feasible && (best.is_nan() || r.score.objective < best) {
                     best = r.score.objective;
                 }
                 best

@@ -63,6 +63,8 @@ impl Quadratic {
     }
 }
 
+// Matrix code: the symmetric index loops read clearer than iterator chains.
+#[allow(clippy::needless_range_loop)]
 /// Fits a quadratic about `center` to `(points[k], values[k])` by least squares. Needs at
 /// least [`n_coefficients`] points; errors when the points do not determine a quadratic.
 pub fn fit_quadratic(points: &[Vec<f64>], values: &[f64], center: &[f64]) -> Result<Quadratic> {
@@ -218,6 +220,7 @@ impl StepConstraints {
     }
 }
 
+#[allow(clippy::needless_range_loop)]
 /// Minimizes the convexified model inside `||x - center|| <= delta`, `0 <= x <= 1` and
 /// `A x <= b` with clarabel; `None` when clarabel does not solve it.
 pub fn trust_region_step(
@@ -354,6 +357,7 @@ mod tests {
     }
 
     #[test]
+    #[allow(clippy::needless_range_loop)]
     fn fit_recovers_an_exact_quadratic() {
         let mut rng = ChaCha8Rng::seed_from_u64(11);
         let pts: Vec<Vec<f64>> = (0..14)
