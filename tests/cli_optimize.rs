@@ -135,6 +135,49 @@ fn optimize_exports_the_best_texture_in_every_format() {
 }
 
 #[test]
+fn dimple_plan_exports_a_dimple_map_at_the_constrained_optimum() {
+    let dir = tempfile::tempdir().unwrap();
+    let j = ok(&cimt(&[
+        "optimize",
+        &plan("analytic-dimples.toml"),
+        "-o",
+        &s(dir.path()),
+        "--json",
+    ]));
+    let d = j["design"]["values"]["texture.diameter"].as_f64().unwrap();
+    assert!((d - 65e-6).abs() < 1e-9, "D {d}");
+    for (name, m) in j["constraint_margins"].as_object().unwrap() {
+        assert!(m.as_f64().unwrap() >= 0.0, "{name}: {m}");
+    }
+    let side: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("best_texture.x3p.json")).unwrap())
+            .unwrap();
+    assert_eq!(side["generator"], "dimples");
+    assert_eq!(side["parameters"]["diameter"].as_f64(), Some(d));
+    assert_eq!(
+        side["parameters"]["density"].as_f64(),
+        Some(0.2),
+        "fixed field kept across the pattern change"
+    );
+    let map = cimt::io::read_surface(&dir.path().join("best_texture.npy"), None).unwrap();
+    assert_eq!((map.nx, map.ny), (512, 512));
+    // Dimples are pits below the plateau: the deepest point is the design depth (within 1%:
+    // the spherical cap's lowest grid point lies near, not exactly at, the centre).
+    let h = j["design"]["values"]["texture.depth"].as_f64().unwrap();
+    let (lo, hi) = map
+        .heights
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &z| {
+            (a.min(z), b.max(z))
+        });
+    assert!(
+        ((hi - lo) - h).abs() < 0.01 * h,
+        "peak-to-valley {} vs depth {h}",
+        hi - lo
+    );
+}
+
+#[test]
 fn pareto_mode_writes_the_front() {
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path().join("pareto.toml");

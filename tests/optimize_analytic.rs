@@ -260,3 +260,44 @@ budget = 120
     // The weighted optimum of f + g is x0 = 0.5.
     assert!((value(&r, "x0") - 0.5).abs() < 1e-4);
 }
+
+/// The shipped dimple plan: the manufacturing constraints (laser spot, depth-to-diameter,
+/// density range) become linear constraints of the texture fields; the optimum is the KKT
+/// point D = 65 um, h = 6.5 um with h <= 0.1 D active, f = 4.5.
+#[test]
+fn dimple_plan_meets_the_depth_to_diameter_limit_at_the_kkt_point() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/plans/analytic-dimples.toml");
+    let p = Plan::load(&path).unwrap();
+    assert_eq!(
+        p.constraint_names(),
+        [
+            "min_feature_size:texture.diameter",
+            "max_depth_to_diameter:texture.diameter",
+            "density_min",
+            "density_max"
+        ]
+    );
+    let r = run(&p);
+    assert_feasible(&r);
+    let (d, h) = (value(&r, "texture.diameter"), value(&r, "texture.depth"));
+    // 1e-4 in the function's scaled units (10 um, 1 um).
+    assert!(
+        (d - 65e-6).abs() < 1e-9 && (h - 6.5e-6).abs() < 1e-10,
+        "D {d}, h {h}"
+    );
+    let best = r.best.as_ref().unwrap();
+    assert!(
+        (best.objective - 4.5).abs() < 1e-3,
+        "f = {}",
+        best.objective
+    );
+    let margin = |n: &str| best.margins.iter().find(|(m, _)| m == n).unwrap().1;
+    assert!(
+        (margin("density_min") - 0.15).abs() < 1e-12 && (margin("density_max") - 0.1).abs() < 1e-12
+    );
+    assert!(
+        margin("max_depth_to_diameter:texture.diameter") < 1e-9,
+        "active"
+    );
+    eprintln!("dimples: D {d}, h {h}, {} evaluations", r.evaluations());
+}

@@ -270,12 +270,17 @@ impl DesignSpace {
             .collect()
     }
 
-    /// The problem document of `design`: `base` with the fixed fields, then the design's
-    /// fields set (see [`crate::problem::overrides`]).
+    /// The problem document of `design`: `base` with the fixed fields and the design's fields
+    /// set (the pattern first, then the fixed fields, then the design values; see
+    /// [`crate::problem::overrides::apply_fields`]).
     pub fn problem_document(&self, base: &toml::Table, design: &Design) -> Result<toml::Table> {
         let mut doc = base.clone();
-        crate::problem::overrides::apply_table(&mut doc, &self.fixed)?;
-        crate::problem::overrides::apply_fields(&mut doc, &design.fields(&self.integer_fields()))?;
+        let mut fields = Vec::new();
+        crate::problem::overrides::flatten("", &self.fixed, &mut fields);
+        fields.extend(design.fields(&self.integer_fields()));
+        // One call: a pattern change (which drops the old pattern's keys) happens before any
+        // fixed or design texture key is set.
+        crate::problem::overrides::apply_fields(&mut doc, &fields)?;
         Ok(doc)
     }
 
