@@ -80,6 +80,11 @@ fn optimize_the_constrained_analytic_plan() {
     let hist = csv_rows(&dir.path().join("history.csv"), &[]);
     assert_eq!(hist.len(), n, "one history row per evaluation");
     assert!(dir.path().join("convergence.png").metadata().unwrap().len() > 1000);
+    assert_eq!(
+        j["slice_plots"],
+        serde_json::json!(["slice_0.png", "slice_1.png"])
+    );
+    assert!(dir.path().join("slice_1.png").exists());
 
     // Same plan and seed: same history (apart from the timings).
     let again = tempfile::tempdir().unwrap();

@@ -3,7 +3,10 @@
 //! Writes into `-o DIR`: `history.csv` (one row per evaluation, flushed as it is made),
 //! `best.json`, `pareto.csv` (Pareto mode), `convergence.png` (best-so-far feasible
 //! objective against the evaluation number), `pareto.png` (Pareto mode, two or more
-//! objectives: the second against the first, sorted by the first), and — when the plan names
+//! objectives: the second against the first, sorted by the first), `slice_K.png`
+//! (response-surface slices: a least-squares quadratic of the objective over the best
+//! pattern's evaluations, through the best design along each variable, see
+//! `cimt::optimize::slices`), and — when the plan names
 //! a problem file (or an analytic plan a `texture_base`) — the best texture map in every
 //! export format (`best_texture.{npy,csv,png,x3p}`, each with its JSON sidecar).
 
@@ -167,6 +170,7 @@ struct BestJson<'a> {
     patterns: &'a [cimt::optimize::search::PatternSummary],
     surrogate: &'a cimt::optimize::local::SurrogateStats,
     texture_maps: Vec<String>,
+    slice_plots: Vec<String>,
     crate_version: &'static str,
 }
 
@@ -212,6 +216,25 @@ pub fn run(args: &OptimizeArgs) -> anyhow::Result<()> {
         write_pareto(&args.output.join("pareto.csv"), &scoring, &result)?;
     }
     write_plots(&args.output, &result)?;
+    let slices =
+        cimt::optimize::slices::slices(&result, &scoring, plan.optimizer.screen_fidelity, 101);
+    let mut slice_files = Vec::new();
+    for (k, sl) in slices.iter().enumerate() {
+        let name = format!("slice_{k}.png");
+        let (x, label) = axis_in_micrometres(&sl.variable, &sl.x);
+        let p = cimt::io::plot::LinePlot::new(
+            format!(
+                "Response-surface slice through the best design: {}",
+                sl.variable
+            ),
+            label,
+            "quadratic response surface of the objective",
+            x,
+        )
+        .with_series("model (others at the best)", sl.y.clone());
+        cimt::io::plot::line_plot_png(&args.output.join(&name), &p)?;
+        slice_files.push(name);
+    }
     let texture_maps = match (&result.best, texture_base(&plan)) {
         (Some(b), Some(base)) => export_best_texture(&args.output, &plan, &base, &b.design)?,
         _ => vec![],
@@ -237,6 +260,7 @@ pub fn run(args: &OptimizeArgs) -> anyhow::Result<()> {
         patterns: &result.patterns,
         surrogate: &result.surrogate,
         texture_maps,
+        slice_plots: slice_files,
         crate_version: env!("CARGO_PKG_VERSION"),
     };
     cimt::io::write_json_atomic(&args.output.join("best.json"), &summary)?;
@@ -278,6 +302,29 @@ pub fn run(args: &OptimizeArgs) -> anyhow::Result<()> {
         .into());
     }
     Ok(())
+}
+
+/// Texture length fields (m) are plotted in µm.
+fn axis_in_micrometres(name: &str, x: &[f64]) -> (Vec<f64>, String) {
+    const LENGTHS: &[&str] = &[
+        "rq",
+        "wavelength",
+        "depth",
+        "diameter",
+        "width",
+        "pitch",
+        "major",
+        "minor",
+        "rolloff_wavelength",
+        "long_cutoff",
+        "short_cutoff",
+    ];
+    match name.strip_prefix("texture.") {
+        Some(key) if LENGTHS.contains(&key) => {
+            (x.iter().map(|v| v * 1e6).collect(), format!("{name}, µm"))
+        }
+        _ => (x.to_vec(), name.to_string()),
+    }
 }
 
 fn write_pareto(path: &Path, scoring: &Scoring, result: &OptimizeResult) -> anyhow::Result<()> {

@@ -25,6 +25,7 @@ pub mod runner;
 pub mod score;
 pub mod search;
 pub mod session;
+pub mod slices;
 pub mod space;
 pub mod surrogate;
 
