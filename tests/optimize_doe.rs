@@ -188,3 +188,76 @@ fn doe_designs_are_deterministic_and_cover_the_bounds() {
     strata.sort();
     assert_eq!(strata, (0..16).collect::<Vec<_>>());
 }
+
+/// An evaluator that refuses half the space (as the simulation refuses invalid problems) and
+/// reports non-convergence in another part.
+struct Patchy;
+
+impl cimt::optimize::Evaluator for Patchy {
+    fn evaluate(
+        &self,
+        design: &cimt::optimize::Design,
+        _fidelity: cimt::optimize::Fidelity,
+    ) -> cimt::Result<cimt::optimize::Evaluation> {
+        let x = design.value("texture.rq").unwrap();
+        if x > 0.5 {
+            return Err(cimt::CimtError::invalid(
+                "texture.rq",
+                x,
+                "<= 0.5 for this model",
+            ));
+        }
+        Ok(cimt::optimize::Evaluation {
+            objectives: [("f".to_string(), (x - 0.3).powi(2))].into(),
+            constraints: Default::default(),
+            converged: x > 0.1,
+            seconds: 0.0,
+        })
+    }
+}
+
+#[test]
+fn failed_and_unconverged_points_are_recorded_but_never_best() {
+    let plan = Plan::from_toml_str(PLAN, Path::new(".")).unwrap();
+    let scoring = Scoring::from_plan(&plan);
+    let designs = doe::designs(&plan.design_space(), plan.doe().unwrap()).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("r.csv");
+    let s = run_points(
+        &designs,
+        &Patchy,
+        &scoring,
+        &path,
+        &RunnerSettings::default(),
+    )
+    .unwrap();
+    let x: Vec<f64> = designs
+        .iter()
+        .map(|d| d.value("texture.rq").unwrap())
+        .collect();
+    assert_eq!(s.failed, x.iter().filter(|&&v| v > 0.5).count());
+    assert_eq!(
+        s.not_converged,
+        x.iter().filter(|&&v| v > 0.5 || v <= 0.1).count()
+    );
+    let (bi, _) = s.best.unwrap();
+    assert!(x[bi] > 0.1 && x[bi] <= 0.5);
+    let t = ResultTable::read(&path).unwrap();
+    let fcol = t.header.iter().position(|h| h == "f").unwrap();
+    for (row, &v) in t.rows.iter().zip(&x) {
+        assert_eq!(
+            row[fcol].is_empty(),
+            v > 0.5,
+            "failed rows have no objective"
+        );
+    }
+    // The optimizer: the same evaluator, the best is converged and evaluable.
+    let r = cimt::optimize::optimize(&scoring, &plan.optimizer, &Patchy, &mut |_| {}).unwrap();
+    let b = r.best.unwrap();
+    let v = b.design.value("texture.rq").unwrap();
+    assert!(v > 0.1 && v <= 0.5 && (v - 0.3).abs() < 1e-4, "best rq {v}");
+    assert!(
+        r.history.iter().any(|h| h.error.is_some()),
+        "some evaluations failed"
+    );
+}
