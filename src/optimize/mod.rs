@@ -12,7 +12,14 @@
 //!   resumable, shardable, mergeable);
 //! * [`local`], [`global`]: Nelder–Mead and particle swarm on argmin, multi-start;
 //! * [`surrogate`]: the quadratic model and its clarabel trust-region SOCP step;
-//! * [`search`]: the driver (budget, penalty, final feasibility filter, confirmation).
+//! * [`search`]: the driver (budget, penalty, final feasibility filter, confirmation);
+//! * [`session`]: the exact evaluation budget, the design cache and the history observer;
+//! * [`score`]: weighted objective, constraint margins, penalty, Pareto filter;
+//! * [`slices`]: response-surface slices through the best design;
+//! * [`progress`]: the progress bar with the best-so-far on standard error.
+//!
+//! The coupled simulation plugs in as an [`evaluator::Evaluator`]; everything here is tested
+//! with [`evaluator::AnalyticEvaluator`].
 
 pub mod constraints;
 pub mod doe;
