@@ -301,3 +301,51 @@ fn dimple_plan_meets_the_depth_to_diameter_limit_at_the_kkt_point() {
     );
     eprintln!("dimples: D {d}, h {h}, {} evaluations", r.evaluations());
 }
+
+/// The acceptance figure, on the analytic analogue of the paper question (two
+/// patterns, Rq and wavelength): the optimizer's best is at least as good as the best point of
+/// a 64-point maximin Latin hypercube over the same space (32 per pattern), with fewer
+/// evaluations.
+#[test]
+fn optimizer_beats_a_64_point_latin_hypercube_with_fewer_evaluations() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/plans/analytic-texture.toml");
+    let mut p = Plan::load(&path).unwrap();
+    p.optimizer.method = cimt::optimize::plan::Method::NelderMead;
+    p.optimizer.budget = 60;
+    p.optimizer.confirm_top = 0;
+    let scoring = Scoring::from_plan(&p);
+    let eval = p.analytic_evaluator().unwrap();
+    let doe = cimt::optimize::plan::DoeSection {
+        kind: cimt::optimize::plan::DoeKind::LatinHypercube,
+        points: 32,
+        levels: 2,
+        seed: 1,
+        candidates: 32,
+        fidelity: cimt::optimize::Fidelity::Line,
+    };
+    let designs = cimt::optimize::doe::designs(&p.design_space(), &doe).unwrap();
+    assert_eq!(designs.len(), 64);
+    let lhs_best = designs
+        .iter()
+        .map(|d| {
+            let e = cimt::optimize::Evaluator::evaluate(&eval, d, cimt::optimize::Fidelity::Line)
+                .unwrap();
+            scoring.score(d, &e)
+        })
+        .filter(|s| s.feasible)
+        .map(|s| s.objective)
+        .fold(f64::INFINITY, f64::min);
+    let r = optimize(&scoring, &p.optimizer, &eval, &mut |_| {}).unwrap();
+    let opt_best = r.best.as_ref().unwrap().objective;
+    eprintln!(
+        "LHS 64 points: best {lhs_best:.6e}; optimizer {} evaluations: best {opt_best:.6e}",
+        r.evaluations()
+    );
+    assert!(r.evaluations() < 64);
+    assert!(
+        opt_best <= lhs_best,
+        "optimizer {opt_best} vs LHS {lhs_best}"
+    );
+    // And it is near the true optimum 0.2 + line bias (sine, rq = 0.8 um, L = 30 um).
+    assert!((opt_best - 0.201).abs() < 1e-3, "{opt_best}");
+}
