@@ -349,3 +349,47 @@ fn optimizer_beats_a_64_point_latin_hypercube_with_fewer_evaluations() {
     // And it is near the true optimum 0.2 + line bias (sine, rq = 0.8 um, L = 30 um).
     assert!((opt_best - 0.201).abs() < 1e-3, "{opt_best}");
 }
+
+/// Every shipped plan parses and validates (so the documentation cannot rot).
+#[test]
+fn shipped_plans_load() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/plans");
+    let mut n = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            Plan::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            n += 1;
+        }
+    }
+    assert!(n >= 4, "{n} plans");
+}
+
+/// A design applied to the paper case gives the validated problem with the new texture.
+#[test]
+fn design_problem_applies_pattern_fixed_fields_and_values() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/plans/analytic-dimples.toml");
+    let p = Plan::load(&path).unwrap();
+    let base: toml::Table = toml::from_str(cimt::problem::PAPER_CASE_TOML).unwrap();
+    let space = p.design_space();
+    let design = space.design(Some("dimples"), &[0.5, 0.5]);
+    let problem = space.problem(&base, &design).unwrap();
+    match problem.texture.spec {
+        cimt::texture::TextureSpec::Dimples {
+            diameter,
+            depth,
+            density,
+            ..
+        } => {
+            assert_eq!(diameter, 10e-6 + 0.5 * 110e-6);
+            assert_eq!(depth, 0.5e-6 + 0.5 * 14.5e-6);
+            assert_eq!(density, 0.2);
+        }
+        other => panic!("{other:?}"),
+    }
+    assert_eq!(
+        problem.operating.unwrap().torque,
+        500.0,
+        "the rest of the paper case kept"
+    );
+}

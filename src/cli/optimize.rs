@@ -408,9 +408,8 @@ pub fn export_best_texture(
 ) -> anyhow::Result<Vec<String>> {
     let base = base_document(base_path)?;
     let space = plan.design_space();
-    let doc = space.problem_document(&base, design)?;
-    let text = toml::to_string(&doc)?;
-    let problem = Problem::from_toml_str(&text)
+    let problem = space
+        .problem(&base, design)
         .with_context(|| format!("the best design applied to {}", base_path.display()))?;
     let spec = problem.texture.spec;
     if matches!(spec, TextureSpec::Smooth) {

@@ -284,6 +284,18 @@ impl DesignSpace {
         Ok(doc)
     }
 
+    /// The validated [`Problem`](crate::problem::Problem) of `design` on the base problem
+    /// document `base` (what a simulation evaluator runs). Errors name the problem field
+    /// (e.g. a design value outside the problem file's accepted range).
+    pub fn problem(&self, base: &toml::Table, design: &Design) -> Result<crate::problem::Problem> {
+        let doc = self.problem_document(base, design)?;
+        let text = toml::to_string(&doc).map_err(|e| CimtError::Format {
+            path: "(design problem)".into(),
+            message: format!("cannot serialize the design's problem as TOML: {e}"),
+        })?;
+        crate::problem::Problem::from_toml_str(&text)
+    }
+
     /// Checks variables and patterns; errors name the field (`space.patterns`,
     /// `space.variables[i]`).
     pub fn validate(&self) -> Result<()> {
