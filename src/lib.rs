@@ -19,6 +19,7 @@ pub mod error;
 pub mod gear;
 pub mod io;
 pub mod lubrication;
+pub mod optimize;
 pub mod problem;
 pub mod texture;
 

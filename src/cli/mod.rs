@@ -4,10 +4,12 @@
 //! (the message names the field or flag and the accepted range).
 
 mod contact;
+mod doe;
 mod dynamics;
 mod ehl;
 mod mesh;
 mod simulate;
+mod optimize;
 mod stats;
 mod texture;
 
@@ -47,6 +49,10 @@ pub enum Command {
     /// The coupled gear–TEHL simulation (Fig. 3): dynamics and mixed thermal EHL iterated
     /// until the mesh force converges.
     Simulate(simulate::SimulateArgs),
+    /// Search a plan's design space for the best texture; write best.json, history and maps.
+    Optimize(optimize::OptimizeArgs),
+    /// Run a plan's design of experiments into results.csv (or `doe merge` shards).
+    Doe(doe::DoeArgs),
 }
 
 /// An error caused by the user's input: printed as is, exit status 2.
@@ -71,6 +77,8 @@ pub fn main() -> i32 {
         Command::Dynamics(args) => dynamics::run(&args),
         Command::Ehl(args) => ehl::run(&args),
         Command::Simulate(args) => simulate::run(&args),
+        Command::Optimize(args) => optimize::run(&args),
+        Command::Doe(args) => doe::run(&args),
     };
     match outcome {
         Ok(()) => 0,
