@@ -11,6 +11,7 @@ mod mesh;
 mod simulate;
 mod optimize;
 mod stats;
+mod sweep;
 mod texture;
 
 use clap::{Parser, Subcommand};
@@ -49,6 +50,8 @@ pub enum Command {
     /// The coupled gear–TEHL simulation (Fig. 3): dynamics and mixed thermal EHL iterated
     /// until the mesh force converges.
     Simulate(simulate::SimulateArgs),
+    /// A parameter sweep of the coupled simulation (any problem fields over lists or ranges).
+    Sweep(sweep::SweepArgs),
     /// Search a plan's design space for the best texture; write best.json, history and maps.
     Optimize(optimize::OptimizeArgs),
     /// Run a plan's design of experiments into results.csv (or `doe merge` shards).
@@ -77,6 +80,7 @@ pub fn main() -> i32 {
         Command::Dynamics(args) => dynamics::run(&args),
         Command::Ehl(args) => ehl::run(&args),
         Command::Simulate(args) => simulate::run(&args),
+        Command::Sweep(args) => sweep::run(&args),
         Command::Optimize(args) => optimize::run(&args),
         Command::Doe(args) => doe::run(&args),
     };

@@ -145,28 +145,16 @@ struct Summary {
     warnings: Vec<String>,
 }
 
-/// Linear interpolation of `v` over increasing `s` at `x`, constant beyond the ends.
-fn interp(s: &[f64], v: &[f64], x: f64) -> f64 {
-    let n = s.len();
-    if x <= s[0] {
-        return v[0];
-    }
-    if x >= s[n - 1] {
-        return v[n - 1];
-    }
-    let i = s.partition_point(|&a| a <= x).clamp(1, n - 1);
-    v[i - 1] + (x - s[i - 1]) / (s[i] - s[i - 1]) * (v[i] - v[i - 1])
-}
-
-fn at_points(pair: &GearPair, pos: &[PositionOutput], f: fn(&PositionOutput) -> f64) -> AtPoints {
-    let s: Vec<f64> = pos.iter().map(|p| p.s).collect();
-    let v: Vec<f64> = pos.iter().map(f).collect();
-    AtPoints {
-        A: interp(&s, &v, pair.s_a),
-        B: interp(&s, &v, pair.s_b),
-        C: interp(&s, &v, 0.0),
-        D: interp(&s, &v, pair.s_d),
-        E: interp(&s, &v, pair.s_e),
+impl AtPoints {
+    fn of(v: [f64; 5]) -> Self {
+        let [a, b, c, d, e] = v;
+        AtPoints {
+            A: a,
+            B: b,
+            C: c,
+            D: d,
+            E: e,
+        }
     }
 }
 
@@ -334,6 +322,7 @@ fn summarize(
     let pos = &r.positions;
     let m = CoupledMetrics::of(
         r,
+        pair,
         problem.lubricant.temperature,
         problem.lubricant.scuffing_temperature,
     );
@@ -397,8 +386,8 @@ fn summarize(
         dmf_max: m.dmf_max,
         dmf_mean: m.dmf_mean,
         static_force: m.static_force,
-        damping_at: at_points(pair, pos, |p| p.c_m),
-        friction_at: at_points(pair, pos, |p| p.mu),
+        damping_at: AtPoints::of(m.damping_at),
+        friction_at: AtPoints::of(m.friction_at),
         contact_load_ratio_mean: m.contact_load_ratio_mean,
         h_min_min: m.h_min_min,
         flash_temperature_max: m.flash_temperature_max,

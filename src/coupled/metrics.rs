@@ -44,11 +44,45 @@ pub struct CoupledMetrics {
     pub max_contact_temperature: f64,
     /// `(T_scuffing - T_bulk) / (T_max - T_bulk)` (None without a temperature rise).
     pub scuffing_safety_min: Option<f64>,
+    /// Eq. 25's `C_m` (unlimited) at the points A, B, C, D, E, N s/m: interpolated between
+    /// the positions (A and E: the nearest position).
+    pub damping_at: [f64; 5],
+    /// Friction coefficient (signed with u1 - u2) at A, B, C, D, E, interpolated likewise.
+    pub friction_at: [f64; 5],
+}
+
+/// Linear interpolation of `v` over increasing `s` at `x`, constant beyond the ends.
+fn interp(s: &[f64], v: &[f64], x: f64) -> f64 {
+    let n = s.len();
+    if n == 0 {
+        return f64::NAN;
+    }
+    if x <= s[0] {
+        return v[0];
+    }
+    if x >= s[n - 1] {
+        return v[n - 1];
+    }
+    let i = s.partition_point(|&a| a <= x).clamp(1, n - 1);
+    v[i - 1] + (x - s[i - 1]) / (s[i] - s[i - 1]) * (v[i] - v[i - 1])
+}
+
+/// `f` of the positions at the points A–E of `pair`.
+fn at_points(pair: &GearPair, pos: &[PositionOutput], f: fn(&PositionOutput) -> f64) -> [f64; 5] {
+    let s: Vec<f64> = pos.iter().map(|p| p.s).collect();
+    let v: Vec<f64> = pos.iter().map(f).collect();
+    [pair.s_a, pair.s_b, 0.0, pair.s_d, pair.s_e].map(|x| interp(&s, &v, x))
 }
 
 impl CoupledMetrics {
-    /// The metrics of `r` with the lubricant's bulk and scuffing temperatures (K).
-    pub fn of(r: &CoupledResult, bulk_temperature: f64, scuffing_temperature: f64) -> Self {
+    /// The metrics of `r` (a run of `pair`) with the lubricant's bulk and scuffing
+    /// temperatures (K).
+    pub fn of(
+        r: &CoupledResult,
+        pair: &GearPair,
+        bulk_temperature: f64,
+        scuffing_temperature: f64,
+    ) -> Self {
         let pos = &r.positions;
         let n = pos.len().max(1) as f64;
         let loaded: Vec<&PositionOutput> = pos.iter().filter(|p| p.force > 0.0).collect();
@@ -79,6 +113,8 @@ impl CoupledMetrics {
                 (scuffing_temperature - bulk_temperature) / (t_max - bulk_temperature),
             )
             .filter(|v| v.is_finite()),
+            damping_at: at_points(pair, pos, |p| p.c_m),
+            friction_at: at_points(pair, pos, |p| p.mu),
         }
     }
 }

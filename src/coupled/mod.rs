@@ -21,6 +21,7 @@ mod contact_model;
 mod line_tehl;
 mod metrics;
 mod simulation;
+pub mod sweep;
 
 pub use contact_model::{ContactModel, FixedFriction, PositionInput, PositionOutput};
 pub use line_tehl::{LineTehl, LineTehlOptions};
