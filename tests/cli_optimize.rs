@@ -373,4 +373,44 @@ fn doe_shards_merged_equal_the_whole_and_resume_skips_done_points() {
         csv_rows(&merged.join("results.csv"), &["seconds"]),
         csv_rows(&whole.join("results.csv"), &["seconds"])
     );
+    let manifest: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(whole.join("manifest.json")).unwrap()).unwrap();
+    assert_eq!(manifest["plan_md5"].as_str().unwrap().len(), 32);
+    assert_eq!(manifest["seeds"]["doe"], 1);
+
+    // A shard of another plan (another seed) is refused by merge and by --resume.
+    let other = dir.path().join("other.toml");
+    let text = std::fs::read_to_string(plan("analytic-doe.toml")).unwrap();
+    std::fs::write(&other, text.replace("seed = 1", "seed = 2")).unwrap();
+    let od = dir.path().join("other-shard");
+    ok(&cimt(&[
+        "doe",
+        &s(&other),
+        "-o",
+        &s(&od),
+        "--shard",
+        "1/3",
+        "--json",
+    ]));
+    let out = cimt(&[
+        "doe",
+        "merge",
+        &shard_dirs[1],
+        &s(&od),
+        "-o",
+        &s(&dir.path().join("bad")),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("different plans"));
+    let out = cimt(&[
+        "doe",
+        &s(&other),
+        "-o",
+        &shard_dirs[0],
+        "--shard",
+        "1/3",
+        "--resume",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--resume"));
 }

@@ -1,5 +1,7 @@
 //! `cimt doe`: run a plan's design of experiments into `DIR/results.csv` (parallel, flushed
-//! per point, resumable, shardable), and `cimt doe merge` to join shard directories.
+//! per point, resumable, shardable) with `DIR/manifest.json` (plan MD5, seeds, shard), and
+//! `cimt doe merge` to join shard directories (refused when their manifests name different
+//! plans).
 
 use std::path::PathBuf;
 
@@ -11,7 +13,7 @@ use cimt::optimize::score::Scoring;
 use cimt::optimize::{Plan, doe};
 
 use super::UsageError;
-use super::optimize::{create_output, evaluator_for};
+use super::optimize::{Manifest, create_output, evaluator_for};
 
 /// Arguments of `cimt doe`.
 #[derive(Debug, Args)]
@@ -87,6 +89,22 @@ pub fn run(args: &DoeArgs) -> anyhow::Result<()> {
     let designs = doe::designs(&plan.design_space(), plan.doe()?)?;
     let evaluator = evaluator_for(&plan)?;
     create_output(output)?;
+    let manifest = Manifest::new("doe", plan_path, &plan, args.shard.clone())?;
+    if args.resume
+        && let Some(old) = Manifest::read(output)?
+        && (old.plan_md5 != manifest.plan_md5 || old.shard != manifest.shard)
+    {
+        return Err(UsageError(format!(
+            "--resume: {} was written by another plan or shard (plan MD5 {}, shard {:?}; now {}, {:?})",
+            output.display(),
+            old.plan_md5,
+            old.shard,
+            manifest.plan_md5,
+            manifest.shard
+        ))
+        .into());
+    }
+    manifest.write(output)?;
     let scoring = Scoring::from_plan(&plan);
     let settings = RunnerSettings {
         fidelity: plan.doe()?.fidelity,
@@ -133,6 +151,25 @@ fn merge(m: &MergeArgs) -> anyhow::Result<()> {
                 p.display()
             ))
             .into());
+        }
+    }
+    let mut plan_md5: Option<(String, &PathBuf)> = None;
+    for d in &m.inputs {
+        if let Some(man) = Manifest::read(d)? {
+            match &plan_md5 {
+                None => plan_md5 = Some((man.plan_md5, d)),
+                Some((md5, first)) if *md5 != man.plan_md5 => {
+                    return Err(UsageError(format!(
+                        "{} and {} were run from different plans (plan MD5 {} vs {}): not shards of one DOE",
+                        first.display(),
+                        d.display(),
+                        md5,
+                        man.plan_md5
+                    ))
+                    .into());
+                }
+                Some(_) => {}
+            }
         }
     }
     create_output(&m.output)?;

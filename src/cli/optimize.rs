@@ -1,6 +1,7 @@
 //! `cimt optimize`: search a plan's design space for the best texture and export it.
 //!
-//! Writes into `-o DIR`: `history.csv` (one row per evaluation, flushed as it is made),
+//! Writes into `-o DIR`: `manifest.json` (plan and problem files with their MD5, seeds,
+//! crate version), `history.csv` (one row per evaluation, flushed as it is made),
 //! `best.json`, `pareto.csv` (Pareto mode), `convergence.png` (best-so-far feasible
 //! objective against the evaluation number), `pareto.png` (Pareto mode, two or more
 //! objectives: the second against the first, sorted by the first), `slice_K.png`
@@ -84,6 +85,90 @@ pub fn evaluator_for(plan: &Plan) -> anyhow::Result<Box<dyn Evaluator>> {
 pub fn create_output(dir: &Path) -> anyhow::Result<()> {
     std::fs::create_dir_all(dir)
         .map_err(|e| UsageError(format!("cannot create -o/--output {}: {e}", dir.display())).into())
+}
+
+/// `manifest.json` of an optimize or doe run: the inputs that made the results.
+#[derive(Debug, Serialize, serde::Deserialize)]
+pub struct Manifest {
+    /// `optimize` or `doe`.
+    pub command: String,
+    /// The plan file as given.
+    pub plan_file: String,
+    /// MD5 of the plan file's bytes (hex).
+    pub plan_md5: String,
+    /// The problem file (problem-file plans) or texture base, resolved.
+    pub problem_file: Option<String>,
+    /// MD5 of the problem file's bytes (hex), if any.
+    pub problem_md5: Option<String>,
+    /// The optimizer seed and the DOE seed.
+    pub seeds: BTreeMap<String, u64>,
+    /// The shard `K/N`, if any.
+    pub shard: Option<String>,
+    /// Crate version.
+    pub crate_version: String,
+}
+
+fn md5_hex(bytes: &[u8]) -> String {
+    use md5::{Digest, Md5};
+    Md5::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+impl Manifest {
+    /// The manifest of a run of `plan` (read from `plan_path`).
+    pub fn new(
+        command: &str,
+        plan_path: &Path,
+        plan: &Plan,
+        shard: Option<String>,
+    ) -> anyhow::Result<Self> {
+        let bytes =
+            std::fs::read(plan_path).with_context(|| format!("reading {}", plan_path.display()))?;
+        let problem = texture_base(plan);
+        let problem_md5 = match &problem {
+            Some(p) => Some(md5_hex(
+                &std::fs::read(p).with_context(|| format!("reading {}", p.display()))?,
+            )),
+            None => None,
+        };
+        let mut seeds = BTreeMap::from([("optimizer".to_string(), plan.optimizer.seed)]);
+        if let Some(d) = &plan.doe {
+            seeds.insert("doe".into(), d.seed);
+        }
+        Ok(Manifest {
+            command: command.into(),
+            plan_file: plan_path.display().to_string(),
+            plan_md5: md5_hex(&bytes),
+            problem_file: problem.map(|p| p.display().to_string()),
+            problem_md5,
+            seeds,
+            shard,
+            crate_version: env!("CARGO_PKG_VERSION").into(),
+        })
+    }
+
+    /// Reads `DIR/manifest.json`, if present.
+    pub fn read(dir: &Path) -> anyhow::Result<Option<Manifest>> {
+        let p = dir.join("manifest.json");
+        if !p.exists() {
+            return Ok(None);
+        }
+        let bytes = std::fs::read(&p).with_context(|| format!("reading {}", p.display()))?;
+        Ok(Some(serde_json::from_slice(&bytes).map_err(|e| {
+            cimt::CimtError::Format {
+                path: p.display().to_string(),
+                message: e.to_string(),
+            }
+        })?))
+    }
+
+    /// Writes `DIR/manifest.json`.
+    pub fn write(&self, dir: &Path) -> anyhow::Result<()> {
+        cimt::io::write_json_atomic(&dir.join("manifest.json"), self)?;
+        Ok(())
+    }
 }
 
 /// `history.csv`: one row per evaluation, flushed after each.
@@ -185,6 +270,7 @@ pub fn run(args: &OptimizeArgs) -> anyhow::Result<()> {
     let plan = Plan::load(&args.plan)?;
     let evaluator = evaluator_for(&plan)?;
     create_output(&args.output)?;
+    Manifest::new("optimize", &args.plan, &plan, None)?.write(&args.output)?;
     let scoring = Scoring::from_plan(&plan);
     let mut history = History::create(
         &args.output.join("history.csv"),
