@@ -19,7 +19,13 @@
 //! * [`progress`]: the progress bar with the best-so-far on standard error.
 //!
 //! The coupled simulation plugs in as an [`evaluator::Evaluator`]; everything here is tested
-//! with [`evaluator::AnalyticEvaluator`].
+//! with [`evaluator::AnalyticEvaluator`]. A simulation evaluator holds the plan's
+//! [`space::DesignSpace`] and the base problem document, builds each design's problem with
+//! [`space::DesignSpace::problem`], runs the model of the requested [`evaluator::Fidelity`]
+//! and returns the figures named in [`plan::SIMULATION_OBJECTIVES`] (plus
+//! [`plan::SCUFFING_SAFETY`] when the plan sets `min_scuffing_safety`) in
+//! [`evaluator::Evaluation::objectives`]; the command line takes it from
+//! `cli::optimize::simulation_evaluator`.
 
 pub mod constraints;
 pub mod doe;
