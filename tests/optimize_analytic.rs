@@ -229,8 +229,8 @@ mode = "pareto"
 weights = { f = 1.0, g = 1.0 }
 [optimizer]
 method = "multi-start"
-starts = 4
-budget = 120
+starts = 2
+budget = 400
 "#,
     );
     let r = run(&p);
@@ -257,6 +257,19 @@ budget = 120
         }
     }
     assert!(inside >= 4);
+    // The scalarizations (t = 0 ... 1) reach both ends of the true front.
+    let xs: Vec<f64> = r
+        .pareto
+        .iter()
+        .map(|&k| r.history[k].design.value("x0").unwrap())
+        .collect();
+    let (lo, hi) = xs
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+            (a.min(x), b.max(x))
+        });
+    assert!(lo < 1e-3 && hi > 1.0 - 1e-3, "front spans [{lo}, {hi}]");
+    assert_eq!(r.scalarizations.len(), 5);
     // The weighted optimum of f + g is x0 = 0.5.
     assert!((value(&r, "x0") - 0.5).abs() < 1e-4);
 }

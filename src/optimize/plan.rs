@@ -102,8 +102,9 @@ pub enum ObjectiveMode {
     /// Minimize `sum w_k J_k`.
     #[default]
     Weighted,
-    /// Search on the weighted sum and report the non-dominated set of the objectives with
-    /// positive weight.
+    /// Search several scalarizations of the weights (see
+    /// [`crate::optimize::search::scalarizations`]) and report the non-dominated set of the
+    /// objectives with positive weight.
     Pareto,
 }
 

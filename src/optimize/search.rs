@@ -12,6 +12,9 @@
 //! the reported best is the feasible, converged evaluation with the lowest weighted
 //! objective, preferring confirmed evaluations. With no feasible evaluation there is no best.
 //!
+//! Pareto mode: the search budget is split over several scalarizations of the weights and
+//! the front is the non-dominated set of all feasible screening evaluations.
+//!
 //! Determinism: evaluations run one at a time in a fixed order and every random choice is
 //! seeded, so the same plan and seed give the same history and best.
 
@@ -50,6 +53,8 @@ pub struct Best {
 pub struct PatternSummary {
     /// Pattern (or `None`).
     pub pattern: Option<String>,
+    /// Index of the scalarization (Pareto mode; 0 otherwise).
+    pub scalarization: usize,
     /// Evaluations spent on it (search and surrogate).
     pub evaluations: usize,
     /// Best feasible weighted objective at the screening fidelity.
@@ -76,6 +81,8 @@ pub struct OptimizeResult {
     pub pareto_objectives: Vec<String>,
     /// Surrogate statistics.
     pub surrogate: SurrogateStats,
+    /// The objective weights of each scalarization searched.
+    pub scalarizations: Vec<Vec<(String, f64)>>,
 }
 
 impl OptimizeResult {
@@ -100,8 +107,101 @@ impl OptimizeResult {
     }
 }
 
+/// The scalarizations of a plan: the plan's weights in weighted mode; in Pareto mode with
+/// `n >= 2` objectives of positive weight, the weights multiplied by `n lambda` for
+/// `lambda` = (1-t, t), t in {0, 1/4, 1/2, 3/4, 1} (two objectives), or each objective alone
+/// and all together (more than two).
+pub fn scalarizations(scoring: &Scoring) -> Vec<Vec<(String, f64)>> {
+    let active: Vec<usize> = (0..scoring.weights.len())
+        .filter(|&i| scoring.weights[i].1 > 0.0)
+        .collect();
+    if scoring.mode != ObjectiveMode::Pareto || active.len() < 2 {
+        return vec![scoring.weights.clone()];
+    }
+    let n = active.len();
+    let lambdas: Vec<Vec<f64>> = if n == 2 {
+        [0.0, 0.25, 0.5, 0.75, 1.0]
+            .iter()
+            .map(|t| vec![1.0 - t, *t])
+            .collect()
+    } else {
+        let mut l: Vec<Vec<f64>> = (0..n)
+            .map(|k| (0..n).map(|j| f64::from(u8::from(j == k))).collect())
+            .collect();
+        l.push(vec![1.0 / n as f64; n]);
+        l
+    };
+    lambdas
+        .iter()
+        .map(|lam| {
+            let mut w = scoring.weights.clone();
+            for (j, &i) in active.iter().enumerate() {
+                w[i].1 *= n as f64 * lam[j];
+            }
+            w
+        })
+        .collect()
+}
+
+/// The per-pattern search of one scalarization on `session` (its whole limit).
+fn search_patterns(
+    session: &mut Session<'_>,
+    settings: &OptimizerSection,
+    seed: u64,
+    local_settings: &LocalSettings,
+    stats: &mut SurrogateStats,
+    scalarization: usize,
+) -> Result<Vec<PatternSummary>> {
+    let levels = session.scoring().space.pattern_levels();
+    let budget = session.budget;
+    let mut patterns = Vec::new();
+    for (k, pattern) in levels.iter().enumerate() {
+        let start_used = session.used();
+        let share = (budget - start_used) / (levels.len() - k);
+        session.limit = start_used + share;
+        let p = pattern.as_deref();
+        let d = session.scoring().space.active(p).len();
+        let seed = seed.wrapping_add(k as u64);
+        let converged = match settings.method {
+            Method::NelderMead => {
+                local::local_search(session, p, &vec![0.5; d], local_settings, stats)?
+            }
+            Method::ParticleSwarm => global::particle_swarm(
+                session,
+                p,
+                d,
+                settings.particles,
+                seed,
+                local_settings,
+                stats,
+            )?,
+            Method::MultiStart => {
+                global::multi_start(session, p, d, settings.starts, seed, local_settings, stats)?
+            }
+        };
+        let best_objective = session
+            .records(p)
+            .filter(|r| r.score.feasible)
+            .map(|r| r.score.objective)
+            .fold(None, |b: Option<f64>, v| Some(b.map_or(v, |b| b.min(v))));
+        patterns.push(PatternSummary {
+            pattern: pattern.clone(),
+            scalarization,
+            evaluations: session.used() - start_used,
+            best_objective,
+            converged,
+        });
+    }
+    Ok(patterns)
+}
+
 /// Runs the optimizer of `settings` on `scoring`'s space with `evaluator`; `observer` sees
 /// every evaluation as it is made.
+///
+/// In Pareto mode the search budget is split equally over the [`scalarizations`] (each a
+/// whole per-pattern search, seeds `seed + 1000 s`); the observer sees each record scored
+/// with the scalarization that made it, and the returned history is rescored with the plan's
+/// weights.
 pub fn optimize(
     scoring: &Scoring,
     settings: &OptimizerSection,
@@ -114,68 +214,57 @@ pub fn optimize(
         0
     };
     let search_budget = settings.budget - confirm;
-    let levels = scoring.space.pattern_levels();
-    let mut session = Session::new(
-        evaluator,
-        scoring,
-        settings.budget,
-        settings.screen_fidelity,
-        observer,
-    );
     let local_settings = LocalSettings {
         tolerance: settings.tolerance,
         surrogate: settings.surrogate,
         initial_size: local::MAX_SIZE,
     };
+    let weight_sets = scalarizations(scoring);
     let mut stats = SurrogateStats::default();
     let mut patterns = Vec::new();
-    for (k, pattern) in levels.iter().enumerate() {
-        let start_used = session.used();
-        let share = (search_budget - start_used) / (levels.len() - k);
-        session.limit = start_used + share;
-        let p = pattern.as_deref();
-        let d = scoring.space.active(p).len();
-        let seed = settings.seed.wrapping_add(k as u64);
-        let converged = match settings.method {
-            Method::NelderMead => {
-                local::local_search(&mut session, p, &vec![0.5; d], &local_settings, &mut stats)?
-            }
-            Method::ParticleSwarm => global::particle_swarm(
-                &mut session,
-                p,
-                d,
-                settings.particles,
-                seed,
-                &local_settings,
-                &mut stats,
-            )?,
-            Method::MultiStart => global::multi_start(
-                &mut session,
-                p,
-                d,
-                settings.starts,
-                seed,
-                &local_settings,
-                &mut stats,
-            )?,
+    let mut history: Vec<Record> = Vec::new();
+    for (s, weights) in weight_sets.iter().enumerate() {
+        let sc = Scoring {
+            weights: weights.clone(),
+            ..scoring.clone()
         };
-        let best_objective = session
-            .records(p)
-            .filter(|r| r.score.feasible)
-            .map(|r| r.score.objective)
-            .fold(None, |b: Option<f64>, v| Some(b.map_or(v, |b| b.min(v))));
-        patterns.push(PatternSummary {
-            pattern: pattern.clone(),
-            evaluations: session.used() - start_used,
-            best_objective,
-            converged,
-        });
+        let share = (search_budget - history.len()) / (weight_sets.len() - s);
+        let mut session = Session::new(
+            evaluator,
+            &sc,
+            share,
+            settings.screen_fidelity,
+            &mut *observer,
+        )
+        .with_offset(history.len());
+        let seed = settings.seed.wrapping_add(1000 * s as u64);
+        patterns.extend(search_patterns(
+            &mut session,
+            settings,
+            seed,
+            &local_settings,
+            &mut stats,
+            s,
+        )?);
+        history.extend(session.into_history());
     }
-    // Confirmation of the leaders.
-    session.limit = settings.budget;
+    if weight_sets.len() > 1 {
+        for r in &mut history {
+            if let Some(e) = &r.evaluation {
+                r.score = scoring.score(&r.design, e);
+            }
+        }
+        for p in &mut patterns {
+            p.best_objective = history
+                .iter()
+                .filter(|r| r.design.pattern == p.pattern && r.score.feasible)
+                .map(|r| r.score.objective)
+                .fold(None, |b: Option<f64>, v| Some(b.map_or(v, |b| b.min(v))));
+        }
+    }
+    // Confirmation of the leaders (distinct designs).
     if confirm > 0 {
-        let mut leaders: Vec<&Record> = session
-            .history()
+        let mut leaders: Vec<&Record> = history
             .iter()
             .filter(|r| r.score.feasible && r.fidelity == settings.screen_fidelity)
             .collect();
@@ -185,16 +274,25 @@ pub fn optimize(
                 .total_cmp(&b.score.objective)
                 .then(a.number.cmp(&b.number))
         });
+        leaders.dedup_by(|a, b| a.design == b.design);
         let picks: Vec<(Option<String>, Vec<f64>)> = leaders
             .iter()
             .take(confirm)
             .map(|r| (r.design.pattern.clone(), r.unit.clone()))
             .collect();
+        let mut session = Session::new(
+            evaluator,
+            scoring,
+            confirm,
+            settings.confirm_fidelity,
+            &mut *observer,
+        )
+        .with_offset(history.len());
         for (p, u) in picks {
             session.eval_at(p.as_deref(), &u, Phase::Confirm, settings.confirm_fidelity);
         }
+        history.extend(session.into_history());
     }
-    let history = session.into_history();
     let pick = |fid: Fidelity| {
         history
             .iter()
@@ -274,5 +372,6 @@ pub fn optimize(
         pareto,
         pareto_objectives,
         surrogate: stats,
+        scalarizations: weight_sets,
     })
 }

@@ -70,6 +70,7 @@ pub struct Session<'a> {
     /// Fidelity of search evaluations.
     pub fidelity: Fidelity,
     history: Vec<Record>,
+    offset: usize,
     cache: HashMap<(Option<String>, Vec<u64>, Fidelity), usize>,
 }
 
@@ -90,8 +91,16 @@ impl<'a> Session<'a> {
             limit: budget,
             fidelity,
             history: Vec::new(),
+            offset: 0,
             cache: HashMap::new(),
         }
+    }
+
+    /// Numbers this session's records after `offset` earlier evaluations (for several
+    /// sessions making one history).
+    pub fn with_offset(mut self, offset: usize) -> Self {
+        self.offset = offset;
+        self
     }
 
     /// Evaluator calls made so far.
@@ -179,7 +188,7 @@ impl<'a> Session<'a> {
             }
         };
         let record = Record {
-            number: self.history.len() + 1,
+            number: self.offset + self.history.len() + 1,
             phase,
             fidelity,
             design,
