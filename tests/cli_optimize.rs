@@ -1,6 +1,6 @@
 //! Command-line contract of `cimt optimize` and `cimt doe`: the shipped analytic plans reach
 //! their known optima and write their files, bad plans exit 2 naming the field, a
-//! problem-file plan stops with exit 1 until the simulation evaluator is connected, shards
+//! problem-file plan runs the coupled simulation, shards
 //! merged equal the whole run, and the same plan gives the same history.
 
 use std::path::{Path, PathBuf};
@@ -212,9 +212,21 @@ budget = 80
     assert!(out.join("pareto.png").exists());
 }
 
+/// A problem-file plan runs the coupled simulation: a 2-level full factorial over the sine
+/// wavelength (15 and 30 µm) on the paper case with a small grid (6 positions, 128 nodes,
+/// 1000 RK4 steps per mesh period) writes two converged rows whose mean friction lies in the
+/// lubricated-steel band 0.01–0.12.
 #[test]
-fn problem_file_plans_wait_for_the_simulation_evaluator() {
+fn problem_file_plans_run_the_coupled_simulation() {
     let dir = tempfile::tempdir().unwrap();
+    let base = std::fs::read_to_string(root().join("problems/paper-case.toml"))
+        .unwrap()
+        .replace(
+            "coupling_tolerance = 1.0e-5",
+            "coupling_tolerance = 1.0e-5\nnx = 128\nehl_positions = 6\nsteps_per_mesh_period = 1000",
+        );
+    let base_path = dir.path().join("base.toml");
+    std::fs::write(&base_path, base).unwrap();
     let p = dir.path().join("paper.toml");
     std::fs::write(
         &p,
@@ -223,18 +235,32 @@ fn problem_file_plans_wait_for_the_simulation_evaluator() {
 [problem]
 file = "{}"
 [space]
-patterns = ["sine", "semi-ellipse"]
-variables = [ {{ name = "texture.wavelength", lower = 10e-6, upper = 80e-6 }} ]
+patterns = ["sine"]
+variables = [ {{ name = "texture.wavelength", lower = 15e-6, upper = 30e-6 }} ]
 [objectives]
 weights = {{ mean_friction = 1.0 }}
+[doe]
+kind = "full-factorial"
+levels = 2
 "#,
-            root().join("problems/paper-case.toml").display()
+            base_path.display()
         ),
     )
     .unwrap();
-    let out = cimt(&["optimize", &s(&p), "-o", &s(&dir.path().join("o"))]);
-    assert_eq!(out.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("simulation evaluator not connected"));
+    let out_dir = dir.path().join("o");
+    let out = cimt(&["doe", &s(&p), "-o", &s(&out_dir)]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(out_dir.join("results.csv")).unwrap();
+    let mut rows = text.lines();
+    let header: Vec<&str> = rows.next().unwrap().split(',').collect();
+    let col = |n: &str| header.iter().position(|h| *h == n).unwrap();
+    let rows: Vec<Vec<&str>> = rows.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 2);
+    for r in &rows {
+        assert_eq!(r[col("converged")], "true", "{r:?}");
+        let mu: f64 = r[col("mean_friction")].parse().unwrap();
+        assert!((0.01..=0.12).contains(&mu), "{mu}");
+    }
 }
 
 #[test]

@@ -44,20 +44,17 @@ pub struct OptimizeArgs {
     pub no_progress: bool,
 }
 
-/// The evaluator of a plan with `[problem] file`: the coupled gear–TEHL simulation.
-///
-/// THE HOOK FOR THE SIMULATION: replace the body with the `SimulationEvaluator` built from
-/// `plan` (fixed fields, fidelities) and the validated base problem document `base`. Until
-/// then a problem-file plan stops here with exit status 1.
+/// The evaluator of a plan with `[problem] file`: the coupled gear–TEHL simulation
+/// ([`cimt::optimize::simulation::SimulationEvaluator`]) on the validated base problem
+/// document `base` with the plan's design space.
 pub fn simulation_evaluator(plan: &Plan, base: &toml::Table) -> anyhow::Result<Box<dyn Evaluator>> {
-    let _ = (plan, base);
-    Err(RunFailed(
-        "simulation evaluator not connected: problem-file plans need the coupled gear-TEHL \
-         simulation (`cimt simulate`), which is not wired into the optimizer yet; analytic \
-         plans ([problem] analytic = ...) run now"
-            .into(),
-    )
-    .into())
+    Ok(Box::new(
+        cimt::optimize::simulation::SimulationEvaluator::new(
+            plan.design_space(),
+            base.clone(),
+            None,
+        ),
+    ))
 }
 
 /// The base problem document of a problem-file plan, validated (bad files are exit 2).

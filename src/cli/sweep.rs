@@ -70,10 +70,7 @@ const METRICS: [&str; 23] = [
 ];
 
 fn metric_cells(m: &CoupledMetrics) -> Vec<String> {
-    let mut v = vec![
-        m.converged.to_string(),
-        m.coupling_iterations.to_string(),
-    ];
+    let mut v = vec![m.converged.to_string(), m.coupling_iterations.to_string()];
     for x in [
         m.mean_friction,
         m.mean_friction_force,
@@ -127,8 +124,8 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     header.push("seconds".into());
     header.push("error".into());
     let path = args.output.join("results.csv");
-    let file = std::fs::File::create(&path)
-        .with_context(|| format!("creating {}", path.display()))?;
+    let file =
+        std::fs::File::create(&path).with_context(|| format!("creating {}", path.display()))?;
     let writer = Mutex::new(csv::Writer::from_writer(file));
     writer
         .lock()
@@ -177,10 +174,18 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
                     }
                 }
                 row.push(started.elapsed().as_secs_f64().to_string());
-                row.push(outcome.as_ref().err().map(|e| e.to_string()).unwrap_or_default());
+                row.push(
+                    outcome
+                        .as_ref()
+                        .err()
+                        .map(|e| e.to_string())
+                        .unwrap_or_default(),
+                );
                 if let Ok(mut w) = writer.lock() {
                     // Written and flushed as each point finishes: a killed sweep keeps them.
-                    let _ = w.write_record(&row).and_then(|_| w.flush().map_err(Into::into));
+                    let _ = w
+                        .write_record(&row)
+                        .and_then(|_| w.flush().map_err(Into::into));
                 }
                 bar.inc(1);
                 bar.set_message(describe(p));
@@ -199,7 +204,10 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     let bytes = sorted.into_inner().map_err(|e| anyhow::anyhow!("{e}"))?;
     cimt::io::write_atomic(&path, |w| w.write_all(&bytes))?;
     write_plots(&args.output, &plan, &rows)?;
-    let failed = rows.iter().filter(|r| r[plan.fields.len() + 1] != "true").count();
+    let failed = rows
+        .iter()
+        .filter(|r| r[plan.fields.len() + 1] != "true")
+        .count();
     eprintln!(
         "{} points, {} converged; wrote {}",
         rows.len(),
@@ -220,18 +228,22 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
 /// the other fields.
 fn write_plots(dir: &Path, plan: &SweepPlan, rows: &[Vec<String>]) -> anyhow::Result<()> {
     let nf = plan.fields.len();
-    let Some(xf) = plan
-        .fields
-        .iter()
-        .position(|f| f.values.iter().all(|v| v.as_float().is_some() || v.as_integer().is_some()))
-    else {
+    let Some(xf) = plan.fields.iter().position(|f| {
+        f.values
+            .iter()
+            .all(|v| v.as_float().is_some() || v.as_integer().is_some())
+    }) else {
         return Ok(());
     };
     let col = |m: &str| nf + 1 + METRICS.iter().position(|x| *x == m).unwrap_or(0);
     let xs: Vec<f64> = plan.fields[xf]
         .values
         .iter()
-        .map(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)).unwrap_or(f64::NAN))
+        .map(|v| {
+            v.as_float()
+                .or_else(|| v.as_integer().map(|i| i as f64))
+                .unwrap_or(f64::NAN)
+        })
         .collect();
     let xname = &plan.fields[xf].name;
     for (metric, label) in [

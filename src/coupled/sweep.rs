@@ -258,8 +258,11 @@ impl SweepPlan {
                 .unwrap_or_else(|| self.base.clone()),
             None => self.base.clone(),
         };
-        let rest: Vec<(String, toml::Value)> =
-            point.iter().filter(|(n, _)| n != "problem").cloned().collect();
+        let rest: Vec<(String, toml::Value)> = point
+            .iter()
+            .filter(|(n, _)| n != "problem")
+            .cloned()
+            .collect();
         apply_fields(&mut doc, &rest)?;
         let text = toml::to_string(&doc).map_err(|e| CimtError::Parse {
             what: "sweep point".into(),
@@ -305,6 +308,13 @@ mod tests {
         let v = r.values(0).unwrap();
         assert_eq!(v.len(), 7);
         assert!((v[3] - 20e-6).abs() < 1e-18);
-        assert!(RangeSpec { steps: 1, ..r.clone() }.values(0).is_err());
+        assert!(
+            RangeSpec {
+                steps: 1,
+                ..r.clone()
+            }
+            .values(0)
+            .is_err()
+        );
     }
 }

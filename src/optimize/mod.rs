@@ -24,8 +24,8 @@
 //! [`space::DesignSpace::problem`], runs the model of the requested [`evaluator::Fidelity`]
 //! and returns the figures named in [`plan::SIMULATION_OBJECTIVES`] (plus
 //! [`plan::SCUFFING_SAFETY`] when the plan sets `min_scuffing_safety`) in
-//! [`evaluator::Evaluation::objectives`]; the command line takes it from
-//! `cli::optimize::simulation_evaluator`.
+//! [`evaluator::Evaluation::objectives`]: that is [`simulation::SimulationEvaluator`], which
+//! the command line takes from `cli::optimize::simulation_evaluator`.
 
 pub mod constraints;
 pub mod doe;
@@ -38,6 +38,7 @@ pub mod runner;
 pub mod score;
 pub mod search;
 pub mod session;
+pub mod simulation;
 pub mod slices;
 pub mod space;
 pub mod surrogate;
