@@ -249,7 +249,11 @@ levels = 2
     .unwrap();
     let out_dir = dir.path().join("o");
     let out = cimt(&["doe", &s(&p), "-o", &s(&out_dir)]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let text = std::fs::read_to_string(out_dir.join("results.csv")).unwrap();
     let mut rows = text.lines();
     let header: Vec<&str> = rows.next().unwrap().split(',').collect();

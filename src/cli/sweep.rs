@@ -253,7 +253,7 @@ fn write_plots(dir: &Path, plan: &SweepPlan, rows: &[Vec<String>]) -> anyhow::Re
         ("contact_load_ratio_mean", "asperity load ratio"),
         ("flash_temperature_max", "max flash temperature rise (K)"),
     ] {
-        let mut plot = LinePlot::new(&format!("{metric} over {xname}"), xname, label, xs.clone());
+        let mut plot = LinePlot::new(format!("{metric} over {xname}"), xname, label, xs.clone());
         // Group rows by the other fields' values.
         let mut groups: Vec<(String, Vec<f64>)> = Vec::new();
         for r in rows {
