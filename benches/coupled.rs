@@ -1,0 +1,65 @@
+//! Benchmarks of the coupled gear–TEHL simulation: the whole Fig. 3 loop on the paper case
+//! (Case 2 texture and smooth) at the shipped settings (24 positions, 256 nodes, 4000 RK4
+//! steps per mesh period), and one position's thermal mixed EHL solve (cold and warm).
+//! The closing notes report these with the machine's core count.
+use cimt::coupled::{ContactModel, LineTehl, LineTehlOptions, PositionInput, simulate_problem};
+use cimt::gear::GearPair;
+use cimt::problem::Problem;
+use cimt::texture::TextureSpec;
+use criterion::{Criterion, criterion_group, criterion_main};
+use std::hint::black_box;
+
+fn bench(c: &mut Criterion) {
+    let mut g = c.benchmark_group("coupled");
+    g.sample_size(10);
+    let textured = Problem::paper_case();
+    let mut smooth = textured.clone();
+    smooth.texture.spec = TextureSpec::Smooth;
+    for (name, problem) in [("paper_case_case2", &textured), ("paper_case_smooth", &smooth)] {
+        g.bench_function(format!("simulate_{name}_24_positions_256_nodes"), |b| {
+            b.iter(|| {
+                let r = simulate_problem(
+                    black_box(problem),
+                    LineTehlOptions::of(problem),
+                    None,
+                    &|_| {},
+                )
+                .unwrap();
+                assert!(r.residual_converged);
+                r
+            })
+        });
+    }
+    // One position half-way between B and the pitch point, static single-pair load.
+    let pair = GearPair::new(textured.gear_pair_spec().unwrap()).unwrap();
+    let s = 0.5 * pair.s_b;
+    let p = pair.point(s, 1000.0);
+    let input = PositionInput {
+        s,
+        force: 500.0 / pair.base_radius[0],
+        face_width: pair.spec.face_width,
+        radius: p.reduced_radius,
+        u1: p.u1,
+        u2: p.u2,
+    };
+    let model = LineTehl::new(&textured, LineTehlOptions::of(&textured)).unwrap();
+    let (_, state) = model.solve(&input, None).unwrap();
+    g.bench_function("position_thermal_case2_cold", |b| {
+        b.iter(|| model.solve(black_box(&input), None).unwrap())
+    });
+    let near = PositionInput {
+        force: input.force * 1.001,
+        ..input
+    };
+    g.bench_function("position_thermal_case2_warm_0.1pct_load_change", |b| {
+        b.iter(|| model.solve(black_box(&near), state.as_ref()).unwrap())
+    });
+    g.finish();
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().without_plots();
+    targets = bench
+}
+criterion_main!(benches);

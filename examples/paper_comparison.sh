@@ -1,0 +1,14 @@
+#!/bin/sh
+# Regenerates docs/paper-comparison.md: runs the paper's study (Sect. 4.1, Figs. 12-13,
+# Table 3) with the shipped sweep files and writes the comparison. About 15 minutes on 2 cores.
+# Usage: sh examples/paper_comparison.sh [OUT_DIR]   (default out/paper-study)
+set -e
+OUT=${1:-out/paper-study}
+cargo build --release
+CIMT=target/release/cimt
+mkdir -p "$OUT"
+# The sweeps exit 1 when a point does not converge; the rows say so and the report shows it.
+$CIMT sweep problems/sweeps/table3-damping.toml -o "$OUT/table3" --quiet || true
+$CIMT sweep problems/sweeps/fig13-rq-torque.toml -o "$OUT/fig13" --quiet || true
+$CIMT sweep problems/sweeps/fig12-wavelength.toml -o "$OUT/fig12" --quiet || true
+python3 examples/paper_comparison.py "$OUT" docs/paper-comparison.md
