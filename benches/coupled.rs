@@ -15,7 +15,10 @@ fn bench(c: &mut Criterion) {
     let textured = Problem::paper_case();
     let mut smooth = textured.clone();
     smooth.texture.spec = TextureSpec::Smooth;
-    for (name, problem) in [("paper_case_case2", &textured), ("paper_case_smooth", &smooth)] {
+    for (name, problem) in [
+        ("paper_case_case2", &textured),
+        ("paper_case_smooth", &smooth),
+    ] {
         g.bench_function(format!("simulate_{name}_24_positions_256_nodes"), |b| {
             b.iter(|| {
                 let r = simulate_problem(

@@ -1,0 +1,108 @@
+//! `cimt sweep`: a small sweep through the binary, bad plans, and the shipped sweep files.
+
+use std::path::Path;
+use std::process::Command;
+
+use cimt::coupled::sweep::SweepPlan;
+
+fn cimt() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_cimt"))
+}
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The smooth paper case (6 positions, 128 nodes, 1000 RK4 steps per mesh period) at 400 and
+/// 600 N m: two converged rows, and the mean mesh force follows the torque (its ratio within
+/// 2 % of 600/400).
+#[test]
+fn torque_sweep_writes_one_converged_row_per_point() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = std::fs::read_to_string(root().join("problems/paper-smooth.toml"))
+        .unwrap()
+        .replace(
+            "coupling_tolerance = 1.0e-5",
+            "coupling_tolerance = 1.0e-5\nnx = 128\nehl_positions = 6\nsteps_per_mesh_period = 1000",
+        );
+    std::fs::write(dir.path().join("base.toml"), base).unwrap();
+    let plan = dir.path().join("sweep.toml");
+    std::fs::write(
+        &plan,
+        "problem = \"base.toml\"\n[[field]]\nname = \"operating.torque\"\nvalues = [400.0, 600.0]\n",
+    )
+    .unwrap();
+    let out_dir = dir.path().join("o");
+    let out = cimt()
+        .arg("sweep")
+        .arg(&plan)
+        .arg("-o")
+        .arg(&out_dir)
+        .arg("--quiet")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(out_dir.join("results.csv")).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |n: &str| header.iter().position(|h| *h == n).unwrap();
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 2);
+    assert_eq!(rows[0][col("index")], "0");
+    assert_eq!(rows[1][col("operating.torque")], "600.0");
+    for r in &rows {
+        assert_eq!(r[col("converged")], "true");
+    }
+    let f = |k: usize| rows[k][col("dmf_mean")].parse::<f64>().unwrap();
+    assert!((f(1) / f(0) - 1.5).abs() < 0.03, "{} {}", f(0), f(1));
+    assert!(out_dir.join("sweep_mean_friction.svg").is_file());
+}
+
+/// A misspelt field and an empty range exit 2 naming them.
+#[test]
+fn bad_sweep_plans_exit_2_naming_the_field() {
+    let dir = tempfile::tempdir().unwrap();
+    for (text, needle) in [
+        (
+            "problem = \"PAPER\"\n[[field]]\nname = \"texture.wavelenght\"\nvalues = [1e-5]\n",
+            "wavelenght",
+        ),
+        (
+            "problem = \"PAPER\"\n[[field]]\nname = \"texture.wavelength\"\nrange = { from = 1e-5, to = 2e-5, steps = 1 }\n",
+            "field[0].range.steps",
+        ),
+    ] {
+        let plan = dir.path().join("bad.toml");
+        let paper = root().join("problems/paper-case.toml");
+        std::fs::write(&plan, text.replace("PAPER", paper.to_str().unwrap())).unwrap();
+        let out = cimt()
+            .arg("sweep")
+            .arg(&plan)
+            .arg("-o")
+            .arg(dir.path().join("o"))
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2));
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(stderr.contains(needle), "{stderr}");
+    }
+}
+
+/// Every shipped sweep parses and every point's problem validates.
+#[test]
+fn shipped_sweeps_load() {
+    let mut n = 0;
+    for entry in std::fs::read_dir(root().join("problems/sweeps")).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            let plan = SweepPlan::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            assert!(!plan.points().is_empty());
+            n += 1;
+        }
+    }
+    assert_eq!(n, 3);
+}
