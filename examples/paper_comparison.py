@@ -77,20 +77,19 @@ def main(out, target):
     have = all(c in by for c in cases) and "smooth" in by
     findings = []
     if have:
-        d = [num(by[c], "damping_C") for c in cases]
-        ds = num(by["smooth"], "damping_C")
-        findings.append((
-            "damping rises from Case 1 to 3 and is highest for smooth",
-            d[0] < d[1] < d[2] and ds > max(d),
-            "C_m at C: " + ", ".join("{} {:.0f}".format(c, v) for c, v in zip(cases, d)) + ", smooth {:.0f}".format(ds),
-        ))
+        for p in "BCD":
+            d = [num(by[c], "damping_" + p) for c in cases]
+            ds = num(by["smooth"], "damping_" + p)
+            nums = "C_m at {}: ".format(p) + ", ".join(
+                "{} {:.0f}".format(c.split(" ")[0] + " " + c.split(" ")[1], v) for c, v in zip(cases, d)
+            ) + ", smooth {:.0f}".format(ds)
+            findings.append(("damping at {} rises from Case 1 to 3".format(p), d[0] < d[1] < d[2], nums))
+            findings.append(("damping at {} is highest for smooth".format(p), ds > max(d), nums))
         f = [num(by[c], "mean_friction") for c in cases]
         fs = num(by["smooth"], "mean_friction")
-        findings.append((
-            "friction falls from Case 1 to 3 and is lowest for smooth",
-            f[0] > f[1] > f[2] and fs < min(f),
-            "mean mu: " + ", ".join("{} {:.4f}".format(c, v) for c, v in zip(cases, f)) + ", smooth {:.4f}".format(fs),
-        ))
+        nums = "mean mu: " + ", ".join("{} {:.4f}".format(c, v) for c, v in zip(cases, f)) + ", smooth {:.4f}".format(fs)
+        findings.append(("friction falls from Case 1 to 3", f[0] > f[1] > f[2], nums))
+        findings.append(("friction is lowest for smooth", fs < min(f), nums))
         o = [num(by[c], "oloa_rms") for c in cases]
         findings.append((
             "OLOA vibration falls from Case 1 to 3",
@@ -154,6 +153,12 @@ def main(out, target):
         "- At 256 nodes a 20 um wavelength has about 5 nodes: the rough cases are under-resolved and",
         "  their minimum films go negative at most positions (the runs warn). Case 3's rounded",
         "  crests are flattened and keep a positive film, so its asperity load is zero here.",
+        "- Friction: at these pressures the Ree-Eyring film shear without a limiting shear stress",
+        "  gives film friction coefficients of 0.08-0.12 near the pitch point, about mu_b = 0.1, so",
+        "  asperity contact (mu_b p) does not raise the friction: Case 1, with the largest",
+        "  asperity load, has the lowest mean friction here. The paper's ordering needs a film",
+        "  friction well below mu_b (a limiting shear stress, `lubricant.limiting_shear_coeff`,",
+        "  or stronger thermal thinning); it is off in the shipped files, as in the paper.",
         "- The paper does not state its inlet temperature, thermal constants, Roelands S0, nor how",
         "  it bounds C_m at the pitch point; the values assumed are in the problem files.",
         "- Table 3's damping at the pitch point depends on how pure rolling is treated; Eq. 25 itself",
