@@ -112,9 +112,14 @@ def main(out, target):
         for L in ls:
             vals = []
             for c in cases:
-                m = [num(r, "mean_friction") for r in f12 if name_of(r["problem"]) == c and abs(num(r, "texture.wavelength") - L) < 1e-12]
-                vals.append("{:.4f}".format(m[0]) if m else "-")
+                m = [(num(r, "mean_friction"), r["converged"]) for r in f12 if name_of(r["problem"]) == c and abs(num(r, "texture.wavelength") - L) < 1e-12]
+                vals.append(("{:.4f}".format(m[0][0]) + ("" if m[0][1] == "true" else " (not converged)")) if m else "-")
             lines.append("| {:.1f} | ".format(L * 1e6) + " | ".join(vals) + " |")
+        lines.append("")
+        lines.append(
+            "256 nodes over the contact: about 2 nodes per wavelength at L = 8 um and 8 at 32 um, so"
+            " the short wavelengths are not resolved (see below)."
+        )
         lines.append("")
         for c in cases[1:]:
             pts = sorted((num(r, "texture.wavelength"), num(r, "mean_friction")) for r in f12 if name_of(r["problem"]) == c)
