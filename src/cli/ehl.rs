@@ -8,6 +8,7 @@ use anyhow::Context;
 use clap::Args;
 use serde::Serialize;
 
+use cimt::coupled::{THERMAL_MAX_ITERATIONS, THERMAL_RELAXATION};
 use cimt::gear::GearPair;
 use cimt::io::plot::LinePlot;
 use cimt::lubrication::iso_scuffing::{
@@ -23,14 +24,6 @@ use cimt::problem::{ContactKind, Model, Problem};
 use cimt::texture::TextureSpec;
 
 use super::{RunFailed, UsageError};
-
-/// Under-relaxation of the temperature update of the thermal coupling. The library default
-/// 0.7 oscillates at the sliding-dominated ends of the path of the paper case (A, E: a 50 K
-/// swing after 20 iterations, smooth); 0.5 converges smooth but still oscillates (30–40 K)
-/// with the Case 2 texture; 0.3 converges everywhere on A–E in 11–19 iterations.
-const THERMAL_RELAXATION: f64 = 0.3;
-/// Maximum thermal coupling iterations.
-const THERMAL_MAX_ITERATIONS: usize = 60;
 
 /// The choices `cimt ehl --help` states after the options.
 const AFTER_HELP: &str = "\

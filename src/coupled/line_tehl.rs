@@ -12,8 +12,10 @@ use crate::texture::TextureSpec;
 
 use super::contact_model::{ContactModel, PositionInput, PositionOutput};
 
-/// Under-relaxation of the temperature update of the thermal coupling (the value `cimt ehl`
-/// uses: 0.7 and 0.5 oscillate at the sliding-dominated ends A and E of the paper case).
+/// Under-relaxation of the temperature update of the thermal coupling of a gear contact (also
+/// `cimt ehl`'s). The library default 0.7 oscillates at the sliding-dominated ends A and E of
+/// the paper case (a 50 K swing after 20 iterations, smooth); 0.5 converges smooth but still
+/// oscillates (30–40 K) with the Case 2 texture; 0.3 converges on A–E in 11–19 iterations.
 pub const THERMAL_RELAXATION: f64 = 0.3;
 /// Convergence of the thermal coupling per position, K (tighter than the library's 0.2 K:
 /// the coupled loop compares mesh forces to 1e-5).

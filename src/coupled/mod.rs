@@ -24,7 +24,9 @@ mod simulation;
 pub mod sweep;
 
 pub use contact_model::{ContactModel, FixedFriction, PositionInput, PositionOutput};
-pub use line_tehl::{LineTehl, LineTehlOptions};
+pub use line_tehl::{
+    LineTehl, LineTehlOptions, THERMAL_MAX_ITERATIONS, THERMAL_RELAXATION, THERMAL_TOLERANCE,
+};
 pub use metrics::{CoupledMetrics, coupled_settings, simulate_problem};
 pub use simulation::{
     CoupledProgress, CoupledResult, CoupledSettings, StageSeconds, WarmStart, damping_limit,
