@@ -266,15 +266,10 @@ fn write_plots(dir: &Path, plan: &SweepPlan, rows: &[Vec<String>]) -> anyhow::Re
             } else {
                 key.join(", ")
             };
-            let xi = xs
-                .iter()
-                .position(|x| x.to_string() == r[xf + 1] || format!("{x}") == r[xf + 1])
-                .or_else(|| {
-                    r[xf + 1]
-                        .parse::<f64>()
-                        .ok()
-                        .and_then(|v| xs.iter().position(|x| (x - v).abs() <= 1e-12 * x.abs()))
-                });
+            let xi = r[xf + 1]
+                .parse::<f64>()
+                .ok()
+                .and_then(|v| xs.iter().position(|x| (x - v).abs() <= 1e-12 * x.abs()));
             let y = r[col(metric)].parse::<f64>().unwrap_or(f64::NAN);
             let g = match groups.iter().position(|g| g.0 == key) {
                 Some(g) => g,
