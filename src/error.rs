@@ -58,6 +58,9 @@ pub enum CimtError {
         /// Requested tolerance.
         tolerance: f64,
     },
+    /// A numerical kernel failed (a singular factorization, an allocation of a factor).
+    #[error("numerical failure: {0}")]
+    Numerical(String),
 }
 
 impl CimtError {

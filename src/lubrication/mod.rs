@@ -10,11 +10,15 @@
 //! * [`thermal`]: surface flash temperature from the frictional heat (Jaeger/Blok);
 //! * [`iso_scuffing`]: the flash-temperature scuffing rating of ISO/TS 6336-20 (Blok's method as
 //!   the standard states it), to set beside the field result.
+//! * [`area`]: the strip model and the point contact (x and y) by Newton–Krylov on one code
+//!   path, with [`krylov`] (GMRES) as its inner solver;
 //! * [`transient`]: moving flank textures, time marching over a window (means and spread).
 
+pub mod area;
 pub mod deformation;
 pub mod film_formulas;
 pub mod iso_scuffing;
+pub mod krylov;
 pub mod line;
 pub mod rheology;
 pub mod thermal;

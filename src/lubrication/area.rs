@@ -1,0 +1,1562 @@
+//! EHL of a contact resolved in x and y: the strip model (line geometry, periodic in y over a
+//! few texture periods) and the point contact (ball on disc, non-periodic), by a semismooth
+//! Newton–Krylov method on the unified Reynolds and load equations.
+//!
+//! # Equations
+//! Steady or implicit-Euler Reynolds (paper Eq. 14) in units `X = x/b`, `Y = y/b`, `P = p/p_H`,
+//! `H = h R/b^2` (`b` the Hertz half-width or radius, `R` the reduced radius in x):
+//! `d/dX(eps dP/dX) + d/dY(eps dP/dY) - d(rho_bar H)/dX - d(rho_bar H)/dT = 0`,
+//! `eps = rho_bar H^3/(eta_bar lambda)`, `lambda = 12 eta0 u_e R^2/(b^3 p_H)`,
+//! `H = H0 + geometry + V + delta R/b^2`, `p >= 0` (complementarity, as in the line solver),
+//! and the load balance (Eq. 19) `Σ P dX dY = W`. The geometry is `X^2/2 + (R/R_y) Y^2/2`
+//! for a point contact and `X^2/2` for the strip. Unified (Hu & Zhu 2000): where the film
+//! vanishes the Poiseuille terms drop out.
+//!
+//! # Discretization
+//! Cell-centred nodes; Poiseuille terms by central differences with `eps` averaged to the cell
+//! faces, the Couette and squeeze terms by upwind differences in x (the line solver's scheme).
+//! Point contact: `P = 0` on all four sides. Strip: `P = 0` at both x ends, periodic in y.
+//! The elastic deformation `V` is the contact engine's DC-FFT operator
+//! ([`FftDeformation`]: Love's rectangles, isolated; periodic in y for the strip).
+//!
+//! # Why Newton–Krylov
+//! The line solver's dense Newton is not an option in 2-D (`N^2` unknowns, dense Jacobian).
+//! Point relaxation stalls in the Hertz zone, where `eps/dX^2 -> 0` and the equation becomes
+//! the first-kind integral equation `d(rho H)/dX = 0`; Hu & Zhu's semi-system cure is to keep
+//! the deformation's near-diagonal influence coefficients in the linearization. Here that
+//! *locally truncated* Jacobian (the kernel kept within `window` cells of every stencil node)
+//! is factorized by a sparse LU (faer, COLAMD ordering) and used as the right preconditioner
+//! of GMRES on the exact Newton system, whose products cost one FFT deformation each. So the
+//! Newton steps are exact (quadratic convergence near the solution, the line solver's
+//! semismooth `min(P, -R/d)` treatment of cavitation and its line search), while the
+//! preconditioner carries the stiff local coupling and GMRES the long-range elastic part.
+//! One code path serves both geometries; only the kernel's boundary treatment, the y-boundary
+//! condition and the load unit differ.
+//!
+//! References: Hu & Zhu, Tribol. Trans. 43 (2000) 443–452; Venner & Lubrecht, *Multilevel
+//! methods in lubrication* (2000); Hamrock & Dowson, J. Lubr. Technol. 99 (1977) 264–276.
+
+use faer::Conj;
+use faer::linalg::solvers::SolveCore;
+use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
+use faer::sparse::{SparseColMat, Triplet};
+use faer::{Mat, MatMut};
+use serde::{Deserialize, Serialize};
+
+use super::film_formulas::{
+    PointFilmInputs, hamrock_dowson_point_central, hertz_line, hertz_point, moes_line_central,
+};
+use super::krylov::gmres;
+use super::line::{CouetteScheme, LineContact, Rheology, SolveStatus};
+use super::rheology::{LimitingShear, Lubricant};
+use crate::contact::{Boundary, Deformation, FftDeformation};
+use crate::error::{CimtError, Result};
+
+/// The shape of the gap and the unit of the load.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum AreaGeometry {
+    /// Point (elliptical) contact: gap `x^2/(2 R_x) + y^2/(2 R_y)`, load in N, domain isolated.
+    Point {
+        /// Reduced radius in the rolling direction x, m.
+        radius_x: f64,
+        /// Reduced radius across it, m.
+        radius_y: f64,
+    },
+    /// Strip of a line contact: gap `x^2/(2R)`, load per unit length in N/m, periodic in y
+    /// with period `width`.
+    Strip {
+        /// Reduced radius in x, m.
+        radius: f64,
+        /// Width (y period) of the strip, m.
+        width: f64,
+    },
+}
+
+/// Operating conditions of an area (strip or point) contact. Both surfaces move in +x.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AreaContact {
+    /// Normal load: N for a point contact, N/m for a strip.
+    pub load: f64,
+    /// Gap geometry.
+    pub geometry: AreaGeometry,
+    /// Reduced modulus E', Pa (`2/E' = Σ (1 - nu^2)/E`).
+    pub e_reduced: f64,
+    /// Surface speed of body 1 in +x, m/s.
+    pub u1: f64,
+    /// Surface speed of body 2 in +x, m/s.
+    pub u2: f64,
+    /// The lubricant.
+    pub lubricant: Lubricant,
+    /// Bulk (inlet) temperature, K.
+    pub temperature: f64,
+}
+
+impl AreaContact {
+    /// The strip of width `width` (m) of a line contact.
+    pub fn strip(line: &LineContact, width: f64) -> Self {
+        AreaContact {
+            load: line.load_per_length,
+            geometry: AreaGeometry::Strip {
+                radius: line.radius,
+                width,
+            },
+            e_reduced: line.e_reduced,
+            u1: line.u1,
+            u2: line.u2,
+            lubricant: line.lubricant,
+            temperature: line.temperature,
+        }
+    }
+    /// Entrainment speed `u_e = (u1 + u2)/2`, m/s.
+    pub fn entrainment_speed(&self) -> f64 {
+        0.5 * (self.u1 + self.u2)
+    }
+    /// Sliding speed `u_s = u1 - u2`, m/s.
+    pub fn sliding_speed(&self) -> f64 {
+        self.u1 - self.u2
+    }
+    /// Reduced radius in the rolling direction, m.
+    pub fn radius_x(&self) -> f64 {
+        match self.geometry {
+            AreaGeometry::Point { radius_x, .. } => radius_x,
+            AreaGeometry::Strip { radius, .. } => radius,
+        }
+    }
+    /// Hertz length scale `b` (half-width or contact radius, m) and peak pressure `p_H` (Pa).
+    /// An elliptical contact is scaled by the circle of radius `sqrt(R_x R_y)`.
+    pub fn hertz_scales(&self) -> Result<(f64, f64)> {
+        match self.geometry {
+            AreaGeometry::Point { radius_x, radius_y } => {
+                let h = hertz_point(self.load, (radius_x * radius_y).sqrt(), self.e_reduced)?;
+                Ok((h.radius, h.max_pressure))
+            }
+            AreaGeometry::Strip { radius, .. } => {
+                let h = hertz_line(self.load, radius, self.e_reduced)?;
+                Ok((h.half_width, h.max_pressure))
+            }
+        }
+    }
+    /// The inputs of the Hamrock–Dowson formulas (point contacts only).
+    pub fn point_film_inputs(&self) -> Option<PointFilmInputs> {
+        match self.geometry {
+            AreaGeometry::Point { radius_x, radius_y } => Some(PointFilmInputs {
+                load: self.load,
+                radius_x,
+                radius_y,
+                entrainment_speed: self.entrainment_speed(),
+                e_reduced: self.e_reduced,
+                eta0: self.lubricant.eta0,
+                alpha: self.lubricant.alpha(),
+            }),
+            AreaGeometry::Strip { .. } => None,
+        }
+    }
+    /// Checks the inputs; names the offending field.
+    pub fn validate(&self) -> Result<()> {
+        let (r1, r2, n1, n2) = match self.geometry {
+            AreaGeometry::Point { radius_x, radius_y } => {
+                (radius_x, radius_y, "radius_x", "radius_y")
+            }
+            AreaGeometry::Strip { radius, width } => (radius, width, "radius", "width"),
+        };
+        for (f, v) in [
+            ("load", self.load),
+            ("e_reduced", self.e_reduced),
+            (n1, r1),
+            (n2, r2),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(CimtError::invalid(f, v, "must be finite and > 0"));
+            }
+        }
+        if !(self.u1.is_finite() && self.u2.is_finite() && self.u1 + self.u2 > 0.0) {
+            return Err(CimtError::invalid(
+                "u1 + u2",
+                self.u1 + self.u2,
+                "entrainment must be finite and > 0 (in +x)",
+            ));
+        }
+        if !(self.temperature.is_finite() && self.temperature > 138.0) {
+            return Err(CimtError::invalid(
+                "temperature",
+                self.temperature,
+                "must be > 138 K",
+            ));
+        }
+        self.lubricant.validate()
+    }
+}
+
+/// Settings of the area solver, with documented defaults.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct AreaSolverSettings {
+    /// Nodes in x (default 129; at least 16).
+    pub nx: usize,
+    /// Nodes in y (default 129; at least 4 for a strip, 16 for a point contact).
+    pub ny: usize,
+    /// Inlet end of the domain in Hertz lengths b (default -4.5 for a strip; -3 suits a
+    /// point contact).
+    pub x_start: f64,
+    /// Outlet end in Hertz lengths (default 1.5).
+    pub x_end: f64,
+    /// Point contact: the domain is `|y| <= y_half` Hertz lengths (default 3; ignored by the
+    /// strip, whose y extent is its width).
+    pub y_half: f64,
+    /// Rheology (default Ree–Eyring; without sliding both are Newtonian).
+    pub rheology: Rheology,
+    /// Couette upwind scheme (default second order).
+    pub couette: CouetteScheme,
+    /// Convergence: max |Newton update of P| below this (default 1e-8).
+    pub tolerance: f64,
+    /// Maximum Newton iterations (default 60).
+    pub max_iterations: usize,
+    /// Film below which a cell counts (linearly) as asperity contact, m (default 5e-9).
+    pub contact_film: f64,
+    /// Half-width (cells) of the deformation kernel kept in the preconditioner (default 2).
+    pub window: usize,
+    /// GMRES restart length (default 60).
+    pub gmres_restart: usize,
+    /// Maximum GMRES products per Newton step (default 400).
+    pub gmres_max_iterations: usize,
+}
+
+impl Default for AreaSolverSettings {
+    fn default() -> Self {
+        AreaSolverSettings {
+            nx: 129,
+            ny: 129,
+            x_start: -4.5,
+            x_end: 1.5,
+            y_half: 3.0,
+            rheology: Rheology::ReeEyring,
+            couette: CouetteScheme::SecondOrder,
+            tolerance: 1e-8,
+            max_iterations: 60,
+            contact_film: 5e-9,
+            window: 2,
+            gmres_restart: 60,
+            gmres_max_iterations: 400,
+        }
+    }
+}
+
+impl AreaSolverSettings {
+    /// Checks the settings for `geometry`; names the offending field.
+    pub fn validate(&self, geometry: &AreaGeometry) -> Result<()> {
+        let strip = matches!(geometry, AreaGeometry::Strip { .. });
+        if self.nx < 16 {
+            return Err(CimtError::invalid("nx", self.nx, "must be >= 16"));
+        }
+        let ny_min = if strip { 4 } else { 16 };
+        if self.ny < ny_min {
+            return Err(CimtError::invalid(
+                "ny",
+                self.ny,
+                format!("must be >= {ny_min}"),
+            ));
+        }
+        if !(self.x_start.is_finite()
+            && self.x_end.is_finite()
+            && self.x_start < -1.0
+            && self.x_end > 1.0)
+        {
+            return Err(CimtError::invalid(
+                "x_start..x_end",
+                format!("{}..{}", self.x_start, self.x_end),
+                "must satisfy x_start < -1 < 1 < x_end (Hertz lengths)",
+            ));
+        }
+        if !(strip || self.y_half.is_finite() && self.y_half > 1.0) {
+            return Err(CimtError::invalid(
+                "y_half",
+                self.y_half,
+                "must be > 1 (Hertz radii)",
+            ));
+        }
+        if !(self.tolerance.is_finite() && self.tolerance > 0.0) {
+            return Err(CimtError::invalid(
+                "tolerance",
+                self.tolerance,
+                "must be > 0",
+            ));
+        }
+        if self.max_iterations == 0 || self.gmres_restart == 0 || self.gmres_max_iterations == 0 {
+            return Err(CimtError::invalid(
+                "max_iterations / gmres_restart / gmres_max_iterations",
+                0,
+                "must be >= 1",
+            ));
+        }
+        if !(self.contact_film.is_finite() && self.contact_film >= 0.0) {
+            return Err(CimtError::invalid(
+                "contact_film",
+                self.contact_film,
+                "must be >= 0 m",
+            ));
+        }
+        if self.window > 8 {
+            return Err(CimtError::invalid("window", self.window, "must be <= 8"));
+        }
+        Ok(())
+    }
+}
+
+/// An area problem: conditions plus optional fields on the solver's grid (row-major, x
+/// fastest, `nx * ny`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct AreaProblem {
+    /// Operating conditions.
+    pub contact: AreaContact,
+    /// Composite texture `delta(x, y)` on the nodes, m (positive = deeper gap); empty = smooth.
+    pub texture: Vec<f64>,
+    /// Squeeze term of an implicit-Euler step; `None` for steady state.
+    pub squeeze: Option<AreaSqueeze>,
+}
+
+/// The squeeze term `d(rho h)/dt` of an implicit-Euler time step of length `dt`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AreaSqueeze {
+    /// Time step, s (> 0).
+    pub dt: f64,
+    /// `rho h` of the previous time level on the nodes, kg/m^2
+    /// ([`AreaSolution::mass_per_area`]).
+    pub previous_mass_per_area: Vec<f64>,
+}
+
+impl AreaProblem {
+    /// A smooth steady problem.
+    pub fn smooth(contact: AreaContact) -> Self {
+        AreaProblem {
+            contact,
+            texture: Vec::new(),
+            squeeze: None,
+        }
+    }
+}
+
+/// A solution of an area problem, SI units. Fields are row-major `(ny, nx)`, x fastest.
+/// Integrated quantities are per contact (N, N s/m) for a point contact and per unit length
+/// (N/m, N s/m^2) for a strip (the strip sums divided by its width).
+#[derive(Debug, Clone, PartialEq)]
+pub struct AreaSolution {
+    /// Node x positions, m (Hertz centre at 0).
+    pub x: Vec<f64>,
+    /// Node y positions, m.
+    pub y: Vec<f64>,
+    /// Pressure, Pa.
+    pub pressure: Vec<f64>,
+    /// Film thickness, m.
+    pub film: Vec<f64>,
+    /// `rho h` on the nodes, kg/m^2 (the previous level of a transient step).
+    pub mass_per_area: Vec<f64>,
+    /// Asperity-contact weight per cell (1 at `h <= 0`, 0 at `h >= contact_film`).
+    pub contact_weight: Vec<f64>,
+    /// Rigid-body film constant h0, m.
+    pub h0: f64,
+    /// Film at the contact centre (x = 0; the strip's mean over y), m.
+    pub central_film: f64,
+    /// Minimum film over the domain, m, and its position (x, y), m.
+    pub min_film: f64,
+    /// Position of the minimum film (x, y), m.
+    pub min_film_at: (f64, f64),
+    /// Peak pressure, Pa.
+    pub peak_pressure: f64,
+    /// Integrated load, N (point) or N/m (strip).
+    pub load: f64,
+    /// Relative load error.
+    pub load_error: f64,
+    /// Fraction of the load carried by asperity contact.
+    pub contact_load_ratio: f64,
+    /// Friction force (film shear + mu_b p in contact), signed with u_s, N or N/m.
+    pub friction_force: f64,
+    /// Friction coefficient `friction_force / load`.
+    pub friction_coefficient: f64,
+    /// Viscous damping C_m = Σ_film eta#/h dA (Eq. 25), N s/m (point) or N s/m^2 (strip).
+    pub damping: f64,
+    /// Sliding friction F_s = C_m u_s + Σ_contact mu_b p dA (Eq. 25), N or N/m.
+    pub sliding_friction: f64,
+    /// Rolling friction F_r = Σ (h/2) dp/dx dA (Eq. 25), N or N/m.
+    pub rolling_friction: f64,
+    /// Hertz scales (b, p_H), m and Pa.
+    pub hertz: (f64, f64),
+    /// Newton iterations on this grid.
+    pub iterations: usize,
+    /// Newton iterations on the coarser grids of the grid sequencing (cold starts).
+    pub coarse_iterations: usize,
+    /// GMRES products over all Newton steps.
+    pub krylov_iterations: usize,
+    /// Sparse LU factorizations of the preconditioner.
+    pub factorizations: usize,
+    /// Deformation evaluations.
+    pub deformation_evaluations: usize,
+    /// Final max |Newton update of P|.
+    pub update_norm: f64,
+    /// Final residual norm (max over the complementarity rows).
+    pub residual: f64,
+    /// How the solve ended.
+    pub status: SolveStatus,
+}
+
+impl AreaSolution {
+    /// True when the solve converged.
+    pub fn converged(&self) -> bool {
+        self.status == SolveStatus::Converged
+    }
+    /// Index of the grid row nearest `y` (m).
+    pub fn row_near(&self, y: f64) -> usize {
+        self.y
+            .iter()
+            .enumerate()
+            .min_by(|a, b| (a.1 - y).abs().total_cmp(&(b.1 - y).abs()))
+            .map(|(j, _)| j)
+            .unwrap_or(0)
+    }
+    /// Pressure (Pa) and film (m) along the grid row `j`.
+    pub fn row(&self, j: usize) -> (Vec<f64>, Vec<f64>) {
+        let nx = self.x.len();
+        (
+            self.pressure[j * nx..(j + 1) * nx].to_vec(),
+            self.film[j * nx..(j + 1) * nx].to_vec(),
+        )
+    }
+}
+
+/// Dimensionless description of the grid and its scales.
+#[derive(Debug, Clone, Copy)]
+struct Grid {
+    nx: usize,
+    ny: usize,
+    dx: f64,
+    dy: f64,
+    x0: f64,
+    y0: f64,
+    periodic_y: bool,
+    b: f64,
+    p_h: f64,
+    r: f64,
+    /// `R / R_y` (0 for the strip).
+    curvature_y: f64,
+    lambda: f64,
+    load_target: f64,
+}
+
+impl Grid {
+    fn new(c: &AreaContact, s: &AreaSolverSettings) -> Result<Self> {
+        let (b, p_h) = c.hertz_scales()?;
+        let r = c.radius_x();
+        let dx = (s.x_end - s.x_start) / (s.nx - 1) as f64;
+        let (dy, y0, periodic_y, curvature_y, load_target) = match c.geometry {
+            AreaGeometry::Point { radius_x, radius_y } => (
+                2.0 * s.y_half / (s.ny - 1) as f64,
+                -s.y_half,
+                false,
+                radius_x / radius_y,
+                c.load / (p_h * b * b),
+            ),
+            AreaGeometry::Strip { width, .. } => (
+                width / b / s.ny as f64,
+                0.0,
+                true,
+                0.0,
+                c.load * width / (p_h * b * b),
+            ),
+        };
+        let lambda = 12.0 * c.lubricant.eta0 * c.entrainment_speed() * r * r / (b.powi(3) * p_h);
+        Ok(Grid {
+            nx: s.nx,
+            ny: s.ny,
+            dx,
+            dy,
+            x0: s.x_start,
+            y0,
+            periodic_y,
+            b,
+            p_h,
+            r,
+            curvature_y,
+            lambda,
+            load_target,
+        })
+    }
+    fn n(&self) -> usize {
+        self.nx * self.ny
+    }
+    fn h_scale(&self) -> f64 {
+        self.b * self.b / self.r
+    }
+    fn x(&self, i: usize) -> f64 {
+        self.x0 + i as f64 * self.dx
+    }
+    fn y(&self, j: usize) -> f64 {
+        self.y0 + j as f64 * self.dy
+    }
+    /// True for nodes whose pressure is an unknown (not on a Dirichlet boundary).
+    fn is_unknown(&self, i: usize, j: usize) -> bool {
+        i > 0 && i + 1 < self.nx && (self.periodic_y || (j > 0 && j + 1 < self.ny))
+    }
+    /// Node index of (i, j + dj), wrapping in a periodic y.
+    fn j_shift(&self, j: usize, dj: isize) -> usize {
+        let ny = self.ny as isize;
+        let jj = j as isize + dj;
+        if self.periodic_y {
+            jj.rem_euclid(ny) as usize
+        } else {
+            jj.clamp(0, ny - 1) as usize
+        }
+    }
+    fn geometry(&self, i: usize, j: usize) -> f64 {
+        let (x, y) = (self.x(i), self.y(j));
+        0.5 * x * x + 0.5 * self.curvature_y * y * y
+    }
+}
+
+/// Film properties at a node in Hertzian units.
+#[derive(Debug, Clone, Copy)]
+struct Local {
+    rho: f64,
+    drho: f64,
+    eps: f64,
+    deps_dp: f64,
+    deps_dh: f64,
+}
+
+/// The solver of one contact on one grid: owns the deformation operator (planned once, run
+/// for every solve and every time step) and the preconditioner's kernel window.
+pub struct AreaSolver {
+    settings: AreaSolverSettings,
+    contact: AreaContact,
+    g: Grid,
+    deformation: FftDeformation,
+    /// Dimensionless kernel window `K(di, dj)`, `|di|, |dj| <= window`, row-major.
+    window: Vec<f64>,
+    /// `R/b^2 * p_H`: converts SI displacement per unit P into H.
+    k_scale: f64,
+    symbolic: Option<SymbolicLu<usize>>,
+    /// Newton iterations spent on coarser grids by the last cold start.
+    coarse_iterations: usize,
+    /// The next coarser grid's solver (grid sequencing of cold starts), built on first use.
+    coarse: Option<Box<AreaSolver>>,
+}
+
+impl AreaSolver {
+    /// Plans the solver for `contact` on the grid of `settings` (validates both).
+    pub fn new(contact: &AreaContact, settings: &AreaSolverSettings) -> Result<Self> {
+        contact.validate()?;
+        settings.validate(&contact.geometry)?;
+        let g = Grid::new(contact, settings)?;
+        let boundary = if g.periodic_y {
+            Boundary::PeriodicY
+        } else {
+            Boundary::Isolated
+        };
+        let mut deformation = FftDeformation::surface(
+            g.nx,
+            g.ny,
+            g.dx * g.b,
+            g.dy * g.b,
+            contact.e_reduced,
+            boundary,
+        )?;
+        let k_scale = g.p_h * g.r / (g.b * g.b);
+        // The kernel window from one impulse response: the operator is translation invariant.
+        let w = settings.window as isize;
+        let (ic, jc) = (g.nx / 2, g.ny / 2);
+        let mut e = vec![0.0; g.n()];
+        e[jc * g.nx + ic] = 1.0;
+        let mut v = vec![0.0; g.n()];
+        deformation.apply(&e, &mut v);
+        let side = (2 * w + 1) as usize;
+        let mut window = vec![0.0; side * side];
+        for dj in -w..=w {
+            for di in -w..=w {
+                let i = (ic as isize + di) as usize;
+                let j = g.j_shift(jc, dj);
+                window[((dj + w) as usize) * side + (di + w) as usize] = v[j * g.nx + i] * k_scale;
+            }
+        }
+        Ok(AreaSolver {
+            settings: settings.clone(),
+            contact: contact.clone(),
+            g,
+            deformation,
+            window,
+            k_scale,
+            symbolic: None,
+            coarse_iterations: 0,
+            coarse: None,
+        })
+    }
+
+    /// Node x positions, m.
+    pub fn x(&self) -> Vec<f64> {
+        (0..self.g.nx).map(|i| self.g.x(i) * self.g.b).collect()
+    }
+
+    /// Node y positions, m.
+    pub fn y(&self) -> Vec<f64> {
+        (0..self.g.ny).map(|j| self.g.y(j) * self.g.b).collect()
+    }
+
+    /// The settings this solver was planned with.
+    pub fn settings(&self) -> &AreaSolverSettings {
+        &self.settings
+    }
+
+    /// Solves `problem` (whose contact must have the planned geometry and elastic modulus;
+    /// load, speeds, lubricant and temperature may differ only if the Hertz scales do not).
+    /// `warm` is a previous solution on this grid. Non-convergence is reported in
+    /// [`AreaSolution::status`], not as an error.
+    pub fn solve(
+        &mut self,
+        problem: &AreaProblem,
+        warm: Option<&AreaSolution>,
+    ) -> Result<AreaSolution> {
+        problem.contact.validate()?;
+        let g2 = Grid::new(&problem.contact, &self.settings)?;
+        if problem.contact.geometry != self.contact.geometry
+            || problem.contact.e_reduced != self.contact.e_reduced
+            || (g2.b - self.g.b).abs() > 1e-12 * self.g.b
+        {
+            return Err(CimtError::invalid(
+                "problem.contact",
+                "geometry, modulus or load differ",
+                "must match the contact the solver was planned for",
+            ));
+        }
+        self.g = g2;
+        let n = self.g.n();
+        for (name, v) in [("texture", &problem.texture)] {
+            if !v.is_empty() && (v.len() != n || v.iter().any(|t| !t.is_finite())) {
+                return Err(CimtError::invalid(
+                    name,
+                    v.len(),
+                    format!("must be empty or hold nx*ny = {n} finite values"),
+                ));
+            }
+        }
+        if let Some(q) = &problem.squeeze {
+            if !(q.dt.is_finite() && q.dt > 0.0) {
+                return Err(CimtError::invalid("squeeze.dt", q.dt, "must be > 0 s"));
+            }
+            if q.previous_mass_per_area.len() != n
+                || q.previous_mass_per_area.iter().any(|v| !v.is_finite())
+            {
+                return Err(CimtError::invalid(
+                    "squeeze.previous_mass_per_area",
+                    q.previous_mass_per_area.len(),
+                    format!("must hold {n} finite values (kg/m^2)"),
+                ));
+            }
+        }
+        let start = match warm {
+            Some(w) if w.pressure.len() == n => (
+                w.pressure.iter().map(|p| p / self.g.p_h).collect(),
+                w.h0 / self.g.h_scale(),
+            ),
+            _ => match self.coarse_start(problem)? {
+                Some(st) => st,
+                None => self.hertz_start(problem),
+            },
+        };
+        let evals0 = self.deformation.evaluations();
+        let out = self.newton(problem, start)?;
+        let mut sol = self.outputs(problem, out, evals0);
+        sol.coarse_iterations = self.coarse_iterations;
+        Ok(sol)
+    }
+
+    /// Grid sequencing: a cold start is solved on the grid with every other node (down to
+    /// [`COARSEST`] nodes) and interpolated bilinearly; `None` when the grid cannot be
+    /// coarsened or the coarse solve failed.
+    fn coarse_start(&mut self, problem: &AreaProblem) -> Result<Option<(Vec<f64>, f64)>> {
+        self.coarse_iterations = 0;
+        let g = self.g;
+        let coarsen = |n: usize, periodic: bool| {
+            if periodic {
+                (n.is_multiple_of(2) && n / 2 >= 4).then_some(n / 2)
+            } else {
+                ((n - 1).is_multiple_of(2) && (n - 1) / 2 + 1 >= COARSEST)
+                    .then_some((n - 1) / 2 + 1)
+            }
+        };
+        let (Some(nxc), Some(nyc)) = (coarsen(g.nx, false), coarsen(g.ny, g.periodic_y)) else {
+            return Ok(None);
+        };
+        if nxc < COARSEST {
+            return Ok(None);
+        }
+        if self.coarse.is_none() {
+            let settings = AreaSolverSettings {
+                nx: nxc,
+                ny: nyc,
+                ..self.settings.clone()
+            };
+            self.coarse = Some(Box::new(AreaSolver::new(&problem.contact, &settings)?));
+        }
+        let Some(coarse) = self.coarse.as_mut() else {
+            return Ok(None);
+        };
+        let restrict = |v: &[f64]| -> Vec<f64> {
+            if v.is_empty() {
+                return Vec::new();
+            }
+            let mut out = vec![0.0; nxc * nyc];
+            for jc in 0..nyc {
+                for ic in 0..nxc {
+                    out[jc * nxc + ic] = v[(2 * jc) * g.nx + 2 * ic];
+                }
+            }
+            out
+        };
+        let cp = AreaProblem {
+            contact: problem.contact.clone(),
+            texture: restrict(&problem.texture),
+            squeeze: problem.squeeze.as_ref().map(|q| AreaSqueeze {
+                dt: q.dt,
+                previous_mass_per_area: restrict(&q.previous_mass_per_area),
+            }),
+        };
+        let sol = coarse.solve(&cp, None)?;
+        self.coarse_iterations = sol.iterations + sol.coarse_iterations;
+        if !sol.converged() {
+            return Ok(None);
+        }
+        // Bilinear prolongation of P (dimensionless); H0 carries over.
+        let pc: Vec<f64> = sol.pressure.iter().map(|p| p / self.g.p_h).collect();
+        let mut p = vec![0.0; g.n()];
+        for j in 0..g.ny {
+            for i in 0..g.nx {
+                let (i0, ti) = (i / 2, (i % 2) as f64 * 0.5);
+                let (j0, tj) = (j / 2, (j % 2) as f64 * 0.5);
+                let i1 = (i0 + 1).min(nxc - 1);
+                let j1 = if g.periodic_y {
+                    (j0 + 1) % nyc
+                } else {
+                    (j0 + 1).min(nyc - 1)
+                };
+                let at = |a: usize, b: usize| pc[b * nxc + a];
+                p[j * g.nx + i] = (1.0 - tj) * ((1.0 - ti) * at(i0, j0) + ti * at(i1, j0))
+                    + tj * ((1.0 - ti) * at(i0, j1) + ti * at(i1, j1));
+            }
+        }
+        Ok(Some((p, sol.h0 / self.g.h_scale())))
+    }
+
+    /// Hertz pressure and an H0 that puts the central film at the Hamrock–Dowson (point) or
+    /// Moes (strip) estimate.
+    fn hertz_start(&mut self, problem: &AreaProblem) -> (Vec<f64>, f64) {
+        let g = self.g;
+        let c = &problem.contact;
+        let mut p = vec![0.0; g.n()];
+        for j in 0..g.ny {
+            for i in 0..g.nx {
+                if !g.is_unknown(i, j) {
+                    continue;
+                }
+                let (x, y) = (g.x(i), g.y(j));
+                let q = if g.periodic_y {
+                    1.0 - x * x
+                } else {
+                    1.0 - x * x - y * y
+                };
+                p[j * g.nx + i] = q.max(0.0).sqrt();
+            }
+        }
+        let hc = match c.point_film_inputs() {
+            Some(f) => hamrock_dowson_point_central(&f),
+            None => {
+                let line = LineContact {
+                    load_per_length: c.load,
+                    radius: c.radius_x(),
+                    e_reduced: c.e_reduced,
+                    u1: c.u1,
+                    u2: c.u2,
+                    lubricant: c.lubricant,
+                    temperature: c.temperature,
+                };
+                moes_line_central(&line.film_inputs())
+            }
+        } / g.h_scale();
+        // Rescale to the load target.
+        let sum: f64 = p.iter().sum::<f64>() * g.dx * g.dy;
+        if sum > 0.0 {
+            p.iter_mut().for_each(|v| *v *= g.load_target / sum);
+        }
+        let v = self.elastic(&p);
+        let ic = ((-g.x0 / g.dx).round() as usize).min(g.nx - 1);
+        let jc = if g.periodic_y { 0 } else { g.ny / 2 };
+        let k = jc * g.nx + ic;
+        let tex = problem.texture.get(k).copied().unwrap_or(0.0) / g.h_scale();
+        (p, hc - g.geometry(ic, jc) - v[k] - tex)
+    }
+
+    /// Dimensionless elastic film `K P` (one deformation evaluation).
+    fn elastic(&mut self, p: &[f64]) -> Vec<f64> {
+        let mut v = vec![0.0; p.len()];
+        self.deformation.apply(p, &mut v);
+        v.iter_mut().for_each(|x| *x *= self.k_scale);
+        v
+    }
+}
+
+/// State of one Newton iterate.
+struct Evaluation {
+    h: Vec<f64>,
+    locals: Vec<Local>,
+    /// Reynolds residual (scaled by dX) at unknown nodes, 0 elsewhere.
+    r: Vec<f64>,
+}
+
+/// Per-node model: rheology in Hertzian units.
+struct Model<'a> {
+    problem: &'a AreaProblem,
+    settings: &'a AreaSolverSettings,
+    g: Grid,
+    /// Squeeze: (dX/dT, previous rho_bar H per node).
+    squeeze: Option<(f64, Vec<f64>)>,
+    /// Texture in H units (empty = smooth).
+    texture: Vec<f64>,
+}
+
+impl<'a> Model<'a> {
+    fn new(problem: &'a AreaProblem, settings: &'a AreaSolverSettings, g: Grid) -> Self {
+        let squeeze = problem.squeeze.as_ref().map(|q| {
+            let dt_bar = q.dt * problem.contact.entrainment_speed() / g.b;
+            let scale = problem.contact.lubricant.rho0 * g.h_scale();
+            (
+                g.dx / dt_bar,
+                q.previous_mass_per_area.iter().map(|v| v / scale).collect(),
+            )
+        });
+        let texture = problem.texture.iter().map(|t| t / g.h_scale()).collect();
+        Model {
+            problem,
+            settings,
+            g,
+            squeeze,
+            texture,
+        }
+    }
+
+    /// Effective viscosity eta#/eta0 at dimensionless (P, H).
+    fn eta_bar(&self, p: f64, h: f64) -> f64 {
+        let c = &self.problem.contact;
+        let l = &c.lubricant;
+        let pp = p * self.g.p_h;
+        let eta = l.viscosity(pp, c.temperature);
+        let e = match self.settings.rheology {
+            Rheology::Newtonian => eta,
+            Rheology::ReeEyring => {
+                let uncapped = Lubricant {
+                    limiting_shear: LimitingShear::None,
+                    ..*l
+                };
+                uncapped.effective_viscosity(
+                    eta,
+                    c.sliding_speed(),
+                    h.max(1e-12) * self.g.h_scale(),
+                    pp,
+                )
+            }
+        };
+        e / l.eta0
+    }
+
+    fn local(&self, p: f64, h: f64) -> Local {
+        let c = &self.problem.contact;
+        let l = &c.lubricant;
+        let t = c.temperature;
+        let pp = p * self.g.p_h;
+        let rho = l.density(pp, t) / l.rho0;
+        let drho = l.ddensity_dp(pp, t) * self.g.p_h / l.rho0;
+        if h <= 0.0 {
+            return Local {
+                rho,
+                drho,
+                eps: 0.0,
+                deps_dp: 0.0,
+                deps_dh: 0.0,
+            };
+        }
+        let eta = self.eta_bar(p, h);
+        let eps = rho * h.powi(3) / (eta * self.g.lambda);
+        let (dln_eta_dp, dln_eta_dh) = match self.settings.rheology {
+            Rheology::Newtonian => (l.dln_viscosity_dp(pp, t) * self.g.p_h, 0.0),
+            Rheology::ReeEyring if c.sliding_speed() == 0.0 => {
+                (l.dln_viscosity_dp(pp, t) * self.g.p_h, 0.0)
+            }
+            Rheology::ReeEyring => {
+                let dp = 1e-6 * (1.0 + p.abs());
+                let dh = 1e-6 * h;
+                let fp = (self.eta_bar(p + dp, h).ln() - self.eta_bar((p - dp).max(0.0), h).ln())
+                    / (p + dp - (p - dp).max(0.0));
+                let fh = (self.eta_bar(p, h + dh).ln() - self.eta_bar(p, h - dh).ln()) / (2.0 * dh);
+                (fp, fh)
+            }
+        };
+        Local {
+            rho,
+            drho,
+            eps,
+            deps_dp: eps * (drho / rho - dln_eta_dp),
+            deps_dh: eps * (3.0 / h - dln_eta_dh),
+        }
+    }
+
+    fn couette(&self, i: usize) -> (f64, f64, f64) {
+        match self.settings.couette {
+            CouetteScheme::SecondOrder if i >= 2 => (1.5, -2.0, 0.5),
+            _ => (1.0, -1.0, 0.0),
+        }
+    }
+}
+
+/// The derivatives of one Reynolds row with respect to P and H at its stencil nodes.
+#[derive(Debug, Clone, Copy, Default)]
+struct Row {
+    /// Stencil node indices: (i+1, i-1, i, j+1, j-1, i-2); `usize::MAX` when absent.
+    nodes: [usize; 6],
+    dp: [f64; 6],
+    dh: [f64; 6],
+    /// `-w_b / d`: 0 for a cavitation (P = 0) row.
+    scale: f64,
+}
+
+const NONE: usize = usize::MAX;
+
+/// Fewest nodes per direction of a grid-sequencing level.
+pub const COARSEST: usize = 33;
+
+impl AreaSolver {
+    fn evaluate(&mut self, m: &Model, p: &[f64], h0: f64) -> Evaluation {
+        let g = m.g;
+        let v = self.elastic(p);
+        let mut h = vec![0.0; g.n()];
+        for j in 0..g.ny {
+            for i in 0..g.nx {
+                let k = j * g.nx + i;
+                h[k] = h0 + g.geometry(i, j) + v[k] + m.texture.get(k).copied().unwrap_or(0.0);
+            }
+        }
+        let locals: Vec<Local> = (0..g.n()).map(|k| m.local(p[k], h[k])).collect();
+        let mut r = vec![0.0; g.n()];
+        let cy = g.dx / (g.dy * g.dy);
+        for j in 0..g.ny {
+            for i in 0..g.nx {
+                if !g.is_unknown(i, j) {
+                    continue;
+                }
+                let k = j * g.nx + i;
+                let (kn, ks) = (g.j_shift(j, 1) * g.nx + i, g.j_shift(j, -1) * g.nx + i);
+                let l = &locals;
+                let exp = 0.5 * (l[k].eps + l[k + 1].eps);
+                let exm = 0.5 * (l[k].eps + l[k - 1].eps);
+                let eyp = 0.5 * (l[k].eps + l[kn].eps);
+                let eym = 0.5 * (l[k].eps + l[ks].eps);
+                let (c0, c1, c2) = m.couette(i);
+                let mut couette = c0 * l[k].rho * h[k] + c1 * l[k - 1].rho * h[k - 1];
+                if c2 != 0.0 {
+                    couette += c2 * l[k - 2].rho * h[k - 2];
+                }
+                if let Some((ks_, old)) = m.squeeze.as_ref() {
+                    couette += ks_ * (l[k].rho * h[k] - old[k]);
+                }
+                r[k] = (exp * (p[k + 1] - p[k]) - exm * (p[k] - p[k - 1])) / g.dx
+                    + cy * (eyp * (p[kn] - p[k]) - eym * (p[k] - p[ks]))
+                    - couette;
+            }
+        }
+        Evaluation { h, locals, r }
+    }
+
+    /// The positive row scaling `d` (see the line solver's `diagonal`).
+    fn diagonal(&self, m: &Model, ev: &Evaluation) -> Vec<f64> {
+        let g = m.g;
+        let k0 = self.window[self.window.len() / 2].abs();
+        let cy = g.dx / (g.dy * g.dy);
+        let l = &ev.locals;
+        (0..g.n())
+            .map(|k| {
+                let (i, j) = (k % g.nx, k / g.nx);
+                if !g.is_unknown(i, j) {
+                    return 1.0;
+                }
+                let (kn, ks) = (g.j_shift(j, 1) * g.nx + i, g.j_shift(j, -1) * g.nx + i);
+                let ex = 0.5 * (2.0 * l[k].eps + l[k + 1].eps + l[k - 1].eps);
+                let ey = 0.5 * (2.0 * l[k].eps + l[kn].eps + l[ks].eps);
+                let v = ex / g.dx + cy * ey + l[k].rho * k0 + (l[k].drho * ev.h[k]).abs();
+                v.max(1e-300)
+            })
+            .collect()
+    }
+
+    /// The complementarity residual (nodes, then the load row) and the per-row derivatives.
+    fn rows(
+        &self,
+        m: &Model,
+        ev: &Evaluation,
+        p: &[f64],
+        diag: &[f64],
+        with_rows: bool,
+    ) -> (Vec<f64>, Vec<Row>) {
+        let g = m.g;
+        let n = g.n();
+        let mut f = vec![0.0; n + 1];
+        let mut rows = Vec::new();
+        if with_rows {
+            rows = vec![Row::default(); n];
+        }
+        let cy = g.dx / (g.dy * g.dy);
+        let k_sq = m.squeeze.as_ref().map_or(0.0, |q| q.0);
+        for j in 0..g.ny {
+            for i in 0..g.nx {
+                let k = j * g.nx + i;
+                if !g.is_unknown(i, j) {
+                    f[k] = p[k];
+                    continue;
+                }
+                let b = -ev.r[k] / diag[k];
+                let reynolds = p[k] > b;
+                f[k] = if reynolds { b } else { p[k] };
+                if !with_rows {
+                    continue;
+                }
+                let (kn, ks) = (g.j_shift(j, 1) * g.nx + i, g.j_shift(j, -1) * g.nx + i);
+                let l = &ev.locals;
+                let h = &ev.h;
+                let (c0, c1, c2) = m.couette(i);
+                let exp = 0.5 * (l[k].eps + l[k + 1].eps);
+                let exm = 0.5 * (l[k].eps + l[k - 1].eps);
+                let eyp = 0.5 * (l[k].eps + l[kn].eps);
+                let eym = 0.5 * (l[k].eps + l[ks].eps);
+                let (gxp, gxm) = (p[k + 1] - p[k], p[k] - p[k - 1]);
+                let (gyp, gym) = (p[kn] - p[k], p[k] - p[ks]);
+                let mut row = Row {
+                    nodes: [
+                        k + 1,
+                        k - 1,
+                        k,
+                        kn,
+                        ks,
+                        if c2 != 0.0 { k - 2 } else { NONE },
+                    ],
+                    scale: if reynolds { -1.0 / diag[k] } else { 0.0 },
+                    ..Default::default()
+                };
+                row.dp[0] = exp / g.dx + 0.5 * l[k + 1].deps_dp * gxp / g.dx;
+                row.dp[1] = exm / g.dx
+                    - 0.5 * l[k - 1].deps_dp * gxm / g.dx
+                    - c1 * l[k - 1].drho * h[k - 1];
+                row.dp[2] = -(exp + exm) / g.dx - cy * (eyp + eym)
+                    + 0.5 * l[k].deps_dp * ((gxp - gxm) / g.dx + cy * (gyp - gym))
+                    - (c0 + k_sq) * l[k].drho * h[k];
+                row.dp[3] = cy * (eyp + 0.5 * l[kn].deps_dp * gyp);
+                row.dp[4] = cy * (eym - 0.5 * l[ks].deps_dp * gym);
+                row.dh[0] = 0.5 * l[k + 1].deps_dh * gxp / g.dx;
+                row.dh[1] = -0.5 * l[k - 1].deps_dh * gxm / g.dx - c1 * l[k - 1].rho;
+                row.dh[2] = 0.5 * l[k].deps_dh * ((gxp - gxm) / g.dx + cy * (gyp - gym))
+                    - (c0 + k_sq) * l[k].rho;
+                row.dh[3] = 0.5 * cy * l[kn].deps_dh * gyp;
+                row.dh[4] = -0.5 * cy * l[ks].deps_dh * gym;
+                if c2 != 0.0 {
+                    row.dp[5] = -c2 * l[k - 2].drho * h[k - 2];
+                    row.dh[5] = -c2 * l[k - 2].rho;
+                }
+                if ks == kn {
+                    // ny == 2 periodic: both neighbours are one node (not used: ny >= 4).
+                    row.nodes[4] = NONE;
+                    row.dp[3] += row.dp[4];
+                    row.dh[3] += row.dh[4];
+                }
+                rows[k] = row;
+            }
+        }
+        let load: f64 = p.iter().sum::<f64>() * g.dx * g.dy;
+        f[n] = (load - g.load_target) / g.load_target;
+        (f, rows)
+    }
+
+    /// `w = J v` with the exact (full-kernel) Jacobian.
+    fn jacobian_apply(&mut self, rows: &[Row], v: &[f64], w: &mut [f64]) {
+        let g = self.g;
+        let n = g.n();
+        let kv = self.elastic(&v[..n]);
+        let vh0 = v[n];
+        for k in 0..n {
+            let row = &rows[k];
+            if row.scale == 0.0 {
+                w[k] = v[k];
+                continue;
+            }
+            let mut s = 0.0;
+            for o in 0..6 {
+                let node = row.nodes[o];
+                if node == NONE {
+                    continue;
+                }
+                s += row.dp[o] * v[node] + row.dh[o] * (kv[node] + vh0);
+            }
+            w[k] = row.scale * s;
+        }
+        w[n] = v[..n].iter().sum::<f64>() * g.dx * g.dy / g.load_target;
+    }
+
+    /// Factorizes the locally truncated Jacobian (P block only).
+    fn factorize(&mut self, rows: &[Row]) -> Result<Lu<usize, f64>> {
+        let g = self.g;
+        let n = g.n();
+        let w = self.settings.window as isize;
+        let side = (2 * w + 1) as usize;
+        let mut entries: Vec<(usize, usize, f64)> = Vec::with_capacity(n * 40);
+        let mut acc: Vec<(usize, f64)> = Vec::with_capacity(64);
+        for (k, row) in rows.iter().enumerate() {
+            let (i, j) = (k % g.nx, k / g.nx);
+            if !g.is_unknown(i, j) {
+                entries.push((k, k, 1.0));
+                continue;
+            }
+            acc.clear();
+            // Pattern is the same for both branches (the symbolic factorization is reused).
+            let cav = row.scale == 0.0;
+            for o in 0..6 {
+                let node = row.nodes[o];
+                if node == NONE {
+                    continue;
+                }
+                acc.push((node, if cav { 0.0 } else { row.dp[o] }));
+                let (si, sj) = ((node % g.nx) as isize, node / g.nx);
+                for dj in -w..=w {
+                    let jj = if g.periodic_y {
+                        g.j_shift(sj, dj)
+                    } else {
+                        let jj = sj as isize + dj;
+                        if jj < 0 || jj >= g.ny as isize {
+                            continue;
+                        }
+                        jj as usize
+                    };
+                    for di in -w..=w {
+                        let ii = si + di;
+                        if ii < 0 || ii >= g.nx as isize {
+                            continue;
+                        }
+                        let kk = jj * g.nx + ii as usize;
+                        let kern = self.window[((dj + w) as usize) * side + (di + w) as usize];
+                        acc.push((kk, if cav { 0.0 } else { row.dh[o] * kern }));
+                    }
+                }
+            }
+            acc.sort_unstable_by_key(|e| e.0);
+            let mut last = NONE;
+            for &(col, val) in acc.iter() {
+                let val = if cav { 0.0 } else { row.scale * val };
+                if col == last {
+                    if let Some(e) = entries.last_mut() {
+                        e.2 += val;
+                    }
+                } else {
+                    entries.push((k, col, val));
+                    last = col;
+                }
+            }
+            if cav {
+                // Identity row: P_k = 0 (the diagonal entry is in the pattern: node k is the
+                // stencil centre).
+                for e in entries.iter_mut().rev() {
+                    if e.0 != k {
+                        break;
+                    }
+                    if e.1 == k {
+                        e.2 = 1.0;
+                    }
+                }
+            }
+        }
+        let triplets: Vec<Triplet<usize, usize, f64>> = entries
+            .iter()
+            .map(|&(r, c, v)| Triplet::new(r, c, v))
+            .collect();
+        let mat = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &triplets)
+            .map_err(|e| CimtError::Numerical(format!("preconditioner assembly: {e:?}")))?;
+        let symbolic = match &self.symbolic {
+            Some(s) => s.clone(),
+            None => {
+                let s = SymbolicLu::try_new(mat.symbolic())
+                    .map_err(|e| CimtError::Numerical(format!("symbolic LU: {e:?}")))?;
+                self.symbolic = Some(s.clone());
+                s
+            }
+        };
+        Lu::try_new_with_symbolic(symbolic, mat.as_ref())
+            .map_err(|e| CimtError::Numerical(format!("sparse LU: {e:?}")))
+    }
+
+    fn newton(&mut self, problem: &AreaProblem, start: (Vec<f64>, f64)) -> Result<NewtonOut> {
+        let settings = self.settings.clone();
+        let g = self.g;
+        let m = Model::new(problem, &settings, g);
+        let n = g.n();
+        let (mut p, mut h0) = start;
+        for (k, v) in p.iter_mut().enumerate() {
+            if !g.is_unknown(k % g.nx, k / g.nx) {
+                *v = 0.0;
+            }
+            *v = v.max(0.0);
+        }
+        let mut ev = self.evaluate(&m, &p, h0);
+        let mut diag = self.diagonal(&m, &ev);
+        let (mut f, mut rows) = self.rows(&m, &ev, &p, &diag, true);
+        let norm = |f: &[f64]| f.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let merit = |f: &[f64]| f.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let mut fnorm = norm(&f);
+        let mut fmerit = merit(&f);
+        let mut update = f64::INFINITY;
+        let mut status = SolveStatus::MaxIterations;
+        let (mut iterations, mut krylov, mut factorizations) = (0, 0, 0);
+        for _ in 0..settings.max_iterations {
+            iterations += 1;
+            let lu = self.factorize(&rows)?;
+            factorizations += 1;
+            let rhs: Vec<f64> = f.iter().map(|v| -v).collect();
+            let mut step = vec![0.0; n + 1];
+            // Inexact Newton: a loose linear solve far from the solution, tight near it.
+            let forcing = (0.1 * fmerit).clamp(1e-8, 1e-2);
+            let rows_ref = &rows;
+            let report = {
+                let this = &mut *self;
+                let mut col = Mat::<f64>::zeros(n, 1);
+                gmres(
+                    |v, w| this.jacobian_apply(rows_ref, v, w),
+                    |v, z| {
+                        for k in 0..n {
+                            col[(k, 0)] = v[k];
+                        }
+                        lu_solve(&lu, col.as_mut());
+                        for k in 0..n {
+                            z[k] = col[(k, 0)];
+                        }
+                        z[n] = v[n];
+                    },
+                    &rhs,
+                    &mut step,
+                    forcing,
+                    settings.gmres_restart,
+                    settings.gmres_max_iterations,
+                )
+            };
+            krylov += report.iterations;
+            if step.iter().any(|v| !v.is_finite()) {
+                status = SolveStatus::Stalled;
+                break;
+            }
+            let smax = step[..n].iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            let mut t = if smax > 5.0 { 5.0 / smax } else { 1.0 };
+            let mut accepted = false;
+            for _ in 0..30 {
+                let mut pt = p.clone();
+                for k in 0..n {
+                    pt[k] = p[k] + t * step[k];
+                }
+                let h0t = h0 + t * step[n];
+                let evt = self.evaluate(&m, &pt, h0t);
+                let (ft, _) = self.rows(&m, &evt, &pt, &diag, false);
+                let fm_t = merit(&ft);
+                if fm_t.is_finite() && (fm_t < (1.0 - 1e-4 * t) * fmerit || norm(&ft) < 1e-13) {
+                    update = (0..n).fold(0.0f64, |a, k| a.max((pt[k] - p[k]).abs()));
+                    p = pt;
+                    h0 = h0t;
+                    ev = evt;
+                    diag = self.diagonal(&m, &ev);
+                    let (fnew, rnew) = self.rows(&m, &ev, &p, &diag, true);
+                    f = fnew;
+                    rows = rnew;
+                    fnorm = norm(&f);
+                    fmerit = merit(&f);
+                    accepted = true;
+                    break;
+                }
+                t *= 0.5;
+            }
+            if !accepted {
+                status = if fnorm < 1e-10 {
+                    SolveStatus::Converged
+                } else {
+                    SolveStatus::Stalled
+                };
+                break;
+            }
+            if update < settings.tolerance && fnorm < 1e-8 {
+                status = SolveStatus::Converged;
+                break;
+            }
+        }
+        Ok(NewtonOut {
+            p,
+            h: ev.h,
+            h0,
+            iterations,
+            krylov,
+            factorizations,
+            update,
+            residual: fnorm,
+            status,
+        })
+    }
+
+    fn outputs(&self, problem: &AreaProblem, out: NewtonOut, evals0: usize) -> AreaSolution {
+        let g = self.g;
+        let c = &problem.contact;
+        let l = &c.lubricant;
+        let settings = &self.settings;
+        let m = Model::new(problem, settings, g);
+        let n = g.n();
+        let hs = g.h_scale();
+        let (dx, dy) = (g.dx * g.b, g.dy * g.b);
+        let da = dx * dy;
+        // Per contact (point) or per unit length (strip).
+        let per = match c.geometry {
+            AreaGeometry::Point { .. } => 1.0,
+            AreaGeometry::Strip { width, .. } => 1.0 / width,
+        };
+        // The complementarity solution has P >= 0 up to the round-off of inexact (GMRES)
+        // steps at cavitated nodes (|P| ~ 1e-40): clip that noise.
+        let pressure: Vec<f64> = out.p.iter().map(|v| v.max(0.0) * g.p_h).collect();
+        let film: Vec<f64> = out.h.iter().map(|v| v * hs).collect();
+        let u_s = c.sliding_speed();
+        let sign = if u_s == 0.0 { 0.0 } else { u_s.signum() };
+        let weight: Vec<f64> = film
+            .iter()
+            .map(|&h| {
+                if settings.contact_film > 0.0 {
+                    (1.0 - h / settings.contact_film).clamp(0.0, 1.0)
+                } else if h <= 0.0 {
+                    1.0
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        let (mut damping, mut boundary, mut film_shear, mut rolling, mut contact_load) =
+            (0.0, 0.0, 0.0, 0.0, 0.0);
+        for k in 0..n {
+            let chi = weight[k];
+            boundary += chi * l.mu_boundary * pressure[k] * da;
+            contact_load += chi * pressure[k] * da;
+            if chi < 1.0 {
+                let eta = l.viscosity(pressure[k], c.temperature);
+                let tau = match settings.rheology {
+                    Rheology::Newtonian => {
+                        (eta * u_s.abs() / film[k]).min(l.limiting_shear_stress(pressure[k]))
+                    }
+                    Rheology::ReeEyring => l.shear_stress(eta, u_s, film[k], pressure[k]),
+                } * sign
+                    * (1.0 - chi);
+                film_shear += tau * da;
+                if u_s != 0.0 {
+                    damping += tau / u_s * da;
+                } else {
+                    damping += (1.0 - chi) * m.eta_bar(out.p[k], out.h[k]) * l.eta0 / film[k] * da;
+                }
+            }
+            let i = k % g.nx;
+            let dpdx = if i == 0 {
+                (pressure[k + 1] - pressure[k]) / dx
+            } else if i == g.nx - 1 {
+                (pressure[k] - pressure[k - 1]) / dx
+            } else {
+                (pressure[k + 1] - pressure[k - 1]) / (2.0 * dx)
+            };
+            rolling += 0.5 * film[k] * dpdx * da;
+        }
+        let load = pressure.iter().sum::<f64>() * da * per;
+        let xc = -g.x0 / g.dx;
+        let ic = (xc.floor() as usize).min(g.nx - 2);
+        let t = xc - ic as f64;
+        let at = |j: usize| film[j * g.nx + ic] * (1.0 - t) + film[j * g.nx + ic + 1] * t;
+        let central_film = if g.periodic_y {
+            (0..g.ny).map(at).sum::<f64>() / g.ny as f64
+        } else {
+            let yc = -g.y0 / g.dy;
+            let jc = (yc.floor() as usize).min(g.ny - 2);
+            let s = yc - jc as f64;
+            at(jc) * (1.0 - s) + at(jc + 1) * s
+        };
+        let (kmin, &min_film) = film
+            .iter()
+            .enumerate()
+            .min_by(|a, b| a.1.total_cmp(b.1))
+            .unwrap_or((0, &0.0));
+        let friction_force = (film_shear + boundary * sign) * per;
+        let mass_per_area: Vec<f64> = (0..n)
+            .map(|k| l.density(pressure[k], c.temperature) * film[k])
+            .collect();
+        AreaSolution {
+            x: self.x(),
+            y: self.y(),
+            h0: out.h0 * hs,
+            central_film,
+            min_film,
+            min_film_at: (g.x(kmin % g.nx) * g.b, g.y(kmin / g.nx) * g.b),
+            peak_pressure: pressure.iter().fold(0.0f64, |a, &v| a.max(v)),
+            load,
+            load_error: (load - c.load).abs() / c.load,
+            contact_load_ratio: if load > 0.0 {
+                contact_load * per / load
+            } else {
+                0.0
+            },
+            friction_force,
+            friction_coefficient: friction_force / c.load,
+            damping: damping * per,
+            sliding_friction: (damping * u_s + boundary * sign) * per,
+            rolling_friction: rolling * per,
+            hertz: (g.b, g.p_h),
+            iterations: out.iterations,
+            coarse_iterations: 0,
+            krylov_iterations: out.krylov,
+            factorizations: out.factorizations,
+            deformation_evaluations: self.deformation.evaluations() - evals0,
+            update_norm: out.update,
+            residual: out.residual,
+            status: out.status,
+            pressure,
+            film,
+            mass_per_area,
+            contact_weight: weight,
+        }
+    }
+}
+
+struct NewtonOut {
+    p: Vec<f64>,
+    h: Vec<f64>,
+    h0: f64,
+    iterations: usize,
+    krylov: usize,
+    factorizations: usize,
+    update: f64,
+    residual: f64,
+    status: SolveStatus,
+}
+
+fn lu_solve(lu: &Lu<usize, f64>, rhs: MatMut<'_, f64>) {
+    lu.solve_in_place_with_conj(Conj::No, rhs);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn contact(geometry: AreaGeometry, load: f64) -> AreaContact {
+        AreaContact {
+            load,
+            geometry,
+            e_reduced: 229e9,
+            u1: 2.5,
+            u2: 1.5,
+            lubricant: Lubricant::default(),
+            temperature: 313.15,
+        }
+    }
+
+    /// The matrix-free Jacobian (exact kernel) equals a central finite difference of the
+    /// Reynolds rows, for a textured point contact and a textured strip with sliding and
+    /// Ree–Eyring, including the H0 column and the load row.
+    #[test]
+    fn jacobian_product_matches_finite_differences() {
+        for (geometry, load, ny) in [
+            (
+                AreaGeometry::Point {
+                    radius_x: 0.01,
+                    radius_y: 0.02,
+                },
+                50.0,
+                17,
+            ),
+            (
+                AreaGeometry::Strip {
+                    radius: 0.0114,
+                    width: 60e-6,
+                },
+                1.95e5,
+                6,
+            ),
+        ] {
+            let c = contact(geometry, load);
+            let settings = AreaSolverSettings {
+                nx: 21,
+                ny,
+                ..Default::default()
+            };
+            let mut solver = AreaSolver::new(&c, &settings).unwrap();
+            let g = solver.g;
+            let n = g.n();
+            let texture: Vec<f64> = (0..n)
+                .map(|k| 0.2e-6 * ((k % g.nx) as f64 * 0.9 + (k / g.nx) as f64 * 1.3).sin())
+                .collect();
+            let problem = AreaProblem {
+                texture,
+                ..AreaProblem::smooth(c)
+            };
+            let (mut p, h0) = solver.hertz_start(&problem);
+            for (k, v) in p.iter_mut().enumerate() {
+                if g.is_unknown(k % g.nx, k / g.nx) {
+                    *v = (*v + 0.05) * (1.0 + 0.1 * (k as f64).sin());
+                }
+            }
+            let m = Model::new(&problem, &settings, g);
+            let ev = solver.evaluate(&m, &p, h0);
+            let diag = solver.diagonal(&m, &ev);
+            let (_, mut rows) = solver.rows(&m, &ev, &p, &diag, true);
+            for (k, r) in rows.iter_mut().enumerate() {
+                if g.is_unknown(k % g.nx, k / g.nx) {
+                    r.scale = -1.0 / diag[k];
+                }
+            }
+            let mut worst = 0.0f64;
+            let mut e = vec![0.0; n + 1];
+            let mut jv = vec![0.0; n + 1];
+            for col in (0..n).step_by(7).chain([n]) {
+                if col < n && !g.is_unknown(col % g.nx, col / g.nx) {
+                    continue;
+                }
+                e.iter_mut().for_each(|v| *v = 0.0);
+                e[col] = 1.0;
+                solver.jacobian_apply(&rows, &e, &mut jv);
+                let hstep = 1e-6;
+                let (mut pp, mut pm) = (p.clone(), p.clone());
+                let (mut h0p, mut h0m) = (h0, h0);
+                if col < n {
+                    pp[col] += hstep;
+                    pm[col] -= hstep;
+                } else {
+                    h0p += hstep;
+                    h0m -= hstep;
+                }
+                let rp = solver.evaluate(&m, &pp, h0p).r;
+                let rm = solver.evaluate(&m, &pm, h0m).r;
+                for k in 0..n {
+                    if !g.is_unknown(k % g.nx, k / g.nx) {
+                        continue;
+                    }
+                    let fd = -(rp[k] - rm[k]) / (2.0 * hstep) / diag[k];
+                    let scale = 1.0 + fd.abs().max(jv[k].abs());
+                    worst = worst.max((jv[k] - fd).abs() / scale);
+                }
+                // Load row: dX dY / W per pressure unknown, 0 for H0.
+                let expect = if col < n {
+                    g.dx * g.dy / g.load_target
+                } else {
+                    0.0
+                };
+                assert!((jv[n] - expect).abs() < 1e-12);
+            }
+            assert!(
+                worst < 1e-5,
+                "{geometry:?}: worst relative error {worst:.3e}"
+            );
+        }
+    }
+}

@@ -1,0 +1,283 @@
+//! The area (strip and point) EHL solver against independent references: the Hamrock–Dowson
+//! point-contact formulas, the line solver (a y-uniform strip is a line contact), symmetry,
+//! and the load and cavitation conditions.
+
+use cimt::lubrication::Lubricant;
+use cimt::lubrication::area::{
+    AreaContact, AreaGeometry, AreaProblem, AreaSolution, AreaSolver, AreaSolverSettings,
+};
+use cimt::lubrication::film_formulas::{hamrock_dowson_point_central, hamrock_dowson_point_min};
+use cimt::lubrication::line::{self, LineContact, LineProblem, LineSolverSettings, Rheology};
+
+/// The smooth ball-on-disc case of Mourier et al. (2006) (`shared/reference/mourier-2006`):
+/// R = 12.5 mm, F = 15 N, E' = 110 GPa, eta0 = 0.25 Pa s, alpha = 22 GPa^-1, u_m = 0.09 m/s.
+fn mourier() -> AreaContact {
+    let lubricant = Lubricant {
+        eta0: 0.25,
+        roelands_z: 0.52054,
+        roelands_p0: 1.96e8,
+        rho0: 850.0,
+        dh_a: 5.9e8,
+        dh_b: 1.34,
+        ..Lubricant::default()
+    };
+    AreaContact {
+        load: 15.0,
+        geometry: AreaGeometry::Point {
+            radius_x: 12.5e-3,
+            radius_y: 12.5e-3,
+        },
+        e_reduced: 110e9,
+        u1: 0.09,
+        u2: 0.09,
+        lubricant,
+        temperature: lubricant.t0,
+    }
+}
+
+fn point_settings(n: usize, x_start: f64) -> AreaSolverSettings {
+    AreaSolverSettings {
+        nx: n,
+        ny: n,
+        x_start,
+        x_end: 2.0,
+        y_half: 3.0,
+        rheology: Rheology::Newtonian,
+        ..Default::default()
+    }
+}
+
+fn solve(c: &AreaContact, s: &AreaSolverSettings) -> AreaSolution {
+    let mut solver = AreaSolver::new(c, s).unwrap();
+    let sol = solver.solve(&AreaProblem::smooth(c.clone()), None).unwrap();
+    assert!(
+        sol.converged(),
+        "{:?}: residual {:.2e}",
+        sol.status,
+        sol.residual
+    );
+    check_basic(&sol);
+    sol
+}
+
+/// Load balance (Eq. 19) to 1e-6 and p >= 0 everywhere.
+fn check_basic(sol: &AreaSolution) {
+    assert!(sol.load_error < 1e-6, "load error {:.2e}", sol.load_error);
+    let pmin = sol.pressure.iter().fold(f64::INFINITY, |a, &v| a.min(v));
+    assert!(pmin >= 0.0, "negative pressure {pmin:.3e} Pa");
+}
+
+/// Smooth circular contact, isothermal, Newtonian, pure rolling, 129 x 129 nodes: central and
+/// minimum film against Hamrock & Dowson (1977) at four load/speed conditions with Moes M from
+/// 30 to 120 (the elastic–piezoviscous range of their fit). Measured: central -7 .. -9 %
+/// (tolerance 10 %); minimum +4 .. -13 % (tolerance 15 %: the side-lobe minimum falls 12–13 %
+/// below the formula at M > 100 and does not move with the grid, 117.5 nm at 129^2 and
+/// 118.9 nm at 257^2 for the first case). Outside this range the central film departs further
+/// from the formula (-12 % at M = 15, -17 % at M = 430), so those are not asserted.
+#[test]
+fn point_contact_film_matches_hamrock_dowson() {
+    // (load N, speed m/s, inlet x_start / a)
+    for (load, u, x_start) in [
+        (15.0, 0.09, -3.5),
+        (15.0, 0.5, -4.5),
+        (30.0, 0.2, -4.0),
+        (60.0, 0.5, -4.0),
+    ] {
+        let c = AreaContact {
+            load,
+            u1: u,
+            u2: u,
+            ..mourier()
+        };
+        let sol = solve(&c, &point_settings(129, x_start));
+        let f = c.point_film_inputs().unwrap();
+        let hc = hamrock_dowson_point_central(&f);
+        let hm = hamrock_dowson_point_min(&f);
+        let ec = sol.central_film / hc - 1.0;
+        let em = sol.min_film / hm - 1.0;
+        eprintln!(
+            "F {load} N, u {u} m/s: h_c {:.1} nm (HD {:.1}, {:+.1} %), h_min {:.1} nm (HD {:.1}, {:+.1} %), {}+{} Newton, {} GMRES",
+            sol.central_film * 1e9,
+            hc * 1e9,
+            ec * 100.0,
+            sol.min_film * 1e9,
+            hm * 1e9,
+            em * 100.0,
+            sol.iterations,
+            sol.coarse_iterations,
+            sol.krylov_iterations
+        );
+        assert!(ec.abs() < 0.10, "F {load} u {u}: central {ec:+.3}");
+        assert!(em.abs() < 0.15, "F {load} u {u}: minimum {em:+.3}");
+    }
+}
+
+/// The smooth Mourier et al. (2006) contact on their domain (|x|, |y| <= 3a): the centre-line
+/// plateau film against the measured and simulated 209–212 nm, the centre-line outlet minimum
+/// against the 163–185 nm of the 20 digitised profiles, the peak pressure against Hertz
+/// (383 MPa) and the side-lobe minimum off the centre line.
+#[test]
+fn mourier_smooth_contact_matches_measured_film() {
+    let c = mourier();
+    let s = AreaSolverSettings {
+        x_start: -3.0,
+        x_end: 3.0,
+        ..point_settings(129, -3.0)
+    };
+    let sol = solve(&c, &s);
+    let a = sol.hertz.0;
+    let j0 = sol.row_near(0.0);
+    let (_, h) = sol.row(j0);
+    // Plateau: mean over |x| <= 0.4 a.
+    let plateau: Vec<f64> = sol
+        .x
+        .iter()
+        .zip(&h)
+        .filter(|(x, _)| x.abs() <= 0.4 * a)
+        .map(|(_, h)| *h)
+        .collect();
+    let plateau = plateau.iter().sum::<f64>() / plateau.len() as f64;
+    let outlet = sol
+        .x
+        .iter()
+        .zip(&h)
+        .filter(|(x, _)| **x > 0.5 * a && **x < 1.2 * a)
+        .fold(f64::INFINITY, |m, (_, h)| m.min(*h));
+    eprintln!(
+        "plateau {:.1} nm, centre-line outlet minimum {:.1} nm, global minimum {:.1} nm at y = {:.2} a, p_max {:.1} MPa",
+        plateau * 1e9,
+        outlet * 1e9,
+        sol.min_film * 1e9,
+        sol.min_film_at.1 / a,
+        sol.peak_pressure / 1e6
+    );
+    assert!(
+        (plateau / 210.5e-9 - 1.0).abs() < 0.05,
+        "plateau {plateau:.3e}"
+    );
+    assert!(
+        outlet > 0.95 * 163e-9 && outlet < 1.05 * 185e-9,
+        "outlet {outlet:.3e}"
+    );
+    assert!((sol.peak_pressure / 383e6 - 1.0).abs() < 0.03);
+    assert!(
+        sol.min_film_at.1.abs() > 0.3 * a,
+        "side lobes: {:?}",
+        sol.min_film_at
+    );
+    assert!(sol.min_film < outlet);
+    // Symmetry about y = 0 (the problem is symmetric; the solver is not told).
+    let (nx, ny) = (sol.x.len(), sol.y.len());
+    let mut asym = 0.0f64;
+    for j in 0..ny {
+        for i in 0..nx {
+            let d = sol.pressure[j * nx + i] - sol.pressure[(ny - 1 - j) * nx + i];
+            asym = asym.max(d.abs());
+        }
+    }
+    assert!(asym < 1e-6 * sol.hertz.1, "asymmetry {asym:.3e} Pa");
+}
+
+/// A smooth strip (periodic in y, 4 rows) is a line contact: its film and pressure equal the
+/// line solver's on the same x grid. Paper case at the pitch point with sliding and Ree–Eyring.
+#[test]
+fn uniform_strip_reproduces_the_line_solver() {
+    let lc = LineContact {
+        load_per_length: 1.95e5,
+        radius: 11.4e-3,
+        e_reduced: 229e9,
+        u1: 2.5,
+        u2: 1.86,
+        lubricant: Lubricant::default(),
+        temperature: 313.15,
+    };
+    let nodes = 257;
+    let ls = LineSolverSettings {
+        nodes,
+        rheology: Rheology::ReeEyring,
+        ..Default::default()
+    };
+    let line_sol = line::solve_fft(&LineProblem::smooth(lc.clone()), &ls).unwrap();
+    assert!(line_sol.converged());
+    let width = 40e-6;
+    let c = AreaContact::strip(&lc, width);
+    let s = AreaSolverSettings {
+        nx: nodes,
+        ny: 4,
+        x_start: ls.x_start,
+        x_end: ls.x_end,
+        rheology: Rheology::ReeEyring,
+        ..Default::default()
+    };
+    let sol = solve(&c, &s);
+    let rel = |a: f64, b: f64| (a / b - 1.0).abs();
+    eprintln!(
+        "line h_c {:.4e} h_min {:.4e} p_max {:.4e} mu {:.5}; strip {:.4e} {:.4e} {:.4e} {:.5}",
+        line_sol.central_film,
+        line_sol.min_film,
+        line_sol.peak_pressure,
+        line_sol.friction_coefficient,
+        sol.central_film,
+        sol.min_film,
+        sol.peak_pressure,
+        sol.friction_coefficient
+    );
+    assert!(rel(sol.central_film, line_sol.central_film) < 1e-4);
+    assert!(rel(sol.min_film, line_sol.min_film) < 1e-4);
+    assert!(rel(sol.peak_pressure, line_sol.peak_pressure) < 1e-4);
+    assert!(rel(sol.friction_coefficient, line_sol.friction_coefficient) < 1e-4);
+    assert!(rel(sol.damping, line_sol.damping) < 1e-4);
+    // Every row carries the same pressure.
+    let nx = sol.x.len();
+    for j in 1..4 {
+        for i in 0..nx {
+            let d = sol.pressure[j * nx + i] - sol.pressure[i];
+            assert!(d.abs() < 1e-6 * sol.hertz.1);
+        }
+    }
+}
+
+/// Bad settings name the field.
+#[test]
+fn bad_settings_name_the_field() {
+    let c = mourier();
+    for (s, field) in [
+        (
+            AreaSolverSettings {
+                ny: 8,
+                ..Default::default()
+            },
+            "ny",
+        ),
+        (
+            AreaSolverSettings {
+                y_half: 0.5,
+                ..Default::default()
+            },
+            "y_half",
+        ),
+        (
+            AreaSolverSettings {
+                x_end: 0.5,
+                ..Default::default()
+            },
+            "x_start..x_end",
+        ),
+    ] {
+        let e = AreaSolver::new(&c, &s)
+            .err()
+            .expect("must fail")
+            .to_string();
+        assert!(e.contains(field), "{e}");
+    }
+    let bad = AreaContact {
+        u1: -1.0,
+        u2: 0.0,
+        ..mourier()
+    };
+    let e = AreaSolver::new(&bad, &AreaSolverSettings::default())
+        .err()
+        .expect("must fail")
+        .to_string();
+    assert!(e.contains("u1 + u2"), "{e}");
+}
