@@ -281,3 +281,103 @@ fn bad_settings_name_the_field() {
         .to_string();
     assert!(e.contains("u1 + u2"), "{e}");
 }
+
+/// The thermal coupling of a y-uniform strip equals the line model's (same heat partition and
+/// relaxation, applied per row): paper case at the pitch point with 20 % slide-to-roll,
+/// Ree–Eyring with a limiting shear stress 0.05 p.
+#[test]
+fn uniform_strip_thermal_matches_line_thermal() {
+    use cimt::lubrication::FftLineDeformation;
+    use cimt::lubrication::area_thermal::solve_thermal_area;
+    use cimt::lubrication::thermal::{ThermalSettings, solve_thermal_line_with};
+    let lc = LineContact {
+        load_per_length: 1.95e5,
+        radius: 11.4e-3,
+        e_reduced: 229e9,
+        u1: 2.18 * 1.1,
+        u2: 2.18 * 0.9,
+        lubricant: Lubricant {
+            limiting_shear: cimt::lubrication::LimitingShear::Proportional { lambda: 0.05 },
+            ..Lubricant::default()
+        },
+        temperature: 313.15,
+    };
+    let nodes = 129;
+    let ls = LineSolverSettings {
+        nodes,
+        rheology: Rheology::ReeEyring,
+        ..Default::default()
+    };
+    let ts = ThermalSettings {
+        relaxation: 0.3,
+        tolerance: 0.05,
+        max_iterations: 60,
+        ..ThermalSettings::default()
+    };
+    let mut d = FftLineDeformation::hertzian(nodes, ls.dx()).unwrap();
+    let line_t =
+        solve_thermal_line_with(&LineProblem::smooth(lc.clone()), &ls, &ts, &mut d, None).unwrap();
+    assert!(
+        line_t.converged,
+        "line thermal: {} it, last change {:.3e} K, EHL {:?}",
+        line_t.iterations, line_t.last_change, line_t.line.status
+    );
+    let c = AreaContact::strip(&lc, 30e-6);
+    let s = AreaSolverSettings {
+        nx: nodes,
+        ny: 4,
+        x_start: ls.x_start,
+        x_end: ls.x_end,
+        rheology: Rheology::ReeEyring,
+        ..Default::default()
+    };
+    let mut solver = AreaSolver::new(&c, &s).unwrap();
+    let area_t =
+        solve_thermal_area(&mut solver, &AreaProblem::smooth(c.clone()), &ts, None).unwrap();
+    assert!(area_t.converged);
+    let rise_line = line_t.max_contact_temperature - lc.temperature;
+    let rise_area = area_t.max_contact_temperature - lc.temperature;
+    eprintln!(
+        "flash: line {rise_line:.3} K ({} it), strip {rise_area:.3} K ({} it); mu {:.5} vs {:.5}",
+        line_t.iterations,
+        area_t.iterations,
+        line_t.line.friction_coefficient,
+        area_t.area.friction_coefficient
+    );
+    assert!(rise_line > 5.0, "a sliding contact heats up: {rise_line}");
+    assert!((rise_area / rise_line - 1.0).abs() < 1e-3);
+    assert!(
+        (area_t.area.friction_coefficient / line_t.line.friction_coefficient - 1.0).abs() < 1e-3
+    );
+    assert!((area_t.area.central_film / line_t.line.central_film - 1.0).abs() < 1e-3);
+}
+
+/// A smooth point contact marched in time stays on its steady solution (the squeeze term of a
+/// steady state vanishes), and the step mass balance, recomputed in SI from the fields, closes
+/// to round-off.
+#[test]
+fn smooth_transient_point_contact_stays_steady_and_conserves_mass() {
+    use cimt::lubrication::area_transient::{AreaWindow, solve_area_window};
+    let c = mourier();
+    let s = point_settings(65, -3.0);
+    let mut solver = AreaSolver::new(&c, &s).unwrap();
+    let a = c.hertz_scales().unwrap().0;
+    let smooth = |x: &[f64], y: &[f64], _t: f64| vec![0.0; x.len() * y.len()];
+    let dt = (5.0 * a / 64.0) / c.entrainment_speed();
+    let w = AreaWindow {
+        dt,
+        steps: 4,
+        warmup_steps: 0,
+    };
+    let r = solve_area_window(&mut solver, &c, &smooth, &w, |_, _, _| {}).unwrap();
+    assert!(r.converged_all);
+    let dh = (r.last.central_film / r.initial.central_film - 1.0).abs();
+    assert!(dh < 1e-6, "drift {dh:.2e}");
+    assert!(r.h_central.std / r.h_central.mean < 1e-6);
+    assert!(
+        r.mass_balance_error < 1e-6,
+        "mass {:.2e}",
+        r.mass_balance_error
+    );
+    check_basic(&r.last);
+}

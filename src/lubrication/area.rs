@@ -36,19 +36,17 @@
 //! References: Hu & Zhu, Tribol. Trans. 43 (2000) 443–452; Venner & Lubrecht, *Multilevel
 //! methods in lubrication* (2000); Hamrock & Dowson, J. Lubr. Technol. 99 (1977) 264–276.
 
-use faer::Conj;
-use faer::linalg::solvers::SolveCore;
-use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
+use faer::Mat;
 use faer::sparse::{SparseColMat, Triplet};
-use faer::{Mat, MatMut};
 use serde::{Deserialize, Serialize};
 
 use super::film_formulas::{
     PointFilmInputs, hamrock_dowson_point_central, hertz_line, hertz_point, moes_line_central,
 };
-use super::krylov::gmres;
+use super::krylov::{GmresReport, gmres};
 use super::line::{CouetteScheme, LineContact, Rheology, SolveStatus};
 use super::rheology::{LimitingShear, Lubricant};
+use super::sparse_lu::{LuKernel, SparseLu};
 use crate::contact::{Boundary, Deformation, FftDeformation};
 use crate::error::{CimtError, Result};
 
@@ -311,6 +309,9 @@ pub struct AreaProblem {
     pub contact: AreaContact,
     /// Composite texture `delta(x, y)` on the nodes, m (positive = deeper gap); empty = smooth.
     pub texture: Vec<f64>,
+    /// Temperature rise above `contact.temperature` on the nodes, K (enters the viscosity and
+    /// density); empty for isothermal.
+    pub temperature_rise: Vec<f64>,
     /// Squeeze term of an implicit-Euler step; `None` for steady state.
     pub squeeze: Option<AreaSqueeze>,
 }
@@ -331,6 +332,7 @@ impl AreaProblem {
         AreaProblem {
             contact,
             texture: Vec::new(),
+            temperature_rise: Vec::new(),
             squeeze: None,
         }
     }
@@ -351,6 +353,10 @@ pub struct AreaSolution {
     pub film: Vec<f64>,
     /// `rho h` on the nodes, kg/m^2 (the previous level of a transient step).
     pub mass_per_area: Vec<f64>,
+    /// Effective viscosity eta# of the flow factor on the nodes, Pa s.
+    pub viscosity: Vec<f64>,
+    /// Mid-film shear stress on the nodes (signed with u_s; its film part only), Pa.
+    pub shear_stress: Vec<f64>,
     /// Asperity-contact weight per cell (1 at `h <= 0`, 0 at `h >= contact_film`).
     pub contact_weight: Vec<f64>,
     /// Rigid-body film constant h0, m.
@@ -533,7 +539,11 @@ pub struct AreaSolver {
     window: Vec<f64>,
     /// `R/b^2 * p_H`: converts SI displacement per unit P into H.
     k_scale: f64,
-    symbolic: Option<SymbolicLu<usize>>,
+    /// The preconditioner's sparse LU (pattern analysed once per grid).
+    lu: Option<SparseLu>,
+    /// GMRES products the current factorization needed when fresh; `None`: no valid
+    /// factorization (none yet, or stale).
+    lu_fresh: Option<usize>,
     /// Newton iterations spent on coarser grids by the last cold start.
     coarse_iterations: usize,
     /// The next coarser grid's solver (grid sequencing of cold starts), built on first use.
@@ -583,7 +593,8 @@ impl AreaSolver {
             deformation,
             window,
             k_scale,
-            symbolic: None,
+            lu: None,
+            lu_fresh: None,
             coarse_iterations: 0,
             coarse: None,
         })
@@ -627,7 +638,10 @@ impl AreaSolver {
         }
         self.g = g2;
         let n = self.g.n();
-        for (name, v) in [("texture", &problem.texture)] {
+        for (name, v) in [
+            ("texture", &problem.texture),
+            ("temperature_rise", &problem.temperature_rise),
+        ] {
             if !v.is_empty() && (v.len() != n || v.iter().any(|t| !t.is_finite())) {
                 return Err(CimtError::invalid(
                     name,
@@ -661,7 +675,7 @@ impl AreaSolver {
             },
         };
         let evals0 = self.deformation.evaluations();
-        let out = self.newton(problem, start)?;
+        let out = self.newton(problem, start, warm.is_none())?;
         let mut sol = self.outputs(problem, out, evals0);
         sol.coarse_iterations = self.coarse_iterations;
         Ok(sol)
@@ -713,6 +727,7 @@ impl AreaSolver {
         let cp = AreaProblem {
             contact: problem.contact.clone(),
             texture: restrict(&problem.texture),
+            temperature_rise: restrict(&problem.temperature_rise),
             squeeze: problem.squeeze.as_ref().map(|q| AreaSqueeze {
                 dt: q.dt,
                 previous_mass_per_area: restrict(&q.previous_mass_per_area),
@@ -840,12 +855,18 @@ impl<'a> Model<'a> {
         }
     }
 
-    /// Effective viscosity eta#/eta0 at dimensionless (P, H).
-    fn eta_bar(&self, p: f64, h: f64) -> f64 {
+    /// Temperature at node `k`, K.
+    fn temperature(&self, k: usize) -> f64 {
+        self.problem.contact.temperature
+            + self.problem.temperature_rise.get(k).copied().unwrap_or(0.0)
+    }
+
+    /// Effective viscosity eta#/eta0 at node `k` and dimensionless (P, H).
+    fn eta_bar(&self, k: usize, p: f64, h: f64) -> f64 {
         let c = &self.problem.contact;
         let l = &c.lubricant;
         let pp = p * self.g.p_h;
-        let eta = l.viscosity(pp, c.temperature);
+        let eta = l.viscosity(pp, self.temperature(k));
         let e = match self.settings.rheology {
             Rheology::Newtonian => eta,
             Rheology::ReeEyring => {
@@ -864,10 +885,10 @@ impl<'a> Model<'a> {
         e / l.eta0
     }
 
-    fn local(&self, p: f64, h: f64) -> Local {
+    fn local(&self, k: usize, p: f64, h: f64) -> Local {
         let c = &self.problem.contact;
         let l = &c.lubricant;
-        let t = c.temperature;
+        let t = self.temperature(k);
         let pp = p * self.g.p_h;
         let rho = l.density(pp, t) / l.rho0;
         let drho = l.ddensity_dp(pp, t) * self.g.p_h / l.rho0;
@@ -880,7 +901,7 @@ impl<'a> Model<'a> {
                 deps_dh: 0.0,
             };
         }
-        let eta = self.eta_bar(p, h);
+        let eta = self.eta_bar(k, p, h);
         let eps = rho * h.powi(3) / (eta * self.g.lambda);
         let (dln_eta_dp, dln_eta_dh) = match self.settings.rheology {
             Rheology::Newtonian => (l.dln_viscosity_dp(pp, t) * self.g.p_h, 0.0),
@@ -890,9 +911,11 @@ impl<'a> Model<'a> {
             Rheology::ReeEyring => {
                 let dp = 1e-6 * (1.0 + p.abs());
                 let dh = 1e-6 * h;
-                let fp = (self.eta_bar(p + dp, h).ln() - self.eta_bar((p - dp).max(0.0), h).ln())
+                let fp = (self.eta_bar(k, p + dp, h).ln()
+                    - self.eta_bar(k, (p - dp).max(0.0), h).ln())
                     / (p + dp - (p - dp).max(0.0));
-                let fh = (self.eta_bar(p, h + dh).ln() - self.eta_bar(p, h - dh).ln()) / (2.0 * dh);
+                let fh = (self.eta_bar(k, p, h + dh).ln() - self.eta_bar(k, p, h - dh).ln())
+                    / (2.0 * dh);
                 (fp, fh)
             }
         };
@@ -926,6 +949,10 @@ struct Row {
 
 const NONE: usize = usize::MAX;
 
+/// The sparse LU kernel of the preconditioner: faer's choice (supernodal on these grids).
+/// Measured on the Mourier transient at 129^2: simplicial 2.4x slower per step.
+const LU_KERNEL: LuKernel = LuKernel::Auto;
+
 /// Fewest nodes per direction of a grid-sequencing level.
 pub const COARSEST: usize = 33;
 
@@ -940,7 +967,7 @@ impl AreaSolver {
                 h[k] = h0 + g.geometry(i, j) + v[k] + m.texture.get(k).copied().unwrap_or(0.0);
             }
         }
-        let locals: Vec<Local> = (0..g.n()).map(|k| m.local(p[k], h[k])).collect();
+        let locals: Vec<Local> = (0..g.n()).map(|k| m.local(k, p[k], h[k])).collect();
         let mut r = vec![0.0; g.n()];
         let cy = g.dx / (g.dy * g.dy);
         for j in 0..g.ny {
@@ -1103,8 +1130,8 @@ impl AreaSolver {
         w[n] = v[..n].iter().sum::<f64>() * g.dx * g.dy / g.load_target;
     }
 
-    /// Factorizes the locally truncated Jacobian (P block only).
-    fn factorize(&mut self, rows: &[Row]) -> Result<Lu<usize, f64>> {
+    /// Factorizes the locally truncated Jacobian (P block only) into `self.lu`.
+    fn factorize(&mut self, rows: &[Row]) -> Result<()> {
         let g = self.g;
         let n = g.n();
         let w = self.settings.window as isize;
@@ -1180,20 +1207,64 @@ impl AreaSolver {
             .collect();
         let mat = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &triplets)
             .map_err(|e| CimtError::Numerical(format!("preconditioner assembly: {e:?}")))?;
-        let symbolic = match &self.symbolic {
-            Some(s) => s.clone(),
-            None => {
-                let s = SymbolicLu::try_new(mat.symbolic())
-                    .map_err(|e| CimtError::Numerical(format!("symbolic LU: {e:?}")))?;
-                self.symbolic = Some(s.clone());
-                s
-            }
-        };
-        Lu::try_new_with_symbolic(symbolic, mat.as_ref())
-            .map_err(|e| CimtError::Numerical(format!("sparse LU: {e:?}")))
+        if self.lu.is_none() {
+            self.lu = Some(SparseLu::analyse(mat.as_ref(), LU_KERNEL)?);
+        }
+        match self.lu.as_mut() {
+            Some(lu) => lu.factorize(&mat),
+            None => Ok(()),
+        }
     }
 
-    fn newton(&mut self, problem: &AreaProblem, start: (Vec<f64>, f64)) -> Result<NewtonOut> {
+    /// One GMRES solve of the Newton system `J step = rhs`, preconditioned by the cached LU.
+    fn krylov_step(
+        &mut self,
+        rows: &[Row],
+        rhs: &[f64],
+        step: &mut [f64],
+        forcing: f64,
+    ) -> GmresReport {
+        let n = self.g.n();
+        let Some(mut lu) = self.lu.take() else {
+            return GmresReport {
+                iterations: 0,
+                relative_residual: f64::INFINITY,
+                converged: false,
+            };
+        };
+        let (restart, max_it) = (
+            self.settings.gmres_restart,
+            self.settings.gmres_max_iterations,
+        );
+        let mut col = Mat::<f64>::zeros(n, 1);
+        let report = gmres(
+            |v, w| self.jacobian_apply(rows, v, w),
+            |v, z| {
+                for k in 0..n {
+                    col[(k, 0)] = v[k];
+                }
+                lu.solve_in_place(col.as_mut());
+                for k in 0..n {
+                    z[k] = col[(k, 0)];
+                }
+                z[n] = v[n];
+            },
+            rhs,
+            step,
+            forcing,
+            restart,
+            max_it,
+        );
+        self.lu = Some(lu);
+        report
+    }
+
+    fn newton(
+        &mut self,
+        problem: &AreaProblem,
+        start: (Vec<f64>, f64),
+        cold: bool,
+    ) -> Result<NewtonOut> {
         let settings = self.settings.clone();
         let g = self.g;
         let m = Model::new(problem, &settings, g);
@@ -1217,35 +1288,38 @@ impl AreaSolver {
         let (mut iterations, mut krylov, mut factorizations) = (0, 0, 0);
         for _ in 0..settings.max_iterations {
             iterations += 1;
-            let lu = self.factorize(&rows)?;
-            factorizations += 1;
+            // The preconditioner is refactorized only when it has gone stale: GMRES needed
+            // clearly more products than right after the last factorization (the Jacobian
+            // drifts slowly between Newton steps and between time steps), or failed.
             let rhs: Vec<f64> = f.iter().map(|v| -v).collect();
-            let mut step = vec![0.0; n + 1];
             // Inexact Newton: a loose linear solve far from the solution, tight near it.
             let forcing = (0.1 * fmerit).clamp(1e-8, 1e-2);
-            let rows_ref = &rows;
-            let report = {
-                let this = &mut *self;
-                let mut col = Mat::<f64>::zeros(n, 1);
-                gmres(
-                    |v, w| this.jacobian_apply(rows_ref, v, w),
-                    |v, z| {
-                        for k in 0..n {
-                            col[(k, 0)] = v[k];
-                        }
-                        lu_solve(&lu, col.as_mut());
-                        for k in 0..n {
-                            z[k] = col[(k, 0)];
-                        }
-                        z[n] = v[n];
-                    },
-                    &rhs,
-                    &mut step,
-                    forcing,
-                    settings.gmres_restart,
-                    settings.gmres_max_iterations,
-                )
-            };
+            let mut report;
+            let mut step;
+            let mut fresh = false;
+            loop {
+                if self.lu_fresh.is_none() || (cold && iterations == 1 && !fresh) {
+                    self.factorize(&rows)?;
+                    factorizations += 1;
+                    fresh = true;
+                }
+                step = vec![0.0; n + 1];
+                report = self.krylov_step(&rows, &rhs, &mut step, forcing);
+                if fresh {
+                    self.lu_fresh = Some(report.iterations);
+                    break;
+                }
+                let fresh_its = self.lu_fresh.unwrap_or(0);
+                let stale =
+                    !report.converged || report.iterations > fresh_its.saturating_mul(2) + 10;
+                if stale {
+                    // The products of the failed attempt count too.
+                    krylov += report.iterations;
+                    self.lu_fresh = None;
+                    continue;
+                }
+                break;
+            }
             krylov += report.iterations;
             if step.iter().any(|v| !v.is_finite()) {
                 status = SolveStatus::Stalled;
@@ -1340,12 +1414,13 @@ impl AreaSolver {
             .collect();
         let (mut damping, mut boundary, mut film_shear, mut rolling, mut contact_load) =
             (0.0, 0.0, 0.0, 0.0, 0.0);
+        let mut shear_stress = vec![0.0; n];
         for k in 0..n {
             let chi = weight[k];
             boundary += chi * l.mu_boundary * pressure[k] * da;
             contact_load += chi * pressure[k] * da;
             if chi < 1.0 {
-                let eta = l.viscosity(pressure[k], c.temperature);
+                let eta = l.viscosity(pressure[k], m.temperature(k));
                 let tau = match settings.rheology {
                     Rheology::Newtonian => {
                         (eta * u_s.abs() / film[k]).min(l.limiting_shear_stress(pressure[k]))
@@ -1353,11 +1428,13 @@ impl AreaSolver {
                     Rheology::ReeEyring => l.shear_stress(eta, u_s, film[k], pressure[k]),
                 } * sign
                     * (1.0 - chi);
+                shear_stress[k] = tau;
                 film_shear += tau * da;
                 if u_s != 0.0 {
                     damping += tau / u_s * da;
                 } else {
-                    damping += (1.0 - chi) * m.eta_bar(out.p[k], out.h[k]) * l.eta0 / film[k] * da;
+                    damping +=
+                        (1.0 - chi) * m.eta_bar(k, out.p[k], out.h[k]) * l.eta0 / film[k] * da;
                 }
             }
             let i = k % g.nx;
@@ -1389,8 +1466,11 @@ impl AreaSolver {
             .min_by(|a, b| a.1.total_cmp(b.1))
             .unwrap_or((0, &0.0));
         let friction_force = (film_shear + boundary * sign) * per;
+        let viscosity: Vec<f64> = (0..n)
+            .map(|k| m.eta_bar(k, out.p[k].max(0.0), out.h[k]) * l.eta0)
+            .collect();
         let mass_per_area: Vec<f64> = (0..n)
-            .map(|k| l.density(pressure[k], c.temperature) * film[k])
+            .map(|k| l.density(pressure[k], m.temperature(k)) * film[k])
             .collect();
         AreaSolution {
             x: self.x(),
@@ -1424,6 +1504,8 @@ impl AreaSolver {
             pressure,
             film,
             mass_per_area,
+            viscosity,
+            shear_stress,
             contact_weight: weight,
         }
     }
@@ -1439,10 +1521,6 @@ struct NewtonOut {
     update: f64,
     residual: f64,
     status: SolveStatus,
-}
-
-fn lu_solve(lu: &Lu<usize, f64>, rhs: MatMut<'_, f64>) {
-    lu.solve_in_place_with_conj(Conj::No, rhs);
 }
 
 #[cfg(test)]

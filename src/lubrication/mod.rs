@@ -11,16 +11,24 @@
 //! * [`iso_scuffing`]: the flash-temperature scuffing rating of ISO/TS 6336-20 (Blok's method as
 //!   the standard states it), to set beside the field result.
 //! * [`area`]: the strip model and the point contact (x and y) by Newton–Krylov on one code
-//!   path, with [`krylov`] (GMRES) as its inner solver;
+//!   path, with [`krylov`] (GMRES) as its inner solver, and [`area_transient`]: moving
+//!   textures on it (time marching, means and spread), [`area_thermal`]: its flash-temperature
+//!   coupling;
+//! * [`mourier2006`]: the published single-dimple ball-on-disc case (data in
+//!   `data/mourier-2006/`), the real-world check of the transient point-contact solver;
 //! * [`transient`]: moving flank textures, time marching over a window (means and spread).
 
 pub mod area;
+pub mod area_thermal;
+pub mod area_transient;
 pub mod deformation;
 pub mod film_formulas;
 pub mod iso_scuffing;
 pub mod krylov;
 pub mod line;
+pub mod mourier2006;
 pub mod rheology;
+pub mod sparse_lu;
 pub mod thermal;
 pub mod transient;
 

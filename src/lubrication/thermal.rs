@@ -240,42 +240,99 @@ pub fn solve_thermal_line_with<D: LineDeformation>(
     }
     let c = &problem.contact;
     let u_s = c.sliding_speed();
-    let mut prob = problem.clone();
     let n = settings.nodes;
-    if prob.temperature_rise.is_empty() {
-        prob.temperature_rise = vec![0.0; n];
-    }
-    let mut warm: Option<LineSolution> = start.cloned();
+    let mut prob = problem.clone();
+    let initial = if prob.temperature_rise.is_empty() {
+        vec![0.0; n]
+    } else {
+        prob.temperature_rise.clone()
+    };
+    let out = couple_temperature(
+        thermal,
+        initial,
+        start.cloned(),
+        |rise, warm| {
+            prob.temperature_rise = rise.to_vec();
+            line::solve(&prob, settings, deformation, warm)
+        },
+        |sol| {
+            let dx = sol.x[1] - sol.x[0];
+            let q = frictional_heat_flux(sol, u_s, c.lubricant.mu_boundary);
+            let surface = flash_temperature(&q, dx, &thermal.solid1, c.u1, &thermal.solid2, c.u2)?;
+            let target = (0..n)
+                .map(|i| {
+                    let film = if thermal.mid_film && !sol.in_contact[i] {
+                        mid_film_temperature_rise(
+                            sol.shear_stress[i],
+                            u_s,
+                            sol.film[i],
+                            c.lubricant.conductivity,
+                        )
+                    } else {
+                        0.0
+                    };
+                    surface[i] + film
+                })
+                .collect();
+            Ok((surface, target))
+        },
+        |sol| sol.converged(),
+    )?;
+    let max_rise = out.surface.iter().cloned().fold(0.0, f64::max);
+    Ok(ThermalLineSolution {
+        line: out.solution,
+        max_contact_temperature: c.temperature + max_rise,
+        surface_temperature_rise: out.surface,
+        film_temperature_rise: out.rise,
+        iterations: out.iterations,
+        last_change: out.last_change,
+        converged: out.converged,
+    })
+}
+
+/// The outcome of [`couple_temperature`].
+#[derive(Debug, Clone)]
+pub struct Coupled<S> {
+    /// The last solution (solved with `rise`).
+    pub solution: S,
+    /// Surface flash temperature rise of the last heat evaluation, K per node.
+    pub surface: Vec<f64>,
+    /// The temperature rise the last solution was solved with, K per node.
+    pub rise: Vec<f64>,
+    /// Coupling iterations.
+    pub iterations: usize,
+    /// Max change of the rise in the last iteration, K.
+    pub last_change: f64,
+    /// The change met `thermal.tolerance` and the last solve converged.
+    pub converged: bool,
+}
+
+/// The flash-temperature fixed point shared by the line and area models: solve with the
+/// current rise (`solve(rise, warm)`), evaluate the surface rise and the film rise it implies
+/// (`heat(solution) -> (surface, target)`), move the rise towards the target by the
+/// under-relaxation (halved whenever the change grows, down to 1/16 of the setting: the
+/// oscillation of sliding-dominated contacts), until it changes by less than
+/// `thermal.tolerance`; then a final solve with the final rise.
+pub fn couple_temperature<S>(
+    thermal: &ThermalSettings,
+    mut rise: Vec<f64>,
+    start: Option<S>,
+    mut solve: impl FnMut(&[f64], Option<&S>) -> Result<S>,
+    mut heat: impl FnMut(&S) -> Result<(Vec<f64>, Vec<f64>)>,
+    converged: impl Fn(&S) -> bool,
+) -> Result<Coupled<S>> {
+    let mut warm = start;
     let mut iterations = 0;
     let mut last_change: f64;
-    let mut surface = vec![0.0; n];
+    let mut surface;
     let mut relaxation = thermal.relaxation;
     let mut previous_change = f64::INFINITY;
     loop {
-        let sol = line::solve(&prob, settings, deformation, warm.as_ref())?;
+        let sol = solve(&rise, warm.as_ref())?;
         iterations += 1;
-        let dx = sol.x[1] - sol.x[0];
-        let q = frictional_heat_flux(&sol, u_s, c.lubricant.mu_boundary);
-        surface = flash_temperature(&q, dx, &thermal.solid1, c.u1, &thermal.solid2, c.u2)?;
-        let target: Vec<f64> = (0..n)
-            .map(|i| {
-                let film = if thermal.mid_film && !sol.in_contact[i] {
-                    mid_film_temperature_rise(
-                        sol.shear_stress[i],
-                        u_s,
-                        sol.film[i],
-                        c.lubricant.conductivity,
-                    )
-                } else {
-                    0.0
-                };
-                surface[i] + film
-            })
-            .collect();
-        // Adaptive under-relaxation: halve the factor whenever the fixed-point change grows
-        // (the oscillation of the sliding-dominated contacts), down to 1/16 of the setting.
-        let change: f64 = prob
-            .temperature_rise
+        let (s, target) = heat(&sol)?;
+        surface = s;
+        let change: f64 = rise
             .iter()
             .zip(&target)
             .fold(0.0, |a, (t, new)| a.max((new - t).abs()));
@@ -284,29 +341,26 @@ pub fn solve_thermal_line_with<D: LineDeformation>(
         }
         previous_change = change;
         last_change = 0.0;
-        for (t, new) in prob.temperature_rise.iter_mut().zip(&target) {
+        for (t, new) in rise.iter_mut().zip(&target) {
             let next = *t + relaxation * (new - *t);
             last_change = last_change.max((next - *t).abs());
             *t = next;
         }
-        let done = last_change < thermal.tolerance && sol.converged();
+        let done = last_change < thermal.tolerance && converged(&sol);
         warm = Some(sol);
         if done || iterations >= thermal.max_iterations {
             break;
         }
     }
-    // Final solve with the final temperature field.
-    let sol = line::solve(&prob, settings, deformation, warm.as_ref())?;
-    let converged = last_change < thermal.tolerance && sol.converged();
-    let max_rise = surface.iter().cloned().fold(0.0, f64::max);
-    Ok(ThermalLineSolution {
-        line: sol,
-        max_contact_temperature: c.temperature + max_rise,
-        surface_temperature_rise: surface,
-        film_temperature_rise: prob.temperature_rise,
+    let solution = solve(&rise, warm.as_ref())?;
+    let ok = last_change < thermal.tolerance && converged(&solution);
+    Ok(Coupled {
+        solution,
+        surface,
+        rise,
         iterations,
         last_change,
-        converged,
+        converged: ok,
     })
 }
 

@@ -1,0 +1,254 @@
+//! Runs the transient point-contact solver on the Mourier et al. (2006) single-dimple case and
+//! compares the centre-line film with the measured and simulated profiles of
+//! `data/mourier-2006/` by the case's protocol. Writes `OUT/summary.json`, one SVG per
+//! snapshot and `OUT/README.md` (the table).
+//!
+//! `cargo run --release --example mourier_2006 -- [--nodes 129] [--out docs/mourier-2006]`
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use cimt::io::plot::{LinePlot, line_plot_svg};
+use cimt::lubrication::mourier2006::{
+    self, CentreLine, FilmComparison, RunSettings, compare_film, compare_pressure, interpolate,
+    load_case, plateau, read_profile,
+};
+
+#[derive(serde::Serialize)]
+struct SnapshotResult {
+    group: String,
+    form: &'static str,
+    snapshot: usize,
+    dimple_x_um: f64,
+    film: FilmComparison,
+    pressure_rms_mpa: Option<f64>,
+}
+
+#[derive(serde::Serialize)]
+struct RunResult {
+    group: String,
+    form: &'static str,
+    nodes: usize,
+    steps: usize,
+    seconds: f64,
+    converged: bool,
+    mass_balance_error: f64,
+    plateau_nm: f64,
+    centre_line_outlet_min_nm: f64,
+}
+
+fn main() -> anyhow::Result<()> {
+    let mut nodes = 129usize;
+    let mut out = PathBuf::from("docs/mourier-2006");
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--nodes" => nodes = args.next().unwrap_or_default().parse()?,
+            "--out" => out = PathBuf::from(args.next().unwrap_or_default()),
+            other => anyhow::bail!("unknown argument {other} (use --nodes N, --out DIR)"),
+        }
+    }
+    std::fs::create_dir_all(&out)?;
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/mourier-2006");
+    let groups = load_case(&data)?;
+    let mut snaps = Vec::new();
+    let mut runs = Vec::new();
+    for g in &groups {
+        let forms: &[(&'static str, bool)] = if g.measured {
+            &[("rim", false), ("cut", true)]
+        } else {
+            &[("rim", false)]
+        };
+        let last = g
+            .snapshots
+            .iter()
+            .map(|s| s.dimple_x)
+            .fold(f64::NEG_INFINITY, f64::max);
+        for &(form, cut) in forms {
+            let settings = RunSettings {
+                nodes,
+                cut,
+                ..RunSettings::default()
+            };
+            eprintln!("{} ({form}): marching {nodes}^2 ...", g.id);
+            let hist = mourier2006::run_group(g, &settings, last + 5e-6, |k, n| {
+                if k % 25 == 0 || k == n {
+                    eprintln!("  step {k}/{n}");
+                }
+            })?;
+            let a = mourier2006::contact(g.u_mean, g.srr).hertz_scales()?.0;
+            let outlet = hist.film[0]
+                .iter()
+                .zip(&hist.x)
+                .filter(|(_, x)| **x > 0.5 * a && **x < 1.2 * a)
+                .fold(f64::INFINITY, |m, (h, _)| m.min(*h));
+            runs.push(RunResult {
+                group: g.id.clone(),
+                form,
+                nodes,
+                steps: hist.dimple_x.len() - 1,
+                seconds: hist.seconds,
+                converged: hist.converged,
+                mass_balance_error: hist.mass_balance_error,
+                plateau_nm: plateau(&hist.x, &hist.film[0], a) * 1e9,
+                centre_line_outlet_min_nm: outlet * 1e9,
+            });
+            for s in &g.snapshots {
+                snaps.push(compare_snapshot(g, form, s, &hist, &out)?);
+            }
+        }
+    }
+    let summary = serde_json::json!({ "nodes": nodes, "runs": runs, "snapshots": snaps });
+    std::fs::write(
+        out.join("summary.json"),
+        serde_json::to_string_pretty(&summary)?,
+    )?;
+    std::fs::write(out.join("README.md"), report(&runs, &snaps, nodes))?;
+    eprintln!("wrote {}", out.display());
+    Ok(())
+}
+
+fn compare_snapshot(
+    g: &mourier2006::Group,
+    form: &'static str,
+    s: &mourier2006::Snapshot,
+    hist: &CentreLine,
+    out: &Path,
+) -> anyhow::Result<SnapshotResult> {
+    let (h, p) = hist
+        .at(s.dimple_x)
+        .ok_or_else(|| anyhow::anyhow!("snapshot {} outside the run", s.number))?;
+    let (dx, dh) = read_profile(&s.film_file, 1e-9)?;
+    let film = compare_film(&hist.x, &h, &dx, &dh);
+    let pressure = match &s.pressure_file {
+        Some(f) => {
+            let (px, pp) = read_profile(f, 1e6)?;
+            Some(compare_pressure(&hist.x, &p, &px, &pp) / 1e6)
+        }
+        None => None,
+    };
+    // Plot over the digitised range: the solver film and the data (linear between points).
+    let (lo, hi) = (dx[0], dx[dx.len() - 1]);
+    let xs: Vec<f64> = hist
+        .x
+        .iter()
+        .cloned()
+        .filter(|x| *x >= lo - 20e-6 && *x <= hi + 20e-6)
+        .collect();
+    let solver: Vec<f64> = xs
+        .iter()
+        .map(|&x| interpolate(&hist.x, &h, x) * 1e9)
+        .collect();
+    let digitised: Vec<f64> = xs
+        .iter()
+        .map(|&x| {
+            if x < lo || x > hi {
+                f64::NAN
+            } else {
+                interpolate(&dx, &dh, x) * 1e9
+            }
+        })
+        .collect();
+    let kind = if g.measured {
+        "measured"
+    } else {
+        "Mourier simulation"
+    };
+    let plot = LinePlot::new(
+        format!(
+            "{} ({form}) snapshot {}: dimple at {:.1} µm",
+            g.id,
+            s.number,
+            s.dimple_x * 1e6
+        ),
+        "x, µm",
+        "film on y = 0, nm",
+        xs.iter().map(|x| x * 1e6).collect(),
+    )
+    .with_series("cimt", solver)
+    .with_series(
+        format!("{kind} (digitised, linear between points)"),
+        digitised,
+    );
+    line_plot_svg(
+        &out.join(format!("{}-{form}-{}.svg", g.id, s.number)),
+        &plot,
+    )?;
+    Ok(SnapshotResult {
+        group: g.id.clone(),
+        form,
+        snapshot: s.number,
+        dimple_x_um: s.dimple_x * 1e6,
+        film,
+        pressure_rms_mpa: pressure,
+    })
+}
+
+fn report(runs: &[RunResult], snaps: &[SnapshotResult], nodes: usize) -> String {
+    let mut md = String::new();
+    let _ = writeln!(
+        md,
+        "# Mourier et al. (2006): cimt against the measured and simulated films\n\n\
+         Generated by `cargo run --release --example mourier_2006 -- --nodes {nodes}` \
+         (case and data: `data/mourier-2006/`, protocol of its `case.json`). Isothermal, \
+         Newtonian, Christopherson cavitation (p >= 0; not mass-conserving JFO as in the \
+         reproduction), second-order upwind Couette term, {nodes} x {nodes} nodes over \
+         |x|, |y| <= 3a, dt = dx/u_m, implicit Euler.\n\n\
+         `rim`: the dimple expression everywhere (the reproduction's form, with a raised rim); \
+         `cut`: zero beyond r = 1.2 R.\n"
+    );
+    let _ = writeln!(
+        md,
+        "## Runs\n\n| group | form | steps | wall s | converged | max mass-balance error | \
+         plateau nm | centre-line outlet min nm |\n|---|---|---|---|---|---|---|---|"
+    );
+    for r in runs {
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {:.0} | {} | {:.1e} | {:.1} | {:.1} |",
+            r.group,
+            r.form,
+            r.steps,
+            r.seconds,
+            r.converged,
+            r.mass_balance_error,
+            r.plateau_nm,
+            r.centre_line_outlet_min_nm
+        );
+    }
+    let _ = writeln!(
+        md,
+        "\nData: plateau 209–212 nm (SRR 0, measured and simulated; SRR -0.5 simulated), \
+         216–225 nm (SRR -0.5 measured); centre-line outlet minimum 163–185 nm.\n"
+    );
+    let _ = writeln!(
+        md,
+        "## Snapshots\n\nFilm RMS and bias over |x| <= 140 µm and h <= 330 nm; clipped: \
+         digitised points above 330 nm (the figures' axis limit) and how many of them the \
+         solver does not exceed; best shift: the x shift of the solver profile that minimizes \
+         the RMS (dimple position error), with the RMS there.\n\n\
+         | group | form | snap | dimple x µm | points | RMS nm | bias nm | clipped (failed) | \
+         best shift µm | RMS at shift nm | p RMS MPa |\n|---|---|---|---|---|---|---|---|---|---|---|"
+    );
+    for s in snaps {
+        let f = &s.film;
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {:.1} | {} | {:.1} | {:+.1} | {} ({}) | {:+.1} | {:.1} | {} |",
+            s.group,
+            s.form,
+            s.snapshot,
+            s.dimple_x_um,
+            f.points,
+            f.rms * 1e9,
+            f.bias * 1e9,
+            f.clipped,
+            f.clipped_failed,
+            f.best_shift * 1e6,
+            f.rms_at_best_shift * 1e9,
+            s.pressure_rms_mpa
+                .map_or("-".to_string(), |v| format!("{v:.1}"))
+        );
+    }
+    md
+}

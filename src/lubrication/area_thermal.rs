@@ -1,0 +1,138 @@
+//! Flash-temperature coupling of the area (strip, point) solver: the line model's Blok
+//! moving-heat-source solution applied along x to every grid row (high Péclet: the heat a row
+//! receives moves with the surfaces and lateral conduction is neglected), plus the mid-film
+//! shear-heating rise, fed back into the viscosity and density and iterated to consistency by
+//! the shared fixed point [`couple_temperature`].
+
+use super::area::{AreaProblem, AreaSolution, AreaSolver};
+use super::thermal::{
+    ThermalSettings, couple_temperature, flash_temperature, mid_film_temperature_rise,
+};
+use crate::error::{CimtError, Result};
+
+/// A thermally coupled area solution.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ThermalAreaSolution {
+    /// The last EHL solution (solved with `film_temperature_rise`).
+    pub area: AreaSolution,
+    /// Surface flash temperature rise above the bulk temperature, K per node.
+    pub surface_temperature_rise: Vec<f64>,
+    /// Temperature rise used in the viscosity (surface plus mid-film), K per node.
+    pub film_temperature_rise: Vec<f64>,
+    /// Maximum surface (contact) temperature, bulk plus flash, K.
+    pub max_contact_temperature: f64,
+    /// Coupling iterations.
+    pub iterations: usize,
+    /// Max change of the temperature rise in the last iteration, K.
+    pub last_change: f64,
+    /// True when the coupling met its tolerance and the last solve converged.
+    pub converged: bool,
+}
+
+/// Frictional heat flux per node, W/m^2: `|tau u_s|` of the film plus `w mu_b p |u_s|` of the
+/// asperity contact.
+pub fn area_heat_flux(sol: &AreaSolution, u_s: f64, mu_boundary: f64) -> Vec<f64> {
+    (0..sol.pressure.len())
+        .map(|k| {
+            sol.contact_weight[k] * mu_boundary * sol.pressure[k] * u_s.abs()
+                + (sol.shear_stress[k] * u_s).abs()
+        })
+        .collect()
+}
+
+/// Surface flash temperature rise per node, K: [`flash_temperature`] along x on every row.
+pub fn area_flash_temperature(
+    sol: &AreaSolution,
+    q: &[f64],
+    thermal: &ThermalSettings,
+    u1: f64,
+    u2: f64,
+) -> Result<Vec<f64>> {
+    let nx = sol.x.len();
+    let dx = sol.x[1] - sol.x[0];
+    let mut out = Vec::with_capacity(q.len());
+    for row in q.chunks(nx) {
+        out.extend(flash_temperature(
+            row,
+            dx,
+            &thermal.solid1,
+            u1,
+            &thermal.solid2,
+            u2,
+        )?);
+    }
+    Ok(out)
+}
+
+/// Solves `problem` with the flash temperature fed back (see the module docs). `warm` is a
+/// previous solution on the solver's grid.
+pub fn solve_thermal_area(
+    solver: &mut AreaSolver,
+    problem: &AreaProblem,
+    thermal: &ThermalSettings,
+    warm: Option<&AreaSolution>,
+) -> Result<ThermalAreaSolution> {
+    if !(thermal.relaxation > 0.0 && thermal.relaxation <= 1.0) {
+        return Err(CimtError::invalid(
+            "thermal.relaxation",
+            thermal.relaxation,
+            "must lie in (0, 1]",
+        ));
+    }
+    if !(thermal.tolerance.is_finite() && thermal.tolerance > 0.0) {
+        return Err(CimtError::invalid(
+            "thermal.tolerance",
+            thermal.tolerance,
+            "must be > 0 K",
+        ));
+    }
+    let c = &problem.contact;
+    let u_s = c.sliding_speed();
+    let n = solver.x().len() * solver.y().len();
+    let mut prob = problem.clone();
+    let initial = if prob.temperature_rise.is_empty() {
+        vec![0.0; n]
+    } else {
+        prob.temperature_rise.clone()
+    };
+    let out = couple_temperature(
+        thermal,
+        initial,
+        warm.cloned(),
+        |rise, w| {
+            prob.temperature_rise = rise.to_vec();
+            solver.solve(&prob, w)
+        },
+        |sol| {
+            let q = area_heat_flux(sol, u_s, c.lubricant.mu_boundary);
+            let surface = area_flash_temperature(sol, &q, thermal, c.u1, c.u2)?;
+            let target = (0..n)
+                .map(|k| {
+                    let film = if thermal.mid_film && sol.contact_weight[k] < 0.5 {
+                        mid_film_temperature_rise(
+                            sol.shear_stress[k],
+                            u_s,
+                            sol.film[k],
+                            c.lubricant.conductivity,
+                        )
+                    } else {
+                        0.0
+                    };
+                    surface[k] + film
+                })
+                .collect();
+            Ok((surface, target))
+        },
+        |s| s.converged(),
+    )?;
+    let max_rise = out.surface.iter().cloned().fold(0.0, f64::max);
+    Ok(ThermalAreaSolution {
+        area: out.solution,
+        max_contact_temperature: c.temperature + max_rise,
+        surface_temperature_rise: out.surface,
+        film_temperature_rise: out.rise,
+        iterations: out.iterations,
+        last_change: out.last_change,
+        converged: out.converged,
+    })
+}
