@@ -218,3 +218,55 @@ fn textured_paper_case_converges() {
     let mean: f64 = r.positions.iter().map(|p| p.mu.abs()).sum::<f64>() / r.positions.len() as f64;
     assert!((0.01..=0.12).contains(&mean), "mean friction {mean}");
 }
+
+/// The strip model of a texture that is uniform across the face (the paper's Case 2 sine
+/// profile, extruded) is the line model: the coupled run with `[solver] model = "strip"`
+/// (4 rows) reproduces the line model's converged friction table, mean friction and OLOA to
+/// 1e-4 relative (same grid along x, same flank-fixed texture sampling, same thermal
+/// coupling). Isothermal to keep it cheap.
+#[test]
+fn strip_model_of_a_profile_texture_equals_the_line_model() {
+    use cimt::coupled::ProblemTehl;
+    let mut problem = small_problem(TextureSpec::Sine {
+        rq: 1.0e-6,
+        wavelength: 20e-6,
+    });
+    problem.solver.nx = 129;
+    problem.solver.ny = 4;
+    problem.solver.isothermal = true;
+    let model = dynamics(&problem);
+    let options = LineTehlOptions::of(&problem);
+    let line = LineTehl::new(&problem, options).unwrap();
+    let r_line = simulate_coupled(&model, &line, &settings(&problem, 6), &|_| {}).unwrap();
+    problem.solver.model = cimt::problem::Model::Strip;
+    let strip = ProblemTehl::new(&problem, options).unwrap();
+    assert!(matches!(strip, ProblemTehl::Strip(_)));
+    let r_strip = simulate_coupled(&model, &strip, &settings(&problem, 6), &|_| {}).unwrap();
+    assert!(r_line.converged && r_strip.converged);
+    let mean = |r: &CoupledResult| {
+        r.positions.iter().map(|p| p.mu.abs()).sum::<f64>() / r.positions.len() as f64
+    };
+    let (ml, ms) = (mean(&r_line), mean(&r_strip));
+    eprintln!(
+        "mean |mu| line {ml:.6} strip {ms:.6}; OLOA rms line {:.4e} strip {:.4e}; passes {} / {}",
+        r_line.dynamics.summary.x_p.rms,
+        r_strip.dynamics.summary.x_p.rms,
+        r_line.iterations,
+        r_strip.iterations
+    );
+    assert!((ms / ml - 1.0).abs() < 1e-4);
+    for (a, b) in r_line.positions.iter().zip(&r_strip.positions) {
+        assert!(
+            (a.f_s - b.f_s).abs() <= 1e-4 * a.f_s.abs().max(1.0),
+            "{} vs {}",
+            a.f_s,
+            b.f_s
+        );
+        assert!((a.h_central / b.h_central - 1.0).abs() < 1e-4);
+    }
+    let (ol, os) = (
+        r_line.dynamics.summary.x_p.rms,
+        r_strip.dynamics.summary.x_p.rms,
+    );
+    assert!((os / ol - 1.0).abs() < 1e-4, "OLOA {ol} vs {os}");
+}

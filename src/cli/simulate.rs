@@ -9,12 +9,12 @@ use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 
 use cimt::coupled::{
-    CoupledMetrics, CoupledProgress, CoupledResult, LineTehl, LineTehlOptions, PositionOutput,
+    CoupledMetrics, CoupledProgress, CoupledResult, LineTehlOptions, PositionOutput, ProblemTehl,
     coupled_settings, simulate_coupled,
 };
 use cimt::gear::{FrictionModel, GearDynamics, GearPair};
 use cimt::io::plot::LinePlot;
-use cimt::problem::{Model, Problem};
+use cimt::problem::Problem;
 
 use super::{RunFailed, UsageError};
 
@@ -32,8 +32,10 @@ damping_at values are Eq. 25's, unlimited; values at A-E are interpolated betwee
 (A and E: the nearest position).
 Outputs in DIR: summary.json, positions.csv (one row per position), timeseries.csv (steady \
 periods of the last dynamics run), manifest.json, plots (svg, png).
-Exit status: 0 converged, 1 not converged (outputs still written, \"converged\": false) or not \
-implemented (strip model), 2 bad input.";
+The TEHL model is [solver] model: \"line\" (x only) or \"strip\" (x and y, periodic in y over \
+[solver] strip_periods texture periods, [solver] nx by ny nodes).
+Exit status: 0 converged, 1 not converged (outputs still written, \"converged\": false), 2 bad \
+input.";
 
 /// Arguments of `cimt simulate`.
 #[derive(Debug, Args)]
@@ -101,6 +103,8 @@ struct Timing {
 struct RunSettings {
     model: &'static str,
     nodes: usize,
+    /// Strip model: nodes across the strip (1 for the line model).
+    nodes_y: usize,
     positions: usize,
     coupling_tolerance: f64,
     max_iterations: usize,
@@ -176,14 +180,6 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         )
         .into());
     }
-    if problem.solver.model == Model::Strip {
-        return Err(RunFailed(
-            "the strip model (x and y, periodic in y) is not implemented yet; set [solver] \
-             model = \"line\""
-                .into(),
-        )
-        .into());
-    }
     let nodes = args.nx.unwrap_or(problem.solver.nx);
     if nodes < 16 {
         return Err(UsageError(format!("invalid --nx = {nodes}: must be >= 16")).into());
@@ -212,7 +208,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         newtonian: args.newtonian || problem.solver.newtonian,
         seed: args.seed,
     };
-    let tehl = LineTehl::new(&problem, options)?;
+    let tehl = ProblemTehl::new(&problem, options)?;
     let pair = GearPair::new(problem.gear_pair_spec()?)?;
     let model = GearDynamics::new(pair.clone(), problem.dynamics_spec(FrictionModel::None)?)?;
     let mut settings = coupled_settings(&problem);
@@ -315,7 +311,7 @@ fn summarize(
     problem: &Problem,
     pair: &GearPair,
     r: &CoupledResult,
-    tehl: &LineTehl,
+    tehl: &ProblemTehl,
     threads: usize,
     started: std::time::Instant,
 ) -> Summary {
@@ -359,13 +355,14 @@ fn summarize(
         ));
     }
     let settings = RunSettings {
-        model: "line",
-        nodes: tehl.settings().nodes,
+        model: tehl.name(),
+        nodes: tehl.nodes().0,
+        nodes_y: tehl.nodes().1,
         positions: pos.len(),
         coupling_tolerance: problem.solver.coupling_tolerance,
         max_iterations: r.iterations.max(problem.solver.max_iterations),
         thermal: pos.iter().any(|p| p.thermal_iterations > 0),
-        rheology: match tehl.settings().rheology {
+        rheology: match tehl.rheology() {
             cimt::lubrication::Rheology::Newtonian => "newtonian",
             cimt::lubrication::Rheology::ReeEyring => "ree_eyring",
         },

@@ -5,10 +5,11 @@ use serde::Serialize;
 
 use crate::error::{CimtError, Result};
 use crate::gear::{FrictionModel, GearDynamics, GearPair};
-use crate::problem::{Model, Problem};
+use crate::problem::Problem;
 
 use super::contact_model::PositionOutput;
-use super::line_tehl::{LineTehl, LineTehlOptions};
+use super::line_tehl::LineTehlOptions;
+use super::problem_tehl::ProblemTehl;
 use super::simulation::{
     CoupledProgress, CoupledResult, CoupledSettings, WarmStart, simulate_coupled,
 };
@@ -132,11 +133,12 @@ pub fn coupled_settings(problem: &Problem) -> CoupledSettings {
     }
 }
 
-/// Runs the coupled simulation of a gear problem with the line TEHL model and `options`,
+/// Runs the coupled simulation of a gear problem with its TEHL model (`[solver] model`) and
+/// `options`,
 /// with [`coupled_settings`] (positions overridden by `positions` when given).
 ///
-/// Errors: a contact problem (`[contact]`) or `solver.model = "strip"` (not implemented) is
-/// an invalid parameter naming the field; other errors as the parts report them.
+/// Errors: a contact problem (`[contact]`) is an invalid parameter naming the field; other
+/// errors as the parts report them.
 pub fn simulate_problem(
     problem: &Problem,
     options: LineTehlOptions,
@@ -150,14 +152,7 @@ pub fn simulate_problem(
             "a gear problem (no [contact]) for the coupled simulation",
         ));
     }
-    if problem.solver.model == Model::Strip {
-        return Err(CimtError::invalid(
-            "solver.model",
-            "strip",
-            "\"line\" (the strip model is not implemented yet)",
-        ));
-    }
-    let tehl = LineTehl::new(problem, options)?;
+    let tehl = ProblemTehl::new(problem, options)?;
     let pair = GearPair::new(problem.gear_pair_spec()?)?;
     let model = GearDynamics::new(pair, problem.dynamics_spec(FrictionModel::None)?)?;
     let mut settings = coupled_settings(problem);

@@ -14,13 +14,16 @@
 //!    tolerance, or report non-convergence after the iteration limit.
 //!
 //! The contact model is a trait ([`ContactModel`]): [`LineTehl`] is the mixed thermal EHL line
-//! solver of the problem; [`FixedFriction`] returns a given table (for checks: it must
+//! solver of the problem, [`StripTehl`] its strip model (x and y, periodic in y), and
+//! [`ProblemTehl`] whichever of the two `[solver] model` asks for; [`FixedFriction`] returns a given table (for checks: it must
 //! reproduce the dynamics run with that table exactly).
 
 mod contact_model;
 mod line_tehl;
 mod metrics;
+mod problem_tehl;
 mod simulation;
+mod strip_tehl;
 pub mod sweep;
 
 pub use contact_model::{ContactModel, FixedFriction, PositionInput, PositionOutput};
@@ -28,7 +31,9 @@ pub use line_tehl::{
     LineTehl, LineTehlOptions, THERMAL_MAX_ITERATIONS, THERMAL_RELAXATION, THERMAL_TOLERANCE,
 };
 pub use metrics::{CoupledMetrics, coupled_settings, simulate_problem};
+pub use problem_tehl::{ProblemTehl, ProblemTehlState};
 pub use simulation::{
     CoupledProgress, CoupledResult, CoupledSettings, StageSeconds, WarmStart, damping_limit,
     simulate_coupled,
 };
+pub use strip_tehl::{StripTehl, StripTehlState, strip_period};

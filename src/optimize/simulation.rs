@@ -5,19 +5,19 @@
 use std::time::Instant;
 
 use crate::coupled::{CoupledMetrics, LineTehlOptions, simulate_problem};
-use crate::error::{CimtError, Result};
+use crate::error::Result;
 use crate::gear::GearPair;
 use crate::optimize::evaluator::{Evaluation, Evaluator, Fidelity};
 use crate::optimize::space::{Design, DesignSpace};
+use crate::problem::Model;
 
 /// Evaluates designs by the coupled simulation.
 ///
 /// Objectives: `mean_friction` (mean |mu| along the path), `oloa_rms` (m),
 /// `flash_temperature_max` (K), `scuffing_safety` (the field result's minimum), plus
 /// `loa_rms` (m), `dmf_max` (N), `contact_load_ratio` and `damping_pitch` (N s/m) for
-/// reporting. `converged` is the coupled run's. Fidelity `Strip` is an error (the strip model
-/// is not implemented): a plan must confirm with the line model (`confirm_fidelity = "line"`
-/// or `confirm_top = 0`).
+/// reporting. `converged` is the coupled run's. The fidelity sets `[solver] model`: `Strip`
+/// runs the strip model (x and y), any other the line model.
 #[derive(Debug, Clone)]
 pub struct SimulationEvaluator {
     space: DesignSpace,
@@ -39,15 +39,14 @@ impl SimulationEvaluator {
 
 impl Evaluator for SimulationEvaluator {
     fn evaluate(&self, design: &Design, fidelity: Fidelity) -> Result<Evaluation> {
-        if fidelity == Fidelity::Strip {
-            return Err(CimtError::invalid(
-                "optimizer.confirm_fidelity",
-                "strip",
-                "\"line\" (the strip model is not implemented yet)",
-            ));
-        }
         let started = Instant::now();
-        let problem = self.space.problem(&self.base, design)?;
+        let mut problem = self.space.problem(&self.base, design)?;
+        // The fidelity picks the TEHL model: the search runs the line model, the
+        // confirmation of the best designs the strip model.
+        problem.solver.model = match fidelity {
+            Fidelity::Strip => Model::Strip,
+            Fidelity::Line => Model::Line,
+        };
         let pair = GearPair::new(problem.gear_pair_spec()?)?;
         let r = simulate_problem(
             &problem,

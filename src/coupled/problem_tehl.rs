@@ -1,0 +1,105 @@
+//! The contact model a gear problem asks for: `[solver] model = "line"` or `"strip"`.
+
+use crate::error::Result;
+use crate::lubrication::Rheology;
+use crate::problem::{Model, Problem};
+
+use super::contact_model::{ContactModel, PositionInput, PositionOutput};
+use super::line_tehl::{LineTehl, LineTehlOptions, LineTehlState};
+use super::strip_tehl::{StripTehl, StripTehlState};
+
+/// The problem's TEHL model: line or strip, chosen by `[solver] model`.
+#[derive(Debug, Clone)]
+pub enum ProblemTehl {
+    /// x only (texture profiles).
+    Line(LineTehl),
+    /// x and y, periodic in y.
+    Strip(StripTehl),
+}
+
+/// The warm state of either model.
+#[derive(Debug, Clone)]
+pub enum ProblemTehlState {
+    /// Of the line model.
+    Line(LineTehlState),
+    /// Of the strip model.
+    Strip(StripTehlState),
+}
+
+impl ProblemTehl {
+    /// Builds the model `problem.solver.model` of `problem` with `options`.
+    pub fn new(problem: &Problem, options: LineTehlOptions) -> Result<Self> {
+        Ok(match problem.solver.model {
+            Model::Line => ProblemTehl::Line(LineTehl::new(problem, options)?),
+            Model::Strip => ProblemTehl::Strip(StripTehl::new(problem, options)?),
+        })
+    }
+
+    /// `"line"` or `"strip"`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            ProblemTehl::Line(_) => "line",
+            ProblemTehl::Strip(_) => "strip",
+        }
+    }
+
+    /// Grid nodes `(nx, ny)` (ny = 1 for the line model).
+    pub fn nodes(&self) -> (usize, usize) {
+        match self {
+            ProblemTehl::Line(m) => (m.settings().nodes, 1),
+            ProblemTehl::Strip(m) => (m.settings().nx, m.settings().ny),
+        }
+    }
+
+    /// The rheology of the film.
+    pub fn rheology(&self) -> Rheology {
+        match self {
+            ProblemTehl::Line(m) => m.settings().rheology,
+            ProblemTehl::Strip(m) => m.settings().rheology,
+        }
+    }
+
+    /// True when the flanks are textured.
+    pub fn textured(&self) -> bool {
+        match self {
+            ProblemTehl::Line(m) => m.textured(),
+            ProblemTehl::Strip(m) => m.textured(),
+        }
+    }
+}
+
+impl ContactModel for ProblemTehl {
+    type State = ProblemTehlState;
+
+    fn solve(
+        &self,
+        input: &PositionInput,
+        warm: Option<&ProblemTehlState>,
+    ) -> Result<(PositionOutput, Option<ProblemTehlState>)> {
+        match self {
+            ProblemTehl::Line(m) => {
+                let w = match warm {
+                    Some(ProblemTehlState::Line(s)) => Some(s),
+                    _ => None,
+                };
+                let (out, st) = m.solve(input, w)?;
+                Ok((out, st.map(ProblemTehlState::Line)))
+            }
+            ProblemTehl::Strip(m) => {
+                let w = match warm {
+                    Some(ProblemTehlState::Strip(s)) => Some(s),
+                    _ => None,
+                };
+                let (out, st) = m.solve(input, w)?;
+                Ok((out, st.map(ProblemTehlState::Strip)))
+            }
+        }
+    }
+
+    fn bulk_temperature(&self) -> f64 {
+        match self {
+            ProblemTehl::Line(m) => m.bulk_temperature(),
+            ProblemTehl::Strip(m) => m.bulk_temperature(),
+        }
+    }
+}
