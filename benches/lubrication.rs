@@ -1,9 +1,13 @@
-//! Smooth line-contact EHL solve (Newton, dense deformation) at p_H ≈ 1 GPa.
+//! Smooth line-contact EHL solve at p_H ≈ 1 GPa: the dense Newton (dense deformation, dense
+//! LU every step, the reference) against the fast Newton–Krylov path (DC-FFT deformation,
+//! GMRES preconditioned by a banded LU), cold (grid sequencing) and warm (from a neighbour).
 
 use std::hint::black_box;
 
-use cimt::lubrication::line::{self, LineContact, LineProblem, LineSolverSettings, Rheology};
-use cimt::lubrication::{DenseLineDeformation, Lubricant};
+use cimt::lubrication::line::{
+    self, LineContact, LineProblem, LineSolution, LineSolverSettings, NewtonLinearSolver, Rheology,
+};
+use cimt::lubrication::{DenseLineDeformation, FftLineDeformation, Lubricant};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 
 fn heavy_contact() -> LineContact {
@@ -19,37 +23,85 @@ fn heavy_contact() -> LineContact {
     }
 }
 
-fn bench_line(c: &mut Criterion) {
+fn report(label: &str, n: usize, sol: &LineSolution) {
+    println!(
+        "{label} n {n}: p_max {:.6e} Pa, h_c {:.6e} m, Newton iterations {} (all levels), \
+         GMRES iterations {}, dense LU steps {}, deformation evaluations {}",
+        sol.peak_pressure,
+        sol.central_film,
+        sol.iterations,
+        sol.linear_iterations,
+        sol.dense_steps,
+        sol.deformation_evaluations
+    );
+}
+
+/// Dense deformation, dense LU (the solver before the Newton–Krylov path).
+fn solve_dense_lu(
+    problem: &LineProblem,
+    settings: &LineSolverSettings,
+    warm: Option<&LineSolution>,
+) -> LineSolution {
+    let mut d = DenseLineDeformation::hertzian(settings.nodes, settings.dx());
+    line::solve(problem, settings, &mut d, warm).unwrap()
+}
+
+/// DC-FFT deformation, GMRES.
+fn solve_fast(
+    problem: &LineProblem,
+    settings: &LineSolverSettings,
+    warm: Option<&LineSolution>,
+) -> LineSolution {
+    let mut d = FftLineDeformation::hertzian(settings.nodes, settings.dx()).unwrap();
+    line::solve(problem, settings, &mut d, warm).unwrap()
+}
+
+type Solver = fn(&LineProblem, &LineSolverSettings, Option<&LineSolution>) -> LineSolution;
+
+fn bench_group(c: &mut Criterion, name: &str, linear_solver: NewtonLinearSolver, solver: Solver) {
     let problem = LineProblem::smooth(heavy_contact());
-    let mut group = c.benchmark_group("line_ehl_newton_dense");
+    let mut group = c.benchmark_group(name);
     group.sample_size(10);
     for &n in &[256usize, 512, 1024] {
         let settings = LineSolverSettings {
             nodes: n,
             rheology: Rheology::Newtonian,
+            linear_solver,
             ..Default::default()
         };
-        let sol = line::solve_dense(&problem, &settings).unwrap();
+        let sol = solver(&problem, &settings, None);
         assert!(sol.converged());
-        println!(
-            "n {n}: p_max {:.3e} Pa, h_c {:.4e} m, iterations {} (all levels), deformation evaluations {}",
-            sol.peak_pressure, sol.central_film, sol.iterations, sol.deformation_evaluations
-        );
+        report(&format!("{name} cold"), n, &sol);
         group.bench_with_input(BenchmarkId::new("cold", n), &n, |b, _| {
-            b.iter(|| black_box(line::solve_dense(&problem, &settings).unwrap()))
+            b.iter(|| black_box(solver(&problem, &settings, None)))
         });
         // Warm start from a solution at 2 % lower load (neighbouring mesh position).
         let mut near = heavy_contact();
         near.load_per_length *= 0.98;
-        let warm = line::solve_dense(&LineProblem::smooth(near), &settings).unwrap();
+        let warm = solver(&LineProblem::smooth(near), &settings, None);
+        let sol = solver(&problem, &settings, Some(&warm));
+        assert!(sol.converged());
+        report(&format!("{name} warm"), n, &sol);
         group.bench_with_input(BenchmarkId::new("warm", n), &n, |b, _| {
-            b.iter(|| {
-                let mut d = DenseLineDeformation::hertzian(n, settings.dx());
-                black_box(line::solve(&problem, &settings, &mut d, Some(&warm)).unwrap())
-            })
+            b.iter(|| black_box(solver(&problem, &settings, Some(&warm))))
         });
     }
     group.finish();
+}
+
+fn bench_line(c: &mut Criterion) {
+    bench_group(
+        c,
+        "line_ehl_newton_dense",
+        NewtonLinearSolver::DenseLu,
+        solve_dense_lu,
+    );
+    bench_group(
+        c,
+        "line_ehl_newton_krylov",
+        NewtonLinearSolver::Gmres,
+        solve_fast,
+    );
 }
 
 criterion_group! {

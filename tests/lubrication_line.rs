@@ -391,3 +391,98 @@ fn transient_step_from_steady_state_stays_steady_and_squeeze_carries_load() {
     );
     assert!(jump.central_film > steady2.central_film);
 }
+
+/// Solves `problem` with the dense path (dense deformation, dense LU every Newton step) and
+/// the fast path (DC-FFT deformation, GMRES with the banded preconditioner) and checks that
+/// both reach the same discrete solution: h_c, h_min, p_max and h0 within 1e-6 relative.
+fn fast_equals_dense(label: &str, problem: &LineProblem, s: &LineSolverSettings) {
+    use cimt::lubrication::line::NewtonLinearSolver;
+    use cimt::lubrication::{DenseLineDeformation, FftLineDeformation};
+    let dense_settings = LineSolverSettings {
+        linear_solver: NewtonLinearSolver::DenseLu,
+        ..s.clone()
+    };
+    let fast_settings = LineSolverSettings {
+        linear_solver: NewtonLinearSolver::Gmres,
+        ..s.clone()
+    };
+    let mut dd = DenseLineDeformation::hertzian(s.nodes, s.dx());
+    let dense = line::solve(problem, &dense_settings, &mut dd, None).unwrap();
+    let mut df = FftLineDeformation::hertzian(s.nodes, s.dx()).unwrap();
+    let fast = line::solve(problem, &fast_settings, &mut df, None).unwrap();
+    println!(
+        "{label}: dense {:?} {} its; fast {:?} {} its, {} GMRES its, {} dense steps",
+        dense.status,
+        dense.iterations,
+        fast.status,
+        fast.iterations,
+        fast.linear_iterations,
+        fast.dense_steps
+    );
+    assert!(dense.converged() && fast.converged(), "{label}");
+    assert_eq!(dense.linear_iterations, 0, "{label}: dense path used GMRES");
+    assert!(
+        fast.linear_iterations > 0,
+        "{label}: fast path did not use GMRES"
+    );
+    check_basic(&fast, problem.contact.load_per_length);
+    for (name, a, b) in [
+        ("h_c", dense.central_film, fast.central_film),
+        ("h_min", dense.min_film, fast.min_film),
+        ("p_max", dense.peak_pressure, fast.peak_pressure),
+        ("h0", dense.h0, fast.h0),
+    ] {
+        let rel = (a - b).abs() / a.abs();
+        println!("  {name}: dense {a:.12e} fast {b:.12e} rel {rel:.2e}");
+        assert!(
+            rel < 1e-6,
+            "{label} {name}: dense {a:e} fast {b:e} (rel {rel:.2e})"
+        );
+    }
+}
+
+#[test]
+fn fast_newton_krylov_equals_dense_newton() {
+    // (a) Heavy smooth case at p_H ≈ 1 GPa (the benchmark case), 512 nodes.
+    let heavy = LineContact {
+        load_per_length: 3.1e5,
+        ..paper_case(1.34)
+    };
+    fast_equals_dense(
+        "heavy smooth",
+        &LineProblem::smooth(heavy),
+        &settings(512, -4.5),
+    );
+    // (b) Textured: a stationary sine of amplitude 0.5 h_c and wavelength b/4 on the paper
+    // case (first-order Couette, as the CLI uses with textures).
+    let c = paper_case(1.34);
+    let s = LineSolverSettings {
+        couette: cimt::lubrication::CouetteScheme::FirstOrder,
+        ..settings(512, -4.5)
+    };
+    let smooth = solve(&c, &s);
+    let b = c.hertz().unwrap().half_width;
+    let amp = 0.5 * smooth.central_film;
+    let texture: Vec<f64> = (0..s.nodes)
+        .map(|i| {
+            let x = (s.x_start + i as f64 * s.dx()) * b;
+            amp * (2.0 * std::f64::consts::PI * x / (0.25 * b)).sin()
+        })
+        .collect();
+    let textured = LineProblem {
+        texture,
+        ..LineProblem::smooth(c.clone())
+    };
+    fast_equals_dense("textured", &textured, &s);
+    // (c) Ree–Eyring with sliding (slide-to-roll ratio 0.3).
+    let sliding = LineContact {
+        u1: 2.5,
+        u2: 1.86,
+        ..paper_case(1.34)
+    };
+    let s = LineSolverSettings {
+        rheology: Rheology::ReeEyring,
+        ..settings(512, -4.5)
+    };
+    fast_equals_dense("Ree-Eyring sliding", &LineProblem::smooth(sliding), &s);
+}

@@ -147,6 +147,26 @@ pub enum CouetteScheme {
     SecondOrder,
 }
 
+/// How each Newton step's linear system `J s = -F` is solved.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum NewtonLinearSolver {
+    /// [`NewtonLinearSolver::DenseLu`] below [`GMRES_MIN_NODES`] nodes, otherwise
+    /// [`NewtonLinearSolver::Gmres`] (default).
+    #[default]
+    Auto,
+    /// The dense Jacobian (O(N^2) to form) and a dense LU (O(N^3)) every step.
+    DenseLu,
+    /// Inexact Newton–Krylov: restarted GMRES on the matrix-free Jacobian (one deformation
+    /// evaluation per product), right-preconditioned by a banded LU of the Jacobian with the
+    /// elastic coupling truncated to a band, with Eisenstat–Walker forcing terms. A step that
+    /// GMRES cannot deliver, or that the line search rejects, is redone with the dense LU.
+    Gmres,
+}
+
+/// Grid size from which [`NewtonLinearSolver::Auto`] uses GMRES.
+pub const GMRES_MIN_NODES: usize = 128;
+
 /// Settings of the line-contact solver, with documented defaults.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -171,6 +191,8 @@ pub struct LineSolverSettings {
     /// Grid sequencing: first solve on about nodes/4 and interpolate (default true; only used
     /// without a warm start and when nodes >= 128).
     pub grid_sequencing: bool,
+    /// Linear solver of the Newton steps (default [`NewtonLinearSolver::Auto`]).
+    pub linear_solver: NewtonLinearSolver,
 }
 
 impl Default for LineSolverSettings {
@@ -185,6 +207,7 @@ impl Default for LineSolverSettings {
             max_iterations: 80,
             contact_film: 5e-9,
             grid_sequencing: true,
+            linear_solver: NewtonLinearSolver::Auto,
         }
     }
 }
@@ -229,6 +252,16 @@ impl LineSolverSettings {
     /// Grid spacing in Hertz half-widths.
     pub fn dx(&self) -> f64 {
         (self.x_end - self.x_start) / (self.nodes - 1) as f64
+    }
+
+    /// True when the Newton steps on this grid are solved by GMRES (see
+    /// [`NewtonLinearSolver`]).
+    pub fn uses_gmres(&self) -> bool {
+        match self.linear_solver {
+            NewtonLinearSolver::Auto => self.nodes >= GMRES_MIN_NODES,
+            NewtonLinearSolver::DenseLu => false,
+            NewtonLinearSolver::Gmres => true,
+        }
     }
 }
 
@@ -331,8 +364,12 @@ pub struct LineSolution {
     pub hertz: HertzLine,
     /// Newton iterations (all grid levels).
     pub iterations: usize,
-    /// Deformation evaluations (all grid levels).
+    /// Deformation evaluations (all grid levels; with GMRES one per Jacobian product).
     pub deformation_evaluations: usize,
+    /// GMRES iterations (all grid levels; 0 with the dense LU).
+    pub linear_iterations: usize,
+    /// Newton steps solved by the dense LU (all grid levels).
+    pub dense_steps: usize,
     /// Final max |Newton update of P|.
     pub update_norm: f64,
     /// Final residual norm (max over the complementarity rows, in units of P).
@@ -420,8 +457,7 @@ pub fn solve<D: LineDeformation>(
         }
     }
     let scales = Scales::new(&problem.contact)?;
-    let mut iterations = 0;
-    let mut extra_evals = 0;
+    let mut totals = Totals::default();
     let start = match warm {
         Some(w) if w.pressure.len() == n => Start {
             p: w.pressure.iter().map(|p| p / scales.p_h).collect(),
@@ -453,17 +489,29 @@ pub fn solve<D: LineDeformation>(
                         previous_mass_per_area: resample(&q.previous_mass_per_area, nc),
                     }),
                 };
-                let mut dc = DenseLineDeformation::hertzian(nc, coarse_settings.dx());
-                let cs = match prev.take() {
-                    Some(st) => Start {
-                        p: resample(&st.p, nc),
-                        h0: st.h0,
-                    },
-                    None => hertz_start(&coarse_settings, &scales, &mut dc, &coarse_problem),
+                // A GMRES level applies the kernel once per Jacobian product: the O(N log N)
+                // operator there, the dense reference with the dense LU.
+                let coarse = if coarse_settings.uses_gmres() {
+                    let mut dc = FftLineDeformation::hertzian(nc, coarse_settings.dx())?;
+                    coarse_level(
+                        &coarse_problem,
+                        &coarse_settings,
+                        &scales,
+                        &mut dc,
+                        prev.take(),
+                        &mut totals,
+                    )?
+                } else {
+                    let mut dc = DenseLineDeformation::hertzian(nc, coarse_settings.dx());
+                    coarse_level(
+                        &coarse_problem,
+                        &coarse_settings,
+                        &scales,
+                        &mut dc,
+                        prev.take(),
+                        &mut totals,
+                    )?
                 };
-                let coarse = newton(&coarse_problem, &coarse_settings, &scales, &mut dc, cs)?;
-                iterations += coarse.iterations;
-                extra_evals += dc.evaluations();
                 if coarse.status == SolveStatus::Converged {
                     prev = Some(Start {
                         p: coarse.p,
@@ -482,16 +530,56 @@ pub fn solve<D: LineDeformation>(
         _ => hertz_start(settings, &scales, deformation, problem),
     };
     let out = newton(problem, settings, &scales, deformation, start)?;
-    iterations += out.iterations;
+    totals.add(&out);
     Ok(outputs(
         problem,
         settings,
         &scales,
         deformation,
         out,
-        iterations,
-        extra_evals,
+        &totals,
     ))
+}
+
+/// Work counters summed over the grid levels of one solve.
+#[derive(Debug, Default)]
+struct Totals {
+    iterations: usize,
+    extra_evals: usize,
+    linear_iterations: usize,
+    dense_steps: usize,
+}
+
+impl Totals {
+    fn add(&mut self, out: &NewtonOut) {
+        self.iterations += out.iterations;
+        self.linear_iterations += out.linear_iterations;
+        self.dense_steps += out.dense_steps;
+    }
+}
+
+/// One coarse level of the grid-sequencing cascade: from the coarser solution `prev`
+/// (resampled) or from Hertz.
+fn coarse_level<D: LineDeformation>(
+    problem: &LineProblem,
+    settings: &LineSolverSettings,
+    scales: &Scales,
+    def: &mut D,
+    prev: Option<Start>,
+    totals: &mut Totals,
+) -> Result<NewtonOut> {
+    let nc = settings.nodes;
+    let cs = match prev {
+        Some(st) => Start {
+            p: resample(&st.p, nc),
+            h0: st.h0,
+        },
+        None => hertz_start(settings, scales, def, problem),
+    };
+    let out = newton(problem, settings, scales, def, cs)?;
+    totals.add(&out);
+    totals.extra_evals += def.evaluations();
+    Ok(out)
 }
 
 /// Linear resampling of a nodal field onto `m` nodes over the same interval (empty stays empty).
@@ -585,6 +673,8 @@ struct NewtonOut {
     h: Vec<f64>,
     h0: f64,
     iterations: usize,
+    linear_iterations: usize,
+    dense_steps: usize,
     update: f64,
     residual: f64,
     status: SolveStatus,
@@ -833,7 +923,191 @@ fn diagonal<D: LineDeformation>(m: &Model, def: &D, ev: &Evaluation, p: &[f64]) 
         .collect()
 }
 
-/// Assembles the Jacobian of F (row-major, rows = equations, cols = P_1..P_{n-2}, H0).
+/// The Jacobian of F in structured form. Rows `r = 0..N-3` are the complementarity rows of the
+/// interior nodes `i = r + 1`, row `N-2` the load row; columns `0..N-3` are `P_1..P_{N-2}`,
+/// column `N-2` is `H0`:
+/// `J = [A + B K_int | c ; l 1^T | 0]`, with `A` the direct pressure derivatives (band offsets
+/// -2..=1, the `dphi/da` weight on the diagonal), `B` the film derivatives (row `r` couples the
+/// films of nodes `r-1..=r+2`), `K_int` the interior columns of the elastic kernel, `c = B 1`
+/// the film constant column and `l = dX/(pi/2)` the load row.
+struct StructuredJacobian {
+    /// Per row: coefficients of the columns `r + o - 2`, `o = 0..4`.
+    a: Vec<[f64; 4]>,
+    /// Per row: coefficients of the films of nodes `r + o - 1`, `o = 0..4`.
+    b: Vec<[f64; 4]>,
+    /// The `H0` column.
+    c: Vec<f64>,
+    /// The load-row entry of every pressure column.
+    load: f64,
+}
+
+impl StructuredJacobian {
+    fn new(m: &Model, ev: &Evaluation, p: &[f64], diag: &[f64], fbw: &[(f64, f64)]) -> Self {
+        let settings = m.settings;
+        let n = p.len();
+        let dx = settings.dx();
+        let load_target = 0.5 * PI;
+        let mut a = vec![[0.0f64; 4]; n - 2];
+        let mut b = vec![[0.0f64; 4]; n - 2];
+        let mut c = vec![0.0f64; n - 2];
+        for i in 1..n - 1 {
+            let r = i - 1;
+            let (wa, wb) = fbw[i];
+            a[r][2] = wa;
+            if wb == 0.0 {
+                continue;
+            }
+            let l = &ev.locals;
+            let (c0, c1, c2) = couette_coefficients(settings.couette, i);
+            let ep = 0.5 * (l[i].eps + l[i + 1].eps);
+            let em = 0.5 * (l[i].eps + l[i - 1].eps);
+            let gp = p[i + 1] - p[i];
+            let gm = p[i] - p[i - 1];
+            // Direct pressure derivatives.
+            let mut dp = [0.0f64; 4]; // P_{i-2}, P_{i-1}, P_i, P_{i+1}
+            dp[3] = ep / dx + 0.5 * l[i + 1].deps_dp * gp / dx;
+            let k_sq = m.squeeze.as_ref().map_or(0.0, |q| q.0);
+            dp[2] = -(ep + em) / dx + 0.5 * l[i].deps_dp * (gp - gm) / dx
+                - (c0 + k_sq) * l[i].drho * ev.h[i];
+            dp[1] = em / dx - 0.5 * l[i - 1].deps_dp * gm / dx - c1 * l[i - 1].drho * ev.h[i - 1];
+            if c2 != 0.0 {
+                dp[0] = -c2 * l[i - 2].drho * ev.h[i - 2];
+            }
+            // Film derivatives.
+            let mut dh = [0.0f64; 4];
+            dh[3] = 0.5 * l[i + 1].deps_dh * gp / dx;
+            dh[2] = 0.5 * l[i].deps_dh * (gp - gm) / dx - (c0 + k_sq) * l[i].rho;
+            dh[1] = -0.5 * l[i - 1].deps_dh * gm / dx - c1 * l[i - 1].rho;
+            if c2 != 0.0 {
+                dh[0] = -c2 * l[i - 2].rho;
+            }
+            let scale = -wb / diag[i];
+            for (o, &d) in dp.iter().enumerate() {
+                let node = i + o;
+                if (2..n + 1).contains(&node) {
+                    let node = node - 2;
+                    if node >= 1 && node <= n - 2 {
+                        a[r][o] += scale * d;
+                    }
+                }
+            }
+            let mut dh0 = 0.0;
+            for (o, &d) in dh.iter().enumerate() {
+                if d == 0.0 || i + o < 2 {
+                    continue;
+                }
+                dh0 += d;
+                b[r][o] = scale * d;
+            }
+            c[r] = scale * dh0;
+        }
+        StructuredJacobian {
+            a,
+            b,
+            c,
+            load: dx / load_target,
+        }
+    }
+
+    /// Number of unknowns (`N - 1`).
+    fn len(&self) -> usize {
+        self.c.len() + 1
+    }
+
+    /// `out = J v` with one kernel application (`e`, `u`: scratch of N entries).
+    fn apply<D: LineDeformation>(
+        &self,
+        def: &mut D,
+        v: &[f64],
+        out: &mut [f64],
+        e: &mut [f64],
+        u: &mut [f64],
+    ) {
+        let np = self.c.len();
+        let n = np + 2;
+        e[0] = 0.0;
+        e[n - 1] = 0.0;
+        e[1..n - 1].copy_from_slice(&v[..np]);
+        def.apply(e, u);
+        let vh = v[np];
+        for r in 0..np {
+            let (ar, br) = (&self.a[r], &self.b[r]);
+            let mut s = self.c[r] * vh;
+            for o in 0..4 {
+                // Column r + o - 2 (pressure), node r + o - 1 (film).
+                if r + o >= 2 && r + o - 2 < np {
+                    s += ar[o] * v[r + o - 2];
+                }
+                if r + o >= 1 {
+                    s += br[o] * u[r + o - 1];
+                }
+            }
+            out[r] = s;
+        }
+        out[np] = self.load * v[..np].iter().sum::<f64>();
+    }
+
+    /// The dense Jacobian (row-major, `len()^2`).
+    fn dense(&self, kernel: &[f64], jac: &mut [f64]) {
+        let np = self.c.len();
+        let nu = np + 1;
+        jac.iter_mut().for_each(|v| *v = 0.0);
+        for r in 0..np {
+            let row = &mut jac[r * nu..(r + 1) * nu];
+            for o in 0..4 {
+                if r + o >= 2 && r + o - 2 < np {
+                    row[r + o - 2] = self.a[r][o];
+                }
+            }
+            for o in 0..4 {
+                let sd = self.b[r][o];
+                if sd == 0.0 || r + o < 1 {
+                    continue;
+                }
+                let mnode = r + o - 1;
+                for k in 1..np + 1 {
+                    row[k - 1] += sd * kernel[mnode.abs_diff(k)];
+                }
+            }
+            row[nu - 1] += self.c[r];
+        }
+        let row = &mut jac[np * nu..nu * nu];
+        for v in row.iter_mut().take(np) {
+            *v = self.load;
+        }
+    }
+
+    /// The pressure block `A + B K_int` truncated to the band `|column - row| <= w`
+    /// (`w >= 2`), LU-factored.
+    fn banded(&self, kernel: &[f64], w: usize) -> BandLu {
+        let np = self.c.len();
+        let mut lu = BandLu::zeros(np, w, w);
+        for r in 0..np {
+            let lo = r.saturating_sub(w);
+            let hi = (r + w).min(np - 1);
+            for col in lo..=hi {
+                // Film node r + o - 1 against pressure node col + 1.
+                let mut s = 0.0;
+                for o in 0..4 {
+                    if r + o >= 1 {
+                        s += self.b[r][o] * kernel[(r + o - 1).abs_diff(col + 1)];
+                    }
+                }
+                lu.set(r, col, s);
+            }
+            for o in 0..4 {
+                if r + o >= 2 && r + o - 2 < np {
+                    lu.add(r, r + o - 2, self.a[r][o]);
+                }
+            }
+        }
+        lu.factor();
+        lu
+    }
+}
+
+/// Assembles the dense Jacobian of F (row-major, rows = equations, cols = P_1..P_{n-2}, H0).
+#[cfg(test)]
 fn assemble_jacobian(
     m: &Model,
     ev: &Evaluation,
@@ -843,73 +1117,334 @@ fn assemble_jacobian(
     kernel: &[f64],
     jac: &mut [f64],
 ) {
-    let settings = m.settings;
-    let n = p.len();
-    let nu = n - 1;
-    let dx = settings.dx();
-    let load_target = 0.5 * PI;
-    jac.iter_mut().for_each(|v| *v = 0.0);
-    for i in 1..n - 1 {
-        let row = &mut jac[(i - 1) * nu..i * nu];
-        let (wa, wb) = fbw[i];
-        row[i - 1] = wa;
-        if wb == 0.0 {
-            continue;
+    StructuredJacobian::new(m, ev, p, diag, fbw).dense(kernel, jac);
+}
+
+/// A banded LU factorization with partial pivoting (the LAPACK `gbtrf` scheme): `kl` lower
+/// and `ku` upper diagonals; with row interchanges `U` gets `kl + ku` upper diagonals. Row `r`
+/// is stored for the columns `r - kl ..= r + kl + ku`. faer has dense and general sparse LU
+/// only; a band this narrow is cheaper by hand.
+struct BandLu {
+    n: usize,
+    kl: usize,
+    ku: usize,
+    width: usize,
+    ab: Vec<f64>,
+    piv: Vec<usize>,
+    /// False when a pivot vanished (the factors are then unusable).
+    ok: bool,
+}
+
+impl BandLu {
+    fn zeros(n: usize, kl: usize, ku: usize) -> Self {
+        let width = 2 * kl + ku + 1;
+        BandLu {
+            n,
+            kl,
+            ku,
+            width,
+            ab: vec![0.0; n * width],
+            piv: vec![0; n],
+            ok: false,
         }
-        let l = &ev.locals;
-        let (c0, c1, c2) = couette_coefficients(settings.couette, i);
-        let ep = 0.5 * (l[i].eps + l[i + 1].eps);
-        let em = 0.5 * (l[i].eps + l[i - 1].eps);
-        let gp = p[i + 1] - p[i];
-        let gm = p[i] - p[i - 1];
-        // Direct pressure derivatives.
-        let mut dp = [0.0f64; 4]; // P_{i-2}, P_{i-1}, P_i, P_{i+1}
-        dp[3] = ep / dx + 0.5 * l[i + 1].deps_dp * gp / dx;
-        let k_sq = m.squeeze.as_ref().map_or(0.0, |q| q.0);
-        dp[2] = -(ep + em) / dx + 0.5 * l[i].deps_dp * (gp - gm) / dx
-            - (c0 + k_sq) * l[i].drho * ev.h[i];
-        dp[1] = em / dx - 0.5 * l[i - 1].deps_dp * gm / dx - c1 * l[i - 1].drho * ev.h[i - 1];
-        if c2 != 0.0 {
-            dp[0] = -c2 * l[i - 2].drho * ev.h[i - 2];
-        }
-        // Film derivatives.
-        let mut dh = [0.0f64; 4];
-        dh[3] = 0.5 * l[i + 1].deps_dh * gp / dx;
-        dh[2] = 0.5 * l[i].deps_dh * (gp - gm) / dx - (c0 + k_sq) * l[i].rho;
-        dh[1] = -0.5 * l[i - 1].deps_dh * gm / dx - c1 * l[i - 1].rho;
-        if c2 != 0.0 {
-            dh[0] = -c2 * l[i - 2].rho;
-        }
-        let scale = -wb / diag[i];
-        for (o, &d) in dp.iter().enumerate() {
-            let node = i + o;
-            if (2..n + 1).contains(&node) {
-                let node = node - 2;
-                if node >= 1 && node <= n - 2 {
-                    row[node - 1] += scale * d;
+    }
+
+    #[inline]
+    fn idx(&self, r: usize, c: usize) -> usize {
+        debug_assert!(c + self.kl >= r && c <= r + self.kl + self.ku);
+        r * self.width + c + self.kl - r
+    }
+
+    fn set(&mut self, r: usize, c: usize, v: f64) {
+        let k = self.idx(r, c);
+        self.ab[k] = v;
+    }
+
+    fn add(&mut self, r: usize, c: usize, v: f64) {
+        let k = self.idx(r, c);
+        self.ab[k] += v;
+    }
+
+    fn factor(&mut self) {
+        let (n, kl, ku) = (self.n, self.kl, self.ku);
+        self.ok = true;
+        for j in 0..n {
+            let last_row = (j + kl).min(n - 1);
+            let last_col = (j + kl + ku).min(n - 1);
+            let mut p = j;
+            let mut best = self.ab[self.idx(j, j)].abs();
+            for r in j + 1..=last_row {
+                let v = self.ab[self.idx(r, j)].abs();
+                if v > best {
+                    best = v;
+                    p = r;
+                }
+            }
+            self.piv[j] = p;
+            if !(best > 0.0 && best.is_finite()) {
+                self.ok = false;
+                return;
+            }
+            if p != j {
+                for c in j..=last_col {
+                    let (kj, kp) = (self.idx(j, c), self.idx(p, c));
+                    self.ab.swap(kj, kp);
+                }
+            }
+            let pivot = self.ab[self.idx(j, j)];
+            for r in j + 1..=last_row {
+                let krj = self.idx(r, j);
+                let l = self.ab[krj] / pivot;
+                self.ab[krj] = l;
+                if l == 0.0 {
+                    continue;
+                }
+                let (rj, rr) = (self.idx(j, j), self.idx(r, j));
+                for k in 1..=last_col - j {
+                    self.ab[rr + k] -= l * self.ab[rj + k];
                 }
             }
         }
-        let mut dh0 = 0.0;
-        for (o, &d) in dh.iter().enumerate() {
-            if d == 0.0 || i + o < 2 {
-                continue;
+    }
+
+    /// Solves `A x = b` in place.
+    fn solve(&self, b: &mut [f64]) {
+        let (n, kl, ku) = (self.n, self.kl, self.ku);
+        for j in 0..n {
+            let p = self.piv[j];
+            if p != j {
+                b.swap(j, p);
             }
-            let mnode = i + o - 2;
-            dh0 += d;
-            let sd = scale * d;
-            for k in 1..n - 1 {
-                row[k - 1] += sd * kernel[mnode.abs_diff(k)];
+            let bj = b[j];
+            if bj != 0.0 {
+                let last = (j + kl).min(n - 1);
+                for (r, br) in b.iter_mut().enumerate().take(last + 1).skip(j + 1) {
+                    *br -= self.ab[r * self.width + j + kl - r] * bj;
+                }
             }
         }
-        row[nu - 1] += scale * dh0;
-    }
-    {
-        let row = &mut jac[(nu - 1) * nu..nu * nu];
-        for v in row.iter_mut().take(nu - 1) {
-            *v = dx / load_target;
+        for j in (0..n).rev() {
+            let k = self.idx(j, j);
+            let last = (j + kl + ku).min(n - 1);
+            let s = b[j]
+                - self.ab[k + 1..=k + last - j]
+                    .iter()
+                    .zip(&b[j + 1..=last])
+                    .map(|(a, x)| a * x)
+                    .sum::<f64>();
+            b[j] = s / self.ab[k];
         }
     }
+}
+
+/// The preconditioner of the GMRES steps: the bordered banded approximation
+/// `[M | c ; l 1^T | 0]` of the Jacobian (`M` the pressure block with the kernel truncated to
+/// a band), solved by block elimination on the banded LU of `M`.
+struct BandPreconditioner {
+    lu: BandLu,
+    /// `M^-1 c`.
+    z: Vec<f64>,
+    /// `l 1^T M^-1 c` (the Schur complement of the border, up to sign).
+    schur: f64,
+    load: f64,
+}
+
+impl BandPreconditioner {
+    fn new(j: &StructuredJacobian, kernel: &[f64], w: usize) -> Option<Self> {
+        let lu = j.banded(kernel, w);
+        if !lu.ok {
+            return None;
+        }
+        let mut z = j.c.clone();
+        lu.solve(&mut z);
+        let schur = j.load * z.iter().sum::<f64>();
+        if !(schur.is_finite() && schur.abs() > 0.0) {
+            return None;
+        }
+        Some(BandPreconditioner {
+            lu,
+            z,
+            schur,
+            load: j.load,
+        })
+    }
+
+    /// `x = M_b^-1 x` in place (`len()` entries: pressures, then H0).
+    fn apply(&self, x: &mut [f64]) {
+        let np = self.z.len();
+        let f2 = x[np];
+        self.lu.solve(&mut x[..np]);
+        let h = (self.load * x[..np].iter().sum::<f64>() - f2) / self.schur;
+        for (xi, zi) in x[..np].iter_mut().zip(&self.z) {
+            *xi -= h * zi;
+        }
+        x[np] = h;
+    }
+}
+
+/// Restarted, right-preconditioned GMRES (modified Gram–Schmidt, Givens rotations) for
+/// `A x = b` from `x = 0`, until `||b - A x||_2 <= tol` or `max_iter` products. Returns the
+/// products used and the final residual norm (recomputed at each restart).
+fn gmres(
+    mut matvec: impl FnMut(&[f64], &mut [f64]),
+    precond: impl Fn(&mut [f64]),
+    b: &[f64],
+    x: &mut [f64],
+    tol: f64,
+    restart: usize,
+    max_iter: usize,
+) -> (usize, f64) {
+    let n = b.len();
+    x.iter_mut().for_each(|v| *v = 0.0);
+    let nrm = |v: &[f64]| v.iter().map(|a| a * a).sum::<f64>().sqrt();
+    let mut r = b.to_vec();
+    let mut beta = nrm(&r);
+    let mut iters = 0;
+    let mut v: Vec<Vec<f64>> = Vec::with_capacity(restart + 1);
+    let mut z: Vec<Vec<f64>> = Vec::with_capacity(restart);
+    let mut w = vec![0.0; n];
+    while beta > tol && iters < max_iter {
+        v.clear();
+        z.clear();
+        v.push(r.iter().map(|a| a / beta).collect());
+        let mut h = vec![vec![0.0f64; restart]; restart + 1];
+        let (mut cs, mut sn) = (vec![0.0f64; restart], vec![0.0f64; restart]);
+        let mut g = vec![0.0f64; restart + 1];
+        g[0] = beta;
+        let mut k_done = 0;
+        for k in 0..restart {
+            let mut zk = v[k].clone();
+            precond(&mut zk);
+            matvec(&zk, &mut w);
+            z.push(zk);
+            iters += 1;
+            for (i, vi) in v.iter().enumerate() {
+                let hik = vi.iter().zip(&w).map(|(a, b)| a * b).sum::<f64>();
+                h[i][k] = hik;
+                w.iter_mut().zip(vi).for_each(|(wj, vj)| *wj -= hik * vj);
+            }
+            let hk1 = nrm(&w);
+            h[k + 1][k] = hk1;
+            for i in 0..k {
+                let t = cs[i] * h[i][k] + sn[i] * h[i + 1][k];
+                h[i + 1][k] = -sn[i] * h[i][k] + cs[i] * h[i + 1][k];
+                h[i][k] = t;
+            }
+            let d = h[k][k].hypot(hk1);
+            if d == 0.0 {
+                break;
+            }
+            cs[k] = h[k][k] / d;
+            sn[k] = hk1 / d;
+            h[k][k] = d;
+            h[k + 1][k] = 0.0;
+            g[k + 1] = -sn[k] * g[k];
+            g[k] *= cs[k];
+            k_done = k + 1;
+            if g[k + 1].abs() <= tol || iters >= max_iter || hk1 == 0.0 {
+                break;
+            }
+            v.push(w.iter().map(|a| a / hk1).collect());
+        }
+        if k_done == 0 {
+            break;
+        }
+        // x += Z y, H y = g (upper triangular).
+        let mut y = vec![0.0f64; k_done];
+        for i in (0..k_done).rev() {
+            let mut s = g[i];
+            for j in i + 1..k_done {
+                s -= h[i][j] * y[j];
+            }
+            y[i] = s / h[i][i];
+        }
+        for (zj, yj) in z.iter().zip(&y) {
+            x.iter_mut().zip(zj).for_each(|(xi, zi)| *xi += yj * zi);
+        }
+        if g[k_done].abs() <= tol || iters >= max_iter {
+            // Converged (or out of products) by the recurrence; skip the true residual.
+            beta = g[k_done].abs();
+            break;
+        }
+        matvec(x, &mut w);
+        r.iter_mut()
+            .zip(b.iter().zip(&w))
+            .for_each(|(ri, (bi, wi))| *ri = bi - wi);
+        iters += 1;
+        beta = nrm(&r);
+    }
+    (iters, beta)
+}
+
+/// Half-width of the kernel band kept in the GMRES preconditioner.
+const PRECONDITIONER_BAND: usize = 16;
+/// Krylov basis size before a restart.
+const GMRES_RESTART: usize = 40;
+/// GMRES products per Newton step before the step falls back to the dense LU.
+const GMRES_MAX_PRODUCTS: usize = 200;
+
+/// The dense-LU Newton step `J s = -F`.
+fn dense_step(j: &StructuredJacobian, kernel: &[f64], f: &[f64]) -> Vec<f64> {
+    let nu = j.len();
+    let mut jac = vec![0.0; nu * nu];
+    j.dense(kernel, &mut jac);
+    let mut a = Mat::from_fn(nu, nu, |r, c| jac[r * nu + c]);
+    let mut rhs = Mat::from_fn(nu, 1, |r, _| -f[r]);
+    lu_solve(&mut a, &mut rhs);
+    (0..nu).map(|r| rhs[(r, 0)]).collect()
+}
+
+/// An accepted line-search point.
+struct Accepted {
+    p: Vec<f64>,
+    h0: f64,
+    ev: Evaluation,
+    update: f64,
+}
+
+/// Backtracking line search along `step` on the L2 merit of F (Armijo, scaling `diag`
+/// frozen), with a cap of 5 on the pressure change.
+#[allow(clippy::too_many_arguments)]
+fn line_search<D: LineDeformation>(
+    m: &Model,
+    def: &mut D,
+    x: &[f64],
+    p: &[f64],
+    h0: f64,
+    step: &[f64],
+    diag: &[f64],
+    fmerit: f64,
+    kp: &mut [f64],
+) -> Option<Accepted> {
+    let n = p.len();
+    let nu = n - 1;
+    let dx = m.settings.dx();
+    let load_target = 0.5 * PI;
+    let smax = step[..nu - 1].iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    let mut t = if smax > 5.0 { 5.0 / smax } else { 1.0 };
+    for _ in 0..40 {
+        let mut pt = p.to_vec();
+        for i in 1..n - 1 {
+            pt[i] = p[i] + t * step[i - 1];
+        }
+        let h0t = h0 + t * step[nu - 1];
+        let evt = evaluate(m, def, x, &pt, h0t, kp);
+        let (ft, _) = complementarity(&evt, &pt, diag, dx, load_target);
+        let fn_t = ft.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let fm_t = ft.iter().map(|v| v * v).sum::<f64>().sqrt();
+        // Armijo on the L2 merit (scaling frozen within the line search).
+        if fm_t.is_finite() && (fm_t < (1.0 - 1e-4 * t) * fmerit || fn_t < 1e-13) {
+            let update = (1..n - 1).fold(0.0f64, |a, i| a.max((pt[i] - p[i]).abs()));
+            return Some(Accepted {
+                p: pt,
+                h0: h0t,
+                ev: evt,
+                update,
+            });
+        }
+        t *= 0.5;
+    }
+    None
 }
 
 fn newton<D: LineDeformation>(
@@ -944,51 +1479,69 @@ fn newton<D: LineDeformation>(
     let mut update = f64::INFINITY;
     let mut status = SolveStatus::MaxIterations;
     let mut iterations = 0;
-    let mut jac = vec![0.0; nu * nu];
+    let mut linear_iterations = 0;
+    let mut dense_steps = 0;
+    let use_gmres = settings.uses_gmres();
+    // Eisenstat–Walker forcing (their choice 2: gamma = 0.9, alpha = 2, with the safeguard).
+    let (ew_gamma, ew_max) = (0.9, 0.1);
+    let mut eta = ew_max;
+    let mut prev_merit = f64::NAN;
+    let (mut e, mut u) = (vec![0.0; n], vec![0.0; n]);
     for _ in 0..settings.max_iterations {
         iterations += 1;
-        assemble_jacobian(&m, &ev, &p, &diag, &fbw, &kernel, &mut jac);
-        let mut a = Mat::from_fn(nu, nu, |r, c| jac[r * nu + c]);
-        let mut rhs = Mat::from_fn(nu, 1, |r, _| -f[r]);
-        lu_solve(&mut a, &mut rhs);
-        let step: Vec<f64> = (0..nu).map(|r| rhs[(r, 0)]).collect();
-        if step.iter().any(|v| !v.is_finite()) {
-            status = SolveStatus::Stalled;
-            break;
-        }
-        // Backtracking line search on max|F|, with a cap on the pressure change.
-        let smax = step[..nu - 1].iter().fold(0.0f64, |a, v| a.max(v.abs()));
-        let mut t = if smax > 5.0 { 5.0 / smax } else { 1.0 };
-        let mut accepted = false;
-        for _ in 0..40 {
-            let mut pt = p.clone();
-            for i in 1..n - 1 {
-                pt[i] = p[i] + t * step[i - 1];
+        let jac = StructuredJacobian::new(&m, &ev, &p, &diag, &fbw);
+        let rhs: Vec<f64> = f.iter().map(|v| -v).collect();
+        let mut krylov_step = None;
+        if use_gmres {
+            if prev_merit.is_finite() {
+                let ratio = fmerit / prev_merit;
+                let mut next = ew_gamma * ratio * ratio;
+                let safeguard = ew_gamma * eta * eta;
+                if safeguard > 0.1 {
+                    next = next.max(safeguard);
+                }
+                eta = next.clamp(1e-10, ew_max);
             }
-            let h0t = h0 + t * step[nu - 1];
-            let evt = evaluate(&m, def, &x, &pt, h0t, &mut kp);
-            let (ft, _) = complementarity(&evt, &pt, &diag, dx, load_target);
-            let fn_t = norm(&ft);
-            let fm_t = merit(&ft);
-            // Armijo on the L2 merit (scaling frozen within the line search).
-            if fm_t.is_finite() && (fm_t < (1.0 - 1e-4 * t) * fmerit || fn_t < 1e-13) {
-                update = (1..n - 1).fold(0.0f64, |a, i| a.max((pt[i] - p[i]).abs()));
-                p = pt;
-                h0 = h0t;
-                ev = evt;
-                // New scaling at the accepted point.
-                diag = diagonal(&m, def, &ev, &p);
-                let (fnew, wnew) = complementarity(&ev, &p, &diag, dx, load_target);
-                f = fnew;
-                fbw = wnew;
-                fnorm = norm(&f);
-                fmerit = merit(&f);
-                accepted = true;
+            if let Some(pc) = BandPreconditioner::new(&jac, &kernel, PRECONDITIONER_BAND) {
+                let mut step = vec![0.0; nu];
+                let (its, res) = gmres(
+                    |v, out| jac.apply(def, v, out, &mut e, &mut u),
+                    |v| pc.apply(v),
+                    &rhs,
+                    &mut step,
+                    (eta * fmerit).max(1e-14),
+                    GMRES_RESTART,
+                    GMRES_MAX_PRODUCTS,
+                );
+                linear_iterations += its;
+                // The rows `P_i = 0` (cavitation) are exact identities: make them exact in
+                // the step too, so that a cavitated node stays at exactly zero pressure.
+                for (r, sr) in step[..nu - 1].iter_mut().enumerate() {
+                    if fbw[r + 1].1 == 0.0 {
+                        *sr = -f[r];
+                    }
+                }
+                // Accept an inexact step that at least reduces the linear model.
+                if res < 0.5 * fmerit && step.iter().all(|v| v.is_finite()) {
+                    krylov_step = Some(step);
+                }
+            }
+        }
+        let mut accepted = None;
+        if let Some(step) = &krylov_step {
+            accepted = line_search(&m, def, &x, &p, h0, step, &diag, fmerit, &mut kp);
+        }
+        if accepted.is_none() {
+            // The dense LU step: the only one without GMRES, the fallback with it.
+            dense_steps += 1;
+            let step = dense_step(&jac, &kernel, &f);
+            if step.iter().any(|v| !v.is_finite()) {
+                status = SolveStatus::Stalled;
                 break;
             }
-            t *= 0.5;
+            accepted = line_search(&m, def, &x, &p, h0, &step, &diag, fmerit, &mut kp);
         }
-        if !accepted {
+        let Some(acc) = accepted else {
             // Converged to round-off if the residual is already tiny.
             if fnorm < 1e-10 {
                 status = SolveStatus::Converged;
@@ -996,7 +1549,19 @@ fn newton<D: LineDeformation>(
                 status = SolveStatus::Stalled;
             }
             break;
-        }
+        };
+        update = acc.update;
+        p = acc.p;
+        h0 = acc.h0;
+        ev = acc.ev;
+        // New scaling at the accepted point.
+        diag = diagonal(&m, def, &ev, &p);
+        let (fnew, wnew) = complementarity(&ev, &p, &diag, dx, load_target);
+        f = fnew;
+        fbw = wnew;
+        fnorm = norm(&f);
+        prev_merit = fmerit;
+        fmerit = merit(&f);
         if update < settings.tolerance && fnorm < 1e-8 {
             status = SolveStatus::Converged;
             break;
@@ -1007,6 +1572,8 @@ fn newton<D: LineDeformation>(
         h: ev.h,
         h0,
         iterations,
+        linear_iterations,
+        dense_steps,
         update,
         residual: fnorm,
         status,
@@ -1019,8 +1586,7 @@ fn outputs<D: LineDeformation>(
     s: &Scales,
     def: &D,
     out: NewtonOut,
-    iterations: usize,
-    extra_evals: usize,
+    totals: &Totals,
 ) -> LineSolution {
     let c = &problem.contact;
     let l = &c.lubricant;
@@ -1120,8 +1686,10 @@ fn outputs<D: LineDeformation>(
         sliding_friction: damping * u_s + boundary_signed,
         rolling_friction: rolling,
         hertz: s.hertz,
-        iterations,
-        deformation_evaluations: def.evaluations() + extra_evals,
+        iterations: totals.iterations,
+        deformation_evaluations: def.evaluations() + totals.extra_evals,
+        linear_iterations: totals.linear_iterations,
+        dense_steps: totals.dense_steps,
         update_norm: out.update,
         residual: out.residual,
         load_error: (load - c.load_per_length).abs() / c.load_per_length,
@@ -1211,6 +1779,142 @@ mod tests {
             worst < 1e-5,
             "{rheology:?} {scheme:?}: worst relative Jacobian error {worst:.3e}"
         );
+    }
+
+    /// A Newton state of the paper contact on `n` nodes (perturbed Hertz pressure, some nodes
+    /// cavitated) and its structured Jacobian.
+    fn jacobian_state(n: usize) -> (StructuredJacobian, Vec<f64>, DenseLineDeformation, Vec<f64>) {
+        let problem = LineProblem::smooth(contact(1.34));
+        let settings = LineSolverSettings {
+            nodes: n,
+            ..Default::default()
+        };
+        let s = Scales::new(&problem.contact).unwrap();
+        let m = Model::new(&problem, &settings, s);
+        let x = grid(&settings);
+        let mut def = DenseLineDeformation::hertzian(n, settings.dx());
+        let kernel: Vec<f64> = (0..n).map(|k| def.coefficient(k as isize)).collect();
+        let start = hertz_start(&settings, &s, &mut def, &problem);
+        let mut p = start.p.clone();
+        for (i, v) in p.iter_mut().enumerate() {
+            *v = (*v + 0.05) * (1.0 + 0.1 * (i as f64).sin());
+        }
+        p[0] = 0.0;
+        p[n - 1] = 0.0;
+        let mut kp = vec![0.0; n];
+        let ev = evaluate(&m, &mut def, &x, &p, start.h0, &mut kp);
+        let diag = diagonal(&m, &def, &ev, &p);
+        // Every third node on the cavitation row, the rest on the Reynolds row.
+        let w: Vec<(f64, f64)> = (0..n)
+            .map(|i| if i % 3 == 0 { (1.0, 0.0) } else { (0.0, 1.0) })
+            .collect();
+        let j = StructuredJacobian::new(&m, &ev, &p, &diag, &w);
+        let mut dense = vec![0.0; (n - 1) * (n - 1)];
+        j.dense(&kernel, &mut dense);
+        (j, kernel, def, dense)
+    }
+
+    fn dense_mul(a: &[f64], v: &[f64]) -> Vec<f64> {
+        let nu = v.len();
+        (0..nu)
+            .map(|r| (0..nu).map(|c| a[r * nu + c] * v[c]).sum())
+            .collect()
+    }
+
+    /// The matrix-free product (one kernel application) equals the dense Jacobian times v.
+    #[test]
+    fn matrix_free_product_equals_dense_jacobian() {
+        let n = 61;
+        let (j, _, mut def, dense) = jacobian_state(n);
+        let nu = n - 1;
+        let v: Vec<f64> = (0..nu).map(|k| (0.37 * k as f64).cos() + 0.1).collect();
+        let reference = dense_mul(&dense, &v);
+        let mut out = vec![0.0; nu];
+        let (mut e, mut u) = (vec![0.0; n], vec![0.0; n]);
+        let before = def.evaluations();
+        j.apply(&mut def, &v, &mut out, &mut e, &mut u);
+        assert_eq!(
+            def.evaluations(),
+            before + 1,
+            "one kernel application per product"
+        );
+        let scale = reference.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let err = reference
+            .iter()
+            .zip(&out)
+            .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()))
+            / scale;
+        assert!(err < 1e-13, "matrix-free vs dense: {err:.3e}");
+    }
+
+    /// With the band covering the whole matrix the preconditioner is the exact inverse; with a
+    /// narrow band GMRES still reaches a tight tolerance, and both match the dense LU step.
+    #[test]
+    fn band_preconditioner_and_gmres_solve_the_newton_system() {
+        let n = 61;
+        let (j, kernel, mut def, _) = jacobian_state(n);
+        let nu = n - 1;
+        let b: Vec<f64> = (0..nu).map(|k| (0.11 * k as f64).sin() + 0.2).collect();
+        let exact = dense_step(&j, &kernel, &b.iter().map(|v| -v).collect::<Vec<_>>());
+        let check = |x: &[f64], tol: f64, what: &str| {
+            let s = exact.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            let err = exact
+                .iter()
+                .zip(x)
+                .fold(0.0f64, |a, (p, q)| a.max((p - q).abs()))
+                / s;
+            assert!(err < tol, "{what}: {err:.3e}");
+        };
+        let full = BandPreconditioner::new(&j, &kernel, nu).unwrap();
+        let mut x = b.clone();
+        full.apply(&mut x);
+        check(&x, 1e-9, "full-band preconditioner");
+        let narrow = BandPreconditioner::new(&j, &kernel, 4).unwrap();
+        let (mut e, mut u) = (vec![0.0; n], vec![0.0; n]);
+        let mut x = vec![0.0; nu];
+        let bn = b.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let (its, res) = gmres(
+            |v, out| j.apply(&mut def, v, out, &mut e, &mut u),
+            |v| narrow.apply(v),
+            &b,
+            &mut x,
+            1e-12 * bn,
+            8,
+            400,
+        );
+        assert!(res <= 1e-12 * bn, "GMRES residual {res:.3e} after {its}");
+        check(&x, 1e-8, "GMRES, band 4, restart 8");
+    }
+
+    /// The banded LU with pivoting equals a dense solve on a random band matrix whose
+    /// diagonal is small (so rows are interchanged).
+    #[test]
+    fn band_lu_with_pivoting_equals_dense_solve() {
+        let (n, kl, ku) = (40usize, 3usize, 2usize);
+        let mut lu = BandLu::zeros(n, kl, ku);
+        let mut a = Mat::<f64>::zeros(n, n);
+        for r in 0..n {
+            for c in r.saturating_sub(kl)..=(r + ku).min(n - 1) {
+                let v = if r == c {
+                    1e-3
+                } else {
+                    ((r * 7 + c * 13) as f64).sin()
+                };
+                lu.set(r, c, v);
+                a[(r, c)] = v;
+            }
+        }
+        lu.factor();
+        assert!(lu.ok);
+        assert!(lu.piv.iter().enumerate().any(|(j, &p)| p != j));
+        let b: Vec<f64> = (0..n).map(|k| 1.0 + k as f64 * 0.1).collect();
+        let mut x = b.clone();
+        lu.solve(&mut x);
+        let mut rhs = Mat::from_fn(n, 1, |r, _| b[r]);
+        lu_solve(&mut a, &mut rhs);
+        let err = (0..n).fold(0.0f64, |m, r| m.max((x[r] - rhs[(r, 0)]).abs()));
+        let s = (0..n).fold(0.0f64, |m, r| m.max(rhs[(r, 0)].abs()));
+        assert!(err / s < 1e-11, "{:.3e}", err / s);
     }
 
     #[test]
