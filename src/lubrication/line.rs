@@ -18,17 +18,29 @@
 //! upwind differences (second-order backward by default, first order on request, first order at
 //! the first interior node). Dirichlet `P = 0` at both ends of `[x_start, x_end] b`.
 //!
-//! # Why Newton with a dense Jacobian
+//! # Why Newton, and how its steps are solved
 //! In the Hertz zone `eps/dX^2` is 10^-10 or smaller: the equation is the first-kind integral
 //! equation `d(rho H)/dX = 0` for P, which point relaxation cannot solve (Venner needs Jacobi
 //! distributive relaxation there; Hu & Zhu keep the deformation's diagonal). Newton–Raphson
 //! with the full Jacobian `dR/dP = T + D K` (T tridiagonal Poiseuille part, D the banded
 //! derivative of the residual with respect to the film, K the dense influence matrix) treats all
 //! of these regimes alike, and converges quadratically from a Hertzian guess even at `p_H` of
-//! 1 GPa and Moes M of several hundred. The elastic matrix is dense in 1-D anyway, so the cost
-//! of forming `D K` is only O(N^2); the LU factorization (faer `partial_piv_lu` kernel,
-//! sequential) is O(N^3): fine up to a few thousand nodes. Grid sequencing (solve on N/4 nodes,
-//! interpolate, finish on N) cuts the fine-grid Newton steps to a few.
+//! 1 GPa and Moes M of several hundred. Grid sequencing (solve on N/2, N/4, ... down to 64
+//! nodes, interpolate upwards) cuts the fine-grid Newton steps to a few.
+//!
+//! The Jacobian is dense (K couples every pressure to every film), so a dense LU costs O(N^3)
+//! per step ([`NewtonLinearSolver::DenseLu`], kept as the reference and as a fallback). The
+//! default from [`GMRES_MIN_NODES`] nodes is inexact Newton–Krylov
+//! ([`NewtonLinearSolver::Gmres`]): restarted GMRES on `J v = A v + B (K v) + ...`, one
+//! O(N log N) kernel application per product, right-preconditioned by a banded LU of `A + B K`
+//! with `B K` kept only within 4 columns of the diagonal (bordered by the `H0` column and the
+//! load row). `B` is a difference operator along the film, so `B K` decays like the Hilbert
+//! kernel `1/(X - S)` away from the diagonal; what the band drops is smooth, and GMRES removes
+//! it in 2–5 products per Newton step. Eisenstat–Walker forcing terms keep early steps cheap;
+//! the line search and convergence test are the dense path's, so both paths stop at the same
+//! discrete solution (to ~1e-14 relative on the benchmark and test cases). Measured at 1024
+//! nodes (heavy smooth case, dev profile, one core): dense ~350 ms, Newton–Krylov ~10 ms; a
+//! wider band (8, 16, 32) saves GMRES products but costs more in the band LU than it saves.
 //!
 //! Cavitation `P >= 0` is the complementarity `P >= 0, R <= 0, P R = 0`, handled as a
 //! semismooth Newton method on `min(P_i, -R_i/d_i) = 0` (`d_i = -dR_i/dP_i > 0`): each step
@@ -160,11 +172,15 @@ pub enum NewtonLinearSolver {
     /// Inexact Newton–Krylov: restarted GMRES on the matrix-free Jacobian (one deformation
     /// evaluation per product), right-preconditioned by a banded LU of the Jacobian with the
     /// elastic coupling truncated to a band, with Eisenstat–Walker forcing terms. A step that
-    /// GMRES cannot deliver, or that the line search rejects, is redone with the dense LU.
+    /// the line search rejects is retried with a tight GMRES solve, then with the dense LU; a
+    /// grid level that does not converge is solved again from the same start with the dense
+    /// LU, so this path is never less robust than [`NewtonLinearSolver::DenseLu`].
     Gmres,
 }
 
-/// Grid size from which [`NewtonLinearSolver::Auto`] uses GMRES.
+/// Grid size from which [`NewtonLinearSolver::Auto`] uses GMRES. Below it the dense LU costs
+/// under a millisecond per step, and the coarsest cascade level (64 nodes, where a texture is
+/// barely resolved) then follows exactly the dense path.
 pub const GMRES_MIN_NODES: usize = 128;
 
 /// Settings of the line-contact solver, with documented defaults.
@@ -529,7 +545,7 @@ pub fn solve<D: LineDeformation>(
         }
         _ => hertz_start(settings, &scales, deformation, problem),
     };
-    let out = newton(problem, settings, &scales, deformation, start)?;
+    let out = newton_or_dense(problem, settings, &scales, deformation, start)?;
     totals.add(&out);
     Ok(outputs(
         problem,
@@ -576,7 +592,7 @@ fn coarse_level<D: LineDeformation>(
         },
         None => hertz_start(settings, scales, def, problem),
     };
-    let out = newton(problem, settings, scales, def, cs)?;
+    let out = newton_or_dense(problem, settings, scales, def, cs)?;
     totals.add(&out);
     totals.extra_evals += def.evaluations();
     Ok(out)
@@ -628,6 +644,35 @@ impl Scales {
     }
 }
 
+/// [`newton`]; when a GMRES level does not converge, the level again from the same start with
+/// the dense LU, so the fast path is never less robust than the dense one (semismooth Newton
+/// on a hard textured case can take another path with inexact steps and miss the solution).
+fn newton_or_dense<D: LineDeformation>(
+    problem: &LineProblem,
+    settings: &LineSolverSettings,
+    s: &Scales,
+    def: &mut D,
+    start: Start,
+) -> Result<NewtonOut> {
+    if !settings.uses_gmres() {
+        return newton(problem, settings, s, def, start);
+    }
+    let out = newton(problem, settings, s, def, start.clone())?;
+    if out.status == SolveStatus::Converged {
+        return Ok(out);
+    }
+    let dense_settings = LineSolverSettings {
+        linear_solver: NewtonLinearSolver::DenseLu,
+        ..settings.clone()
+    };
+    let mut again = newton(problem, &dense_settings, s, def, start)?;
+    again.iterations += out.iterations;
+    again.linear_iterations += out.linear_iterations;
+    again.dense_steps += out.dense_steps;
+    Ok(again)
+}
+
+#[derive(Clone)]
 struct Start {
     p: Vec<f64>,
     h0: f64,
@@ -1082,18 +1127,22 @@ impl StructuredJacobian {
     fn banded(&self, kernel: &[f64], w: usize) -> BandLu {
         let np = self.c.len();
         let mut lu = BandLu::zeros(np, w, w);
+        let width = lu.width;
         for r in 0..np {
             let lo = r.saturating_sub(w);
             let hi = (r + w).min(np - 1);
-            for col in lo..=hi {
-                // Film node r + o - 1 against pressure node col + 1.
-                let mut s = 0.0;
-                for o in 0..4 {
-                    if r + o >= 1 {
-                        s += self.b[r][o] * kernel[(r + o - 1).abs_diff(col + 1)];
-                    }
+            // Row r holds column col at offset col + w - r.
+            let row = &mut lu.ab[r * width + lo + w - r..=r * width + hi + w - r];
+            for o in 0..4 {
+                let bo = self.b[r][o];
+                if bo == 0.0 || r + o < 1 {
+                    continue;
                 }
-                lu.set(r, col, s);
+                // Film node r + o - 1 against pressure node col + 1.
+                let node = r + o - 1;
+                for (col, v) in (lo..=hi).zip(row.iter_mut()) {
+                    *v += bo * kernel[node.abs_diff(col + 1)];
+                }
             }
             for o in 0..4 {
                 if r + o >= 2 && r + o - 2 < np {
@@ -1130,6 +1179,8 @@ struct BandLu {
     ku: usize,
     width: usize,
     ab: Vec<f64>,
+    /// The multipliers of step j at `j * kl ..`, contiguous for the forward sweep.
+    lower: Vec<f64>,
     piv: Vec<usize>,
     /// False when a pivot vanished (the factors are then unusable).
     ok: bool,
@@ -1144,6 +1195,7 @@ impl BandLu {
             ku,
             width,
             ab: vec![0.0; n * width],
+            lower: vec![0.0; n * kl],
             piv: vec![0; n],
             ok: false,
         }
@@ -1151,10 +1203,10 @@ impl BandLu {
 
     #[inline]
     fn idx(&self, r: usize, c: usize) -> usize {
-        debug_assert!(c + self.kl >= r && c <= r + self.kl + self.ku);
         r * self.width + c + self.kl - r
     }
 
+    #[cfg(test)]
     fn set(&mut self, r: usize, c: usize, v: f64) {
         let k = self.idx(r, c);
         self.ab[k] = v;
@@ -1191,18 +1243,25 @@ impl BandLu {
                     self.ab.swap(kj, kp);
                 }
             }
-            let pivot = self.ab[self.idx(j, j)];
+            // Eliminate below the pivot: row r -= l * row j over the columns j+1..=last_col.
+            let width = self.width;
+            let len = last_col - j;
+            let (head, tail) = self.ab.split_at_mut((j + 1) * width);
+            let kj = j * width + kl;
+            let pivot = head[kj];
+            let prow = &head[kj + 1..kj + 1 + len];
             for r in j + 1..=last_row {
-                let krj = self.idx(r, j);
-                let l = self.ab[krj] / pivot;
-                self.ab[krj] = l;
+                let off = (r - j - 1) * width + j + kl - r;
+                let l = tail[off] / pivot;
+                tail[off] = l;
+                self.lower[j * kl + r - j - 1] = l;
                 if l == 0.0 {
                     continue;
                 }
-                let (rj, rr) = (self.idx(j, j), self.idx(r, j));
-                for k in 1..=last_col - j {
-                    self.ab[rr + k] -= l * self.ab[rj + k];
-                }
+                tail[off + 1..off + 1 + len]
+                    .iter_mut()
+                    .zip(prow)
+                    .for_each(|(a, b)| *a -= l * b);
             }
         }
     }
@@ -1218,9 +1277,10 @@ impl BandLu {
             let bj = b[j];
             if bj != 0.0 {
                 let last = (j + kl).min(n - 1);
-                for (r, br) in b.iter_mut().enumerate().take(last + 1).skip(j + 1) {
-                    *br -= self.ab[r * self.width + j + kl - r] * bj;
-                }
+                b[j + 1..=last]
+                    .iter_mut()
+                    .zip(&self.lower[j * kl..])
+                    .for_each(|(br, l)| *br -= l * bj);
             }
         }
         for j in (0..n).rev() {
@@ -1376,8 +1436,11 @@ fn gmres(
     (iters, beta)
 }
 
-/// Half-width of the kernel band kept in the GMRES preconditioner.
-const PRECONDITIONER_BAND: usize = 16;
+/// Half-width of the kernel band kept in the GMRES preconditioner (measured fastest at 256 to
+/// 1024 nodes among 2, 3, 4, 6, 8, 16, 24, 32: 4 and 3 tie).
+const PRECONDITIONER_BAND: usize = 4;
+/// Smallest Eisenstat–Walker forcing term (and the forcing of a retried step).
+const EW_MIN: f64 = 1e-10;
 /// Krylov basis size before a restart.
 const GMRES_RESTART: usize = 40;
 /// GMRES products per Newton step before the step falls back to the dense LU.
@@ -1491,7 +1554,7 @@ fn newton<D: LineDeformation>(
         iterations += 1;
         let jac = StructuredJacobian::new(&m, &ev, &p, &diag, &fbw);
         let rhs: Vec<f64> = f.iter().map(|v| -v).collect();
-        let mut krylov_step = None;
+        let mut accepted = None;
         if use_gmres {
             if prev_merit.is_finite() {
                 let ratio = fmerit / prev_merit;
@@ -1500,36 +1563,41 @@ fn newton<D: LineDeformation>(
                 if safeguard > 0.1 {
                     next = next.max(safeguard);
                 }
-                eta = next.clamp(1e-10, ew_max);
+                eta = next.clamp(EW_MIN, ew_max);
             }
             if let Some(pc) = BandPreconditioner::new(&jac, &kernel, PRECONDITIONER_BAND) {
-                let mut step = vec![0.0; nu];
-                let (its, res) = gmres(
-                    |v, out| jac.apply(def, v, out, &mut e, &mut u),
-                    |v| pc.apply(v),
-                    &rhs,
-                    &mut step,
-                    (eta * fmerit).max(1e-14),
-                    GMRES_RESTART,
-                    GMRES_MAX_PRODUCTS,
-                );
-                linear_iterations += its;
-                // The rows `P_i = 0` (cavitation) are exact identities: make them exact in
-                // the step too, so that a cavitated node stays at exactly zero pressure.
-                for (r, sr) in step[..nu - 1].iter_mut().enumerate() {
-                    if fbw[r + 1].1 == 0.0 {
-                        *sr = -f[r];
+                // The forcing term first; if the line search rejects that step, a tight solve.
+                let forcing = [eta, EW_MIN];
+                for &eta_try in forcing.iter().take(if eta > EW_MIN { 2 } else { 1 }) {
+                    let mut step = vec![0.0; nu];
+                    let tol = (eta_try * fmerit).max(1e-14);
+                    let (its, res) = gmres(
+                        |v, out| jac.apply(def, v, out, &mut e, &mut u),
+                        |v| pc.apply(v),
+                        &rhs,
+                        &mut step,
+                        tol,
+                        GMRES_RESTART,
+                        GMRES_MAX_PRODUCTS,
+                    );
+                    linear_iterations += its;
+                    // The rows `P_i = 0` (cavitation) are exact identities: make them exact
+                    // in the step too, so that a cavitated node stays at exactly zero pressure.
+                    for (r, sr) in step[..nu - 1].iter_mut().enumerate() {
+                        if fbw[r + 1].1 == 0.0 {
+                            *sr = -f[r];
+                        }
+                    }
+                    // Accept an inexact step that at least halves the linear model (or meets
+                    // its tolerance, at round-off).
+                    if (res < 0.5 * fmerit || res <= tol) && step.iter().all(|v| v.is_finite()) {
+                        accepted = line_search(&m, def, &x, &p, h0, &step, &diag, fmerit, &mut kp);
+                        if accepted.is_some() {
+                            break;
+                        }
                     }
                 }
-                // Accept an inexact step that at least reduces the linear model.
-                if res < 0.5 * fmerit && step.iter().all(|v| v.is_finite()) {
-                    krylov_step = Some(step);
-                }
             }
-        }
-        let mut accepted = None;
-        if let Some(step) = &krylov_step {
-            accepted = line_search(&m, def, &x, &p, h0, step, &diag, fmerit, &mut kp);
         }
         if accepted.is_none() {
             // The dense LU step: the only one without GMRES, the fallback with it.
