@@ -46,7 +46,7 @@ fn solve_dense_lu(
     line::solve(problem, settings, &mut d, warm).unwrap()
 }
 
-/// DC-FFT deformation, GMRES.
+/// DC-FFT deformation, the default linear solver (GMRES from 128 nodes).
 fn solve_fast(
     problem: &LineProblem,
     settings: &LineSolverSettings,
@@ -99,7 +99,7 @@ fn bench_line(c: &mut Criterion) {
     bench_group(
         c,
         "line_ehl_newton_krylov",
-        NewtonLinearSolver::Gmres,
+        NewtonLinearSolver::Auto,
         solve_fast,
     );
 }

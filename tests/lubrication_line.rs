@@ -486,3 +486,41 @@ fn fast_newton_krylov_equals_dense_newton() {
     };
     fast_equals_dense("Ree-Eyring sliding", &LineProblem::smooth(sliding), &s);
 }
+
+#[test]
+fn non_converged_gmres_level_is_redone_by_the_dense_newton() {
+    // Three Newton steps cannot converge from Hertz: the GMRES level fails, and the solver
+    // redoes it from the same start with the dense LU, so the result is exactly the dense
+    // solve's (same start, same steps), with the work of both attempts counted.
+    use cimt::lubrication::DenseLineDeformation;
+    use cimt::lubrication::line::{NewtonLinearSolver, SolveStatus};
+    let c = paper_case(1.34);
+    let base = LineSolverSettings {
+        max_iterations: 3,
+        grid_sequencing: false,
+        ..settings(256, -4.5)
+    };
+    let run = |linear_solver| {
+        let s = LineSolverSettings {
+            linear_solver,
+            ..base.clone()
+        };
+        let mut d = DenseLineDeformation::hertzian(s.nodes, s.dx());
+        line::solve(&LineProblem::smooth(c.clone()), &s, &mut d, None).unwrap()
+    };
+    let dense = run(NewtonLinearSolver::DenseLu);
+    let fast = run(NewtonLinearSolver::Gmres);
+    assert_eq!(dense.status, SolveStatus::MaxIterations);
+    assert_eq!(fast.status, dense.status);
+    assert_eq!(
+        fast.pressure, dense.pressure,
+        "rescued result differs from the dense one"
+    );
+    assert_eq!(fast.h0, dense.h0);
+    assert_eq!(dense.iterations, 3);
+    assert_eq!(fast.iterations, 6, "both attempts counted");
+    assert_eq!(dense.dense_steps, 3);
+    // The dense attempt's 3 steps, plus any step the GMRES attempt had to take densely.
+    assert!(fast.dense_steps >= 3 && fast.dense_steps <= 6);
+    assert!(fast.linear_iterations > 0);
+}
