@@ -769,11 +769,17 @@ impl Model<'_> {
 
     /// Effective viscosity eta#/eta0 at dimensionless (P, H).
     fn eta_bar(&self, i: usize, p: f64, h: f64) -> f64 {
+        let l = &self.problem.contact.lubricant;
+        let eta = l.viscosity(p * self.s.p_h, self.temperature(i));
+        self.eta_bar_from(eta, p, h)
+    }
+
+    /// [`Model::eta_bar`] from the low-shear viscosity `eta` (Pa s) at P (so that film
+    /// perturbations at fixed P need no new Roelands evaluation).
+    fn eta_bar_from(&self, eta: f64, p: f64, h: f64) -> f64 {
         let c = &self.problem.contact;
         let l = &c.lubricant;
-        let t = self.temperature(i);
         let pp = p * self.s.p_h;
-        let eta = l.viscosity(pp, t);
         let e = match self.settings.rheology {
             Rheology::Newtonian => eta,
             Rheology::ReeEyring => {
@@ -810,7 +816,8 @@ impl Model<'_> {
                 deps_dh: 0.0,
             };
         }
-        let eta = self.eta_bar(i, p, h);
+        let eta_p = l.viscosity(pp, t);
+        let eta = self.eta_bar_from(eta_p, p, h);
         let eps = rho * h.powi(3) / (eta * self.s.lambda);
         let (dln_eta_dp, dln_eta_dh) = match self.settings.rheology {
             Rheology::Newtonian => (l.dln_viscosity_dp(pp, t) * self.s.p_h, 0.0),
@@ -820,7 +827,8 @@ impl Model<'_> {
                 let fp = (self.eta_bar(i, p + dp, h).ln()
                     - self.eta_bar(i, (p - dp).max(0.0), h).ln())
                     / (p + dp - (p - dp).max(0.0));
-                let fh = (self.eta_bar(i, p, h + dh).ln() - self.eta_bar(i, p, h - dh).ln())
+                let fh = (self.eta_bar_from(eta_p, p, h + dh).ln()
+                    - self.eta_bar_from(eta_p, p, h - dh).ln())
                     / (2.0 * dh);
                 (fp, fh)
             }
@@ -1181,6 +1189,8 @@ struct BandLu {
     ab: Vec<f64>,
     /// The multipliers of step j at `j * kl ..`, contiguous for the forward sweep.
     lower: Vec<f64>,
+    /// `1 / U_jj`.
+    inv_diag: Vec<f64>,
     piv: Vec<usize>,
     /// False when a pivot vanished (the factors are then unusable).
     ok: bool,
@@ -1196,6 +1206,7 @@ impl BandLu {
             width,
             ab: vec![0.0; n * width],
             lower: vec![0.0; n * kl],
+            inv_diag: vec![0.0; n],
             piv: vec![0; n],
             ok: false,
         }
@@ -1249,6 +1260,7 @@ impl BandLu {
             let (head, tail) = self.ab.split_at_mut((j + 1) * width);
             let kj = j * width + kl;
             let pivot = head[kj];
+            self.inv_diag[j] = 1.0 / pivot;
             let prow = &head[kj + 1..kj + 1 + len];
             for r in j + 1..=last_row {
                 let off = (r - j - 1) * width + j + kl - r;
@@ -1292,7 +1304,7 @@ impl BandLu {
                     .zip(&b[j + 1..=last])
                     .map(|(a, x)| a * x)
                     .sum::<f64>();
-            b[j] = s / self.ab[k];
+            b[j] = s * self.inv_diag[j];
         }
     }
 }
