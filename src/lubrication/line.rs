@@ -1567,6 +1567,7 @@ fn newton<D: LineDeformation>(
         let jac = StructuredJacobian::new(&m, &ev, &p, &diag, &fbw);
         let rhs: Vec<f64> = f.iter().map(|v| -v).collect();
         let mut accepted = None;
+        let mut tight_rejected = false;
         if use_gmres {
             if prev_merit.is_finite() {
                 let ratio = fmerit / prev_merit;
@@ -1607,9 +1608,16 @@ fn newton<D: LineDeformation>(
                         if accepted.is_some() {
                             break;
                         }
+                        tight_rejected = eta_try <= EW_MIN;
                     }
                 }
             }
+        }
+        if accepted.is_none() && tight_rejected && fnorm < 1e-10 {
+            // At round-off even a tight GMRES step cannot reduce the residual: the dense
+            // path's own exit below, without an O(N^3) step that could not do better.
+            status = SolveStatus::Converged;
+            break;
         }
         if accepted.is_none() {
             // The dense LU step: the only one without GMRES, the fallback with it.
