@@ -1932,6 +1932,7 @@ mod tests {
             .zip(&out)
             .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()))
             / scale;
+        eprintln!("matrix-free vs dense product: {err:.3e}");
         assert!(err < 1e-13, "matrix-free vs dense: {err:.3e}");
     }
 
@@ -1951,6 +1952,7 @@ mod tests {
                 .zip(x)
                 .fold(0.0f64, |a, (p, q)| a.max((p - q).abs()))
                 / s;
+            eprintln!("{what}: {err:.3e} relative to the dense LU step");
             assert!(err < tol, "{what}: {err:.3e}");
         };
         let full = BandPreconditioner::new(&j, &kernel, nu).unwrap();
@@ -1970,6 +1972,7 @@ mod tests {
             8,
             400,
         );
+        eprintln!("GMRES: {its} products, residual {:.3e} of ||b||", res / bn);
         assert!(res <= 1e-12 * bn, "GMRES residual {res:.3e} after {its}");
         check(&x, 1e-8, "GMRES, band 4, restart 8");
     }
@@ -2002,6 +2005,7 @@ mod tests {
         lu_solve(&mut a, &mut rhs);
         let err = (0..n).fold(0.0f64, |m, r| m.max((x[r] - rhs[(r, 0)]).abs()));
         let s = (0..n).fold(0.0f64, |m, r| m.max(rhs[(r, 0)].abs()));
+        eprintln!("band LU vs dense LU: {:.3e}", err / s);
         assert!(err / s < 1e-11, "{:.3e}", err / s);
     }
 
