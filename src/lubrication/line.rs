@@ -1354,11 +1354,10 @@ impl BandPreconditioner {
     }
 }
 
-/// Restarted, right-preconditioned GMRES (modified Gram–Schmidt, Givens rotations) for
-/// `A x = b` from `x = 0`, until `||b - A x||_2 <= tol` or `max_iter` products. Returns the
-/// products used and the final residual norm (recomputed at each restart).
+/// GMRES with an absolute tolerance `tol` on `|b - J x|` and an in-place preconditioner, from
+/// a zero start: the shared [`super::krylov::gmres`]. Returns (products, residual norm).
 fn gmres(
-    mut matvec: impl FnMut(&[f64], &mut [f64]),
+    matvec: impl FnMut(&[f64], &mut [f64]),
     precond: impl Fn(&mut [f64]),
     b: &[f64],
     x: &mut [f64],
@@ -1366,86 +1365,24 @@ fn gmres(
     restart: usize,
     max_iter: usize,
 ) -> (usize, f64) {
-    let n = b.len();
     x.iter_mut().for_each(|v| *v = 0.0);
-    let nrm = |v: &[f64]| v.iter().map(|a| a * a).sum::<f64>().sqrt();
-    let mut r = b.to_vec();
-    let mut beta = nrm(&r);
-    let mut iters = 0;
-    let mut v: Vec<Vec<f64>> = Vec::with_capacity(restart + 1);
-    let mut z: Vec<Vec<f64>> = Vec::with_capacity(restart);
-    let mut w = vec![0.0; n];
-    while beta > tol && iters < max_iter {
-        v.clear();
-        z.clear();
-        v.push(r.iter().map(|a| a / beta).collect());
-        let mut h = vec![vec![0.0f64; restart]; restart + 1];
-        let (mut cs, mut sn) = (vec![0.0f64; restart], vec![0.0f64; restart]);
-        let mut g = vec![0.0f64; restart + 1];
-        g[0] = beta;
-        let mut k_done = 0;
-        for k in 0..restart {
-            let mut zk = v[k].clone();
-            precond(&mut zk);
-            matvec(&zk, &mut w);
-            z.push(zk);
-            iters += 1;
-            for (i, vi) in v.iter().enumerate() {
-                let hik = vi.iter().zip(&w).map(|(a, b)| a * b).sum::<f64>();
-                h[i][k] = hik;
-                w.iter_mut().zip(vi).for_each(|(wj, vj)| *wj -= hik * vj);
-            }
-            let hk1 = nrm(&w);
-            h[k + 1][k] = hk1;
-            for i in 0..k {
-                let t = cs[i] * h[i][k] + sn[i] * h[i + 1][k];
-                h[i + 1][k] = -sn[i] * h[i][k] + cs[i] * h[i + 1][k];
-                h[i][k] = t;
-            }
-            let d = h[k][k].hypot(hk1);
-            if d == 0.0 {
-                break;
-            }
-            cs[k] = h[k][k] / d;
-            sn[k] = hk1 / d;
-            h[k][k] = d;
-            h[k + 1][k] = 0.0;
-            g[k + 1] = -sn[k] * g[k];
-            g[k] *= cs[k];
-            k_done = k + 1;
-            if g[k + 1].abs() <= tol || iters >= max_iter || hk1 == 0.0 {
-                break;
-            }
-            v.push(w.iter().map(|a| a / hk1).collect());
-        }
-        if k_done == 0 {
-            break;
-        }
-        // x += Z y, H y = g (upper triangular).
-        let mut y = vec![0.0f64; k_done];
-        for i in (0..k_done).rev() {
-            let mut s = g[i];
-            for j in i + 1..k_done {
-                s -= h[i][j] * y[j];
-            }
-            y[i] = s / h[i][i];
-        }
-        for (zj, yj) in z.iter().zip(&y) {
-            x.iter_mut().zip(zj).for_each(|(xi, zi)| *xi += yj * zi);
-        }
-        if g[k_done].abs() <= tol || iters >= max_iter {
-            // Converged (or out of products) by the recurrence; skip the true residual.
-            beta = g[k_done].abs();
-            break;
-        }
-        matvec(x, &mut w);
-        r.iter_mut()
-            .zip(b.iter().zip(&w))
-            .for_each(|(ri, (bi, wi))| *ri = bi - wi);
-        iters += 1;
-        beta = nrm(&r);
+    let bn = b.iter().map(|a| a * a).sum::<f64>().sqrt();
+    if bn == 0.0 {
+        return (0, 0.0);
     }
-    (iters, beta)
+    let report = super::krylov::gmres(
+        matvec,
+        |v, z| {
+            z.copy_from_slice(v);
+            precond(z);
+        },
+        b,
+        x,
+        tol / bn,
+        restart,
+        max_iter,
+    );
+    (report.iterations, report.relative_residual * bn)
 }
 
 /// Half-width of the kernel band kept in the GMRES preconditioner (measured fastest at 256 to

@@ -34,7 +34,7 @@ pub mod transient;
 
 pub use deformation::{DenseLineDeformation, FftLineDeformation, LineDeformation};
 pub use line::{
-    CouetteScheme, LineContact, LineProblem, LineSolution, LineSolverSettings, Rheology,
-    SolveStatus,
+    CouetteScheme, LineContact, LineProblem, LineSolution, LineSolverSettings, NewtonLinearSolver,
+    Rheology, SolveStatus,
 };
 pub use rheology::{LimitingShear, Lubricant};

@@ -19,7 +19,7 @@ use std::f64::consts::PI;
 
 use serde::{Deserialize, Serialize};
 
-use super::deformation::{DenseLineDeformation, LineDeformation};
+use super::deformation::{FftLineDeformation, LineDeformation};
 use super::line::{self, LineProblem, LineSolution, LineSolverSettings};
 use crate::error::{CimtError, Result};
 
@@ -210,7 +210,8 @@ pub fn solve_thermal_line(
     settings: &LineSolverSettings,
     thermal: &ThermalSettings,
 ) -> Result<ThermalLineSolution> {
-    let mut d = DenseLineDeformation::hertzian(settings.nodes, settings.dx());
+    // The FFT operator: the Newton–Krylov line solver applies the kernel once per product.
+    let mut d = FftLineDeformation::hertzian(settings.nodes, settings.dx())?;
     solve_thermal_line_with(problem, settings, thermal, &mut d, None)
 }
 
