@@ -381,3 +381,52 @@ fn smooth_transient_point_contact_stays_steady_and_conserves_mass() {
     );
     check_basic(&r.last);
 }
+
+/// The shallow dimple of Mourier et al. (SRR 0, R = 15.5 µm, d = 175 nm) passing into the
+/// contact, on a coarse grid (65 x 65 over |x|, |y| <= 3a: 12.8 µm cells), up to the third
+/// snapshot: the centre-line film matches Mourier's simulated profiles of snapshots 1–3 within
+/// 30 nm RMS (measured 17.7, 22.5, 19.5 nm on this grid, biased -17 nm by its low plateau;
+/// 2–19 nm at 129^2, see docs/mourier-2006), and the step mass balance of the moving texture,
+/// recomputed from the fields, closes to 1e-9 (measured 4e-15).
+#[test]
+fn mourier_shallow_dimple_matches_the_published_simulation() {
+    use cimt::lubrication::mourier2006::{
+        self, RunSettings, compare_film, load_case, read_profile,
+    };
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/mourier-2006");
+    let groups = load_case(&dir).unwrap();
+    let g = groups.iter().find(|g| g.id == "ssr0_sim").unwrap();
+    let snaps = &g.snapshots[..3];
+    let last = snaps
+        .iter()
+        .map(|s| s.dimple_x)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let settings = RunSettings {
+        nodes: 65,
+        ..RunSettings::default()
+    };
+    let hist = mourier2006::run_group(g, &settings, last, |_, _| {}).unwrap();
+    assert!(hist.converged);
+    eprintln!(
+        "mass balance {:.2e}, {:.1} s",
+        hist.mass_balance_error, hist.seconds
+    );
+    assert!(hist.mass_balance_error < 1e-9);
+    for s in snaps {
+        let (h, _) = hist.at(s.dimple_x).unwrap();
+        let (dx, dh) = read_profile(&s.film_file, 1e-9).unwrap();
+        let c = compare_film(&hist.x, &h, &dx, &dh);
+        eprintln!(
+            "snapshot {}: RMS {:.1} nm, bias {:+.1} nm over {} points",
+            s.number,
+            c.rms * 1e9,
+            c.bias * 1e9,
+            c.points
+        );
+        assert!(
+            c.points >= 10 && c.rms < 30e-9,
+            "snapshot {}: {c:?}",
+            s.number
+        );
+    }
+}
