@@ -75,7 +75,8 @@ pub struct EhlArgs {
     /// within [s_A, s_E]). Ignored (optional) for a problem with a `[contact]` section.
     #[arg(long, allow_hyphen_values = true)]
     pub at: Option<String>,
-    /// TEHL model: line or strip (strip is not implemented yet). Default: `[solver] model`.
+    /// TEHL model: line or strip (x and y, periodic in y); point for a `[contact]` kind =
+    /// "point" (its only model). Default: `[solver] model` (point for a point contact).
     #[arg(long)]
     pub model: Option<String>,
     /// Textures off (smooth flanks).
@@ -87,10 +88,15 @@ pub struct EhlArgs {
     /// Newtonian film (no Ree–Eyring shear thinning).
     #[arg(long)]
     pub newtonian: bool,
-    /// Grid nodes along x (overrides `[solver] nx`).
+    /// Grid nodes along x (overrides `[solver] nx`; point contact: default 129).
     #[arg(long)]
     pub nx: Option<usize>,
-    /// Newton iteration limit per grid level of each EHL solve (default 80).
+    /// Grid nodes along y of the strip (overrides `[solver] ny`; at least 4) or the point
+    /// contact (default: the point contact's nx; at least 16). Unused by the line model.
+    #[arg(long)]
+    pub ny: Option<usize>,
+    /// Newton iteration limit per grid level of each EHL solve (default 80; strip and point
+    /// models 60).
     #[arg(long)]
     pub max_iterations: Option<usize>,
     /// Seed of random textures (pinion flank; the gear flank uses seed + 1).
@@ -113,15 +119,15 @@ pub struct EhlArgs {
 
 /// How the contact load was obtained.
 #[derive(Debug, Clone, Serialize)]
-struct LoadSource {
+pub(super) struct LoadSource {
     /// Description of the rule.
-    rule: &'static str,
+    pub(super) rule: &'static str,
     /// Tooth pairs sharing the static tooth load (null for a `[contact]`).
-    pairs_in_contact: Option<usize>,
+    pub(super) pairs_in_contact: Option<usize>,
     /// Static tooth load T / r_b1, N (null for a `[contact]`).
-    tooth_load: Option<f64>,
+    pub(super) tooth_load: Option<f64>,
     /// Face width, m (null for a `[contact]`: results per unit length).
-    face_width: Option<f64>,
+    pub(super) face_width: Option<f64>,
 }
 
 /// The JSON result of `cimt ehl`.
@@ -302,7 +308,7 @@ fn moving_textures(
 const C_M_IMPLAUSIBLE: f64 = 1e8;
 
 /// Warnings about a converged solution whose numbers should not be trusted as they stand.
-fn result_warnings(h_min: f64, c_m: f64, u1: f64, u2: f64) -> Vec<String> {
+pub(super) fn result_warnings(h_min: f64, c_m: f64, u1: f64, u2: f64) -> Vec<String> {
     let mut w = Vec::new();
     if h_min < 0.0 {
         w.push(format!(
@@ -328,11 +334,11 @@ fn result_warnings(h_min: f64, c_m: f64, u1: f64, u2: f64) -> Vec<String> {
 }
 
 /// The contact conditions, the LOA position (gear problems) and the load source.
-struct Conditions {
-    contact: LineContact,
-    s: Option<f64>,
-    source: LoadSource,
-    solids: [SolidThermal; 2],
+pub(super) struct Conditions {
+    pub(super) contact: LineContact,
+    pub(super) s: Option<f64>,
+    pub(super) source: LoadSource,
+    pub(super) solids: [SolidThermal; 2],
 }
 
 fn parse_at(at: &str, pair: &GearPair) -> anyhow::Result<f64> {
@@ -361,7 +367,7 @@ fn parse_at(at: &str, pair: &GearPair) -> anyhow::Result<f64> {
     Ok(s)
 }
 
-fn conditions(problem: &Problem, args: &EhlArgs, lub: Lubricant) -> anyhow::Result<Conditions> {
+pub(super) fn conditions(problem: &Problem, args: &EhlArgs, lub: Lubricant) -> anyhow::Result<Conditions> {
     let temperature = problem.lubricant.temperature;
     let solids = problem.solid_thermal();
     if let Some(c) = &problem.contact {
@@ -430,13 +436,13 @@ fn conditions(problem: &Problem, args: &EhlArgs, lub: Lubricant) -> anyhow::Resu
 /// there (K), the maximum contact temperature along the path (K) and the safety factor, with
 /// the problem's torque, speed, geometry, materials, lubricant temperature (the oil temperature)
 /// and scuffing temperature, all load factors 1, X_L = X_R = X_S = X_mp = X_J = 1.
-struct IsoNumbers {
-    flash: f64,
-    contact_max: f64,
-    safety: f64,
+pub(super) struct IsoNumbers {
+    pub(super) flash: f64,
+    pub(super) contact_max: f64,
+    pub(super) safety: f64,
 }
 
-fn iso_numbers(problem: &Problem, s: f64) -> cimt::Result<IsoNumbers> {
+pub(super) fn iso_numbers(problem: &Problem, s: f64) -> cimt::Result<IsoNumbers> {
     let pair = GearPair::new(problem.gear_pair_spec()?)?;
     let op = problem.operating()?;
     let m = problem.material()?;
@@ -466,7 +472,7 @@ fn iso_numbers(problem: &Problem, s: f64) -> cimt::Result<IsoNumbers> {
 /// 0 °C in K.
 const CELSIUS_ZERO: f64 = 273.15;
 
-fn finite(v: f64) -> Option<f64> {
+pub(super) fn finite(v: f64) -> Option<f64> {
     v.is_finite().then_some(v)
 }
 
@@ -481,29 +487,31 @@ pub fn run(args: &EhlArgs) -> anyhow::Result<()> {
         .into());
     }
     let problem = Problem::load(&args.problem)?;
-    if problem.contact.as_ref().map(|c| c.kind) == Some(ContactKind::Point) {
-        return Err(RunFailed(
-            "the point-contact EHL solver is not implemented yet ([contact] kind = \"point\")"
-                .into(),
-        )
-        .into());
-    }
-    let model = match args.model.as_deref() {
-        None => problem.solver.model,
-        Some("line") => Model::Line,
-        Some("strip") => Model::Strip,
-        Some(other) => {
-            return Err(
-                UsageError(format!("invalid --model = {other}: must be line or strip")).into(),
-            );
+    let point = problem.contact.as_ref().map(|c| c.kind) == Some(ContactKind::Point);
+    let model = match (args.model.as_deref(), point) {
+        (None | Some("point"), true) => {
+            return super::ehl_area::run_point(args, problem, started);
+        }
+        (Some(other), true) => {
+            return Err(UsageError(format!(
+                "invalid --model = {other}: a [contact] kind = \"point\" is solved by the point \
+                 model (omit --model or give point)"
+            ))
+            .into());
+        }
+        (None, false) => problem.solver.model,
+        (Some("line"), false) => Model::Line,
+        (Some("strip"), false) => Model::Strip,
+        (Some(other), false) => {
+            return Err(UsageError(format!(
+                "invalid --model = {other}: must be line or strip (point: [contact] kind = \
+                 \"point\")"
+            ))
+            .into());
         }
     };
     if model == Model::Strip {
-        return Err(RunFailed(
-            "the strip model (x and y, periodic in y) is not implemented yet; use --model line"
-                .into(),
-        )
-        .into());
+        return super::ehl_area::run_strip(args, problem, started);
     }
     let nodes = args.nx.unwrap_or(problem.solver.nx);
     if nodes < 16 {

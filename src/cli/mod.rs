@@ -7,6 +7,7 @@ mod contact;
 mod doe;
 mod dynamics;
 mod ehl;
+mod ehl_area;
 mod mesh;
 mod optimize;
 mod simulate;

@@ -231,7 +231,20 @@ impl StripTehl {
         self.textured
     }
 
-    fn thermal(&self) -> ThermalSettings {
+    /// Composite texture `delta` (m, positive = deeper gap) of the flanks' map on the solver
+    /// rows at the flank coordinates `x` (m, the solver's node positions), row-major
+    /// `(ny, x.len())`; empty when smooth. The same map every position of the coupled loop
+    /// samples.
+    pub fn composite_texture(&self, x: &[f64]) -> Vec<f64> {
+        match &self.map {
+            Some(m) => m.composite(x),
+            None => Vec::new(),
+        }
+    }
+
+    /// The flash-temperature coupling settings of every position: the problem's solids,
+    /// [`THERMAL_MAX_ITERATIONS`], [`THERMAL_RELAXATION`], [`THERMAL_TOLERANCE`].
+    pub fn thermal(&self) -> ThermalSettings {
         ThermalSettings {
             solid1: self.solids[0],
             solid2: self.solids[1],
@@ -266,10 +279,7 @@ impl StripTehl {
             ..self.settings.clone()
         };
         let mut solver = AreaSolver::new(&contact, &settings)?;
-        let texture = match &self.map {
-            Some(m) => m.composite(&solver.x()),
-            None => Vec::new(),
-        };
+        let texture = self.composite_texture(&solver.x());
         let mut problem = AreaProblem {
             texture,
             ..AreaProblem::smooth(contact)
