@@ -1,6 +1,8 @@
-//! `cimt ehl`: one lubricated line contact, at a point of a gear pair's path of contact or the
-//! problem's explicit `[contact]`, by the Newton line-contact EHL solver (thermal unless
-//! `--isothermal`, Ree–Eyring unless `--newtonian`).
+//! `cimt ehl`: one lubricated contact, at a point of a gear pair's path of contact or the
+//! problem's explicit `[contact]`, thermal unless `--isothermal`, Ree–Eyring unless
+//! `--newtonian`: a line contact by the Newton line-contact EHL solver (here), the strip
+//! model (`--model strip`) and the point contact (`[contact] kind = "point"`) by the area
+//! (x, y) solver ([`super::ehl_area`]).
 
 use std::path::{Path, PathBuf};
 
@@ -43,7 +45,24 @@ ISO/TS 6336-20 (gear problems; null for a [contact]): \"iso_flash_temperature\" 
 position (Blok's method as the standard states it, its mu_m and load sharing 1/3..2/3 in A-B and \
 D-E, 1 in B-D), \"iso_contact_temperature_max\" along the path (K) and \"iso_scuffing_safety\"; \
 oil temperature = [lubricant] temperature, all load factors and X_L, X_R, X_S, X_J = 1.
-Not implemented yet (exit 1): --model strip, [contact] kind = \"point\".
+Strip model (--model strip or [solver] model = \"strip\"; gear position or line [contact]): \
+the area (x, y) solver on --nx by --ny nodes ([solver] nx, ny), periodic in y over \
+[solver] strip_periods y periods of the pattern (1e-4 m when smooth), the flanks' map fixed \
+in flank coordinates and the thermal settings of cimt simulate's strip model, so a gear \
+position gives what the coupled loop computes there; per-width results times the face width \
+as for the line model.
+Point contact ([contact] kind = \"point\", ball of radius R on a flat: R_x = R_y = R, load N): \
+--nx by --ny nodes (default 129 by nx; [solver] nx, ny are not used: the point contact wants \
+a square-ish grid), x in [-domain_inlet, domain_outlet] and |y| <= 3 Hertz radii; textures \
+generated on that grid per texture.flanks as one stationary composite; results per contact \
+(N, N s/m), with the Hamrock-Dowson films of the smooth contact beside them. \
+Strip and point JSON add \"model\", \"nodes_x\", \"nodes_y\", \"krylov_iterations\"; --fields \
+writes pressure.npy and film.npy (float64, shape (ny, nx), Pa and m; temperature_rise.npy \
+when thermal), fields.csv and the pressure/film plots of the grid row at the middle of the y \
+range, and film_map.png. Newton limit 60 per grid level; [solver] newtonian = true also \
+selects the Newtonian film for them (the line model reads only --newtonian); --transient is \
+not implemented for \
+them (exit 1).
 Exit status: 0 converged, 1 not converged (JSON still printed) or not implemented, 2 bad input.";
 
 /// Arguments of `cimt ehl`.
@@ -367,7 +386,11 @@ fn parse_at(at: &str, pair: &GearPair) -> anyhow::Result<f64> {
     Ok(s)
 }
 
-pub(super) fn conditions(problem: &Problem, args: &EhlArgs, lub: Lubricant) -> anyhow::Result<Conditions> {
+pub(super) fn conditions(
+    problem: &Problem,
+    args: &EhlArgs,
+    lub: Lubricant,
+) -> anyhow::Result<Conditions> {
     let temperature = problem.lubricant.temperature;
     let solids = problem.solid_thermal();
     if let Some(c) = &problem.contact {

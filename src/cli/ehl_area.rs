@@ -413,10 +413,12 @@ fn solve_and_report(
         },
         None => None,
     };
-    let hd = c
-        .point_film_inputs()
-        .filter(|_| !textured)
-        .map(|i| (hamrock_dowson_point_central(&i), hamrock_dowson_point_min(&i)));
+    let hd = c.point_film_inputs().filter(|_| !textured).map(|i| {
+        (
+            hamrock_dowson_point_central(&i),
+            hamrock_dowson_point_min(&i),
+        )
+    });
     let mut out = AreaOutput {
         converged,
         iterations: sol.iterations,

@@ -46,7 +46,8 @@ pub enum Command {
     Mesh(mesh::MeshArgs),
     /// Dry 6-DoF gear dynamics (constant Coulomb friction) to the periodic steady state.
     Dynamics(dynamics::DynamicsArgs),
-    /// One lubricated line contact (thermal, Ree–Eyring EHL) at a gear position or `[contact]`.
+    /// One lubricated contact (thermal, Ree–Eyring EHL: line, strip or point) at a gear
+    /// position or `[contact]`.
     Ehl(ehl::EhlArgs),
     /// The coupled gear–TEHL simulation (Fig. 3): dynamics and mixed thermal EHL iterated
     /// until the mesh force converges.
