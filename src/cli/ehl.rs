@@ -61,8 +61,7 @@ writes pressure.npy and film.npy (float64, shape (ny, nx), Pa and m; temperature
 when thermal), fields.csv and the pressure/film plots of the grid row at the middle of the y \
 range, and film_map.png. Newton limit 60 per grid level; [solver] newtonian = true also \
 selects the Newtonian film for them (the line model reads only --newtonian); --transient is \
-not implemented for \
-them (exit 1).
+not implemented for them (exit 1).
 Exit status: 0 converged, 1 not converged (JSON still printed) or not implemented, 2 bad input.";
 
 /// Arguments of `cimt ehl`.
