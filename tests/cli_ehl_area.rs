@@ -1,7 +1,8 @@
 //! Command-line contract of `cimt ehl` on the area (x, y) solver: the Mourier (2006) ball on
 //! disc against its measured film plateau and Hertz, the strip model against the line model
 //! (a y-uniform strip is a line contact) and against the coupled loop's strip model at the
-//! same position, the `--fields` maps (shape, load balance) and the exit statuses.
+//! same position, the `--transient` window (smooth = steady; a moving profile on the strip =
+//! the line model's window), the `--fields` maps (shape, load balance) and the exit statuses.
 
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
@@ -101,7 +102,7 @@ const STRIP_KEYS: [&str; 5] = ["h_central", "h_min", "p_max", "C_m", "F_r"];
 /// A y-uniform (smooth) strip is a line contact: at the pitch point C (pure rolling) and at B
 /// (sliding, thermal, Ree–Eyring) of the smooth paper case, the strip (129 x 4 nodes) gives
 /// the line model's numbers (129 nodes) within 1e-3 relative. Measured: 1e-14 at C, at B
-/// h_c 7e-6, mu 7e-6, p_max 5e-4.
+/// h_c 7e-6, mu 6e-6, C_m 6e-6, h_min 5e-5, F_r 1.2e-4, p_max 5.4e-4.
 #[test]
 fn smooth_strip_equals_the_line_model_at_c_and_b() {
     let p = problem("paper-smooth.toml");
@@ -308,9 +309,9 @@ fn point_fields_write_the_maps_and_the_centre_line() {
 }
 
 /// Bad grids and models exit 2 naming the flag and the accepted range; an unconverged solve
-/// prints its JSON ("converged": false) and exits 1; --transient on the area models exits 1.
+/// prints its JSON ("converged": false) and exits 1.
 #[test]
-fn bad_grids_models_and_transient_are_reported() {
+fn bad_grids_models_and_non_convergence_are_reported() {
     let ball = problem("ball-on-disc.toml");
     let ball = ball.to_str().unwrap();
     let (out, _) = run(&[ball, "--ny", "2"]);
@@ -336,16 +337,83 @@ fn bad_grids_models_and_transient_are_reported() {
         json.expect("JSON printed when not converged")["converged"],
         false
     );
-    for args in [
-        &[ball, "--transient"][..],
-        &[smooth, "--at", "C", "--model", "strip", "--transient"][..],
-    ] {
-        let (out, _) = run(args);
-        assert_eq!(out.status.code(), Some(1));
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert!(
-            err.contains("not implemented") && err.contains("--transient"),
-            "{err}"
+}
+
+/// `--transient` on a smooth point contact (65 x 65): nothing moves, so every step of the
+/// window reproduces the steady solve. Asserted: window mean h_c, h_min, p_max equal the
+/// steady run's within 1e-9 relative, their std below 1e-9 of the mean, the discrete mass
+/// balance below 1e-9. Measured: 2e-15, std 1.8e-15 of the mean, mass balance 3e-15.
+#[test]
+fn smooth_point_window_reproduces_the_steady_solve() {
+    let p = problem("ball-on-disc.toml");
+    let p = p.to_str().unwrap();
+    let steady = run_ok(&[p, "--nx", "65", "--json"]);
+    let moving = run_ok(&[p, "--nx", "65", "--transient", "--json"]);
+    assert_eq!(moving["texture_motion"], "moving");
+    let win = &moving["window"];
+    assert!(win["steps"].as_u64().unwrap() >= 60, "{win}");
+    assert_eq!(win["converged_all"], true);
+    let mb = num(win, "mass_balance_error");
+    eprintln!("smooth point window: mass balance {mb:.1e}");
+    assert!(mb < 1e-9, "mass balance {mb}");
+    for key in ["h_central", "h_min", "p_max"] {
+        let (m, s) = (num(&moving, key), num(&steady, key));
+        let std = num(&win["std"], key);
+        eprintln!(
+            "{key}: window {m:.9e} steady {s:.9e} rel {:.1e} std/mean {:.1e}",
+            rel(m, s),
+            std / m
         );
+        assert!(rel(m, s) < 1e-9, "{key}: window {m} steady {s}");
+        assert!(std < 1e-9 * m.abs(), "{key}: std {std}");
+    }
+}
+
+/// A sine profile across the face (wavelength 200 um, Rq 0.1 um, both flanks) moving with
+/// the flanks at B of the paper case: the strip window (129 x 4) is the line model's window
+/// (129 nodes; a y-uniform strip is a line contact, in time too). Asserted within 1e-6
+/// relative: the window means of h_c, h_min, p_max, mu, friction, C_m and the std of h_c
+/// and friction (non-zero: the texture moves). Measured: 1e-14.
+#[test]
+fn moving_profile_strip_window_equals_the_line_window() {
+    let text = std::fs::read_to_string(problem("paper-case.toml")).unwrap();
+    let text: String = text
+        .lines()
+        .map(|l| {
+            if l.starts_with("rq =") {
+                "rq = 0.1e-6".to_string()
+            } else if l.starts_with("wavelength =") {
+                "wavelength = 200.0e-6".to_string()
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    assert!(text.contains("rq = 0.1e-6") && text.contains("wavelength = 200.0e-6"));
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("sine.toml");
+    std::fs::write(&file, &text).unwrap();
+    let f = file.to_str().unwrap();
+    let common = [f, "--at", "B", "--nx", "129", "--transient", "--json"];
+    let line = run_ok(&[&common[..], &["--model", "line"]].concat());
+    let strip = run_ok(&[&common[..], &["--model", "strip", "--ny", "4"]].concat());
+    assert_eq!(strip["texture_motion"], "moving");
+    assert_eq!(strip["window"]["steps"], line["window"]["steps"]);
+    for key in ["h_central", "h_min", "p_max", "mu", "friction", "C_m"] {
+        let (a, b) = (num(&strip, key), num(&line, key));
+        eprintln!(
+            "window mean {key}: strip {a:.9e} line {b:.9e} rel {:.1e}",
+            rel(a, b)
+        );
+        assert!(rel(a, b) < 1e-6, "{key}: strip {a} line {b}");
+    }
+    for key in ["h_central", "friction"] {
+        let (a, b) = (
+            num(&strip["window"]["std"], key),
+            num(&line["window"]["std"], key),
+        );
+        assert!(b > 0.0);
+        assert!(rel(a, b) < 1e-6, "std {key}: strip {a} line {b}");
     }
 }

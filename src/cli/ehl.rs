@@ -60,8 +60,11 @@ Strip and point JSON add \"model\", \"nodes_x\", \"nodes_y\", \"krylov_iteration
 writes pressure.npy and film.npy (float64, shape (ny, nx), Pa and m; temperature_rise.npy \
 when thermal), fields.csv and the pressure/film plots of the grid row at the middle of the y \
 range, and film_map.png. Newton limit 60 per grid level; [solver] newtonian = true also \
-selects the Newtonian film for them (the line model reads only --newtonian); --transient is \
-not implemented for them (exit 1).
+selects the Newtonian film for them (the line model reads only --newtonian). --transient \
+with them: each textured flank's map (generated on the solver grid, rows periodic in y for \
+the strip) moves at its own surface speed, isothermal implicit Euler, one cell per step at \
+the entrainment speed, over the window of the line model (one profile period passing, else \
+one domain transit), from the steady solution at t = 0; \"window\" as for the line model.
 Exit status: 0 converged, 1 not converged (JSON still printed) or not implemented, 2 bad input.";
 
 /// Arguments of `cimt ehl`.

@@ -14,6 +14,11 @@
 //! line `[contact]` has no flank path: its texture is generated on the solver grid as for the
 //! point contact. Friction, F_s, F_r and C_m of a gear position are for the whole tooth pair
 //! (per-width values times the face width).
+//!
+//! `--transient` (isothermal): each textured flank's map, generated on the solver grid over
+//! the flank coordinates that pass the domain in the window, moves with its own surface speed
+//! ([`solve_area_window`]), with the line model's window and step (one profile period passing
+//! the contact, else one domain transit; one cell per step at the entrainment speed).
 
 use std::path::Path;
 use std::time::Instant;
@@ -31,9 +36,12 @@ use cimt::lubrication::area::{
     AreaContact, AreaGeometry, AreaProblem, AreaSolution, AreaSolver, AreaSolverSettings,
 };
 use cimt::lubrication::area_thermal::solve_thermal_area;
-use cimt::lubrication::area_transient::amplitude_ramp;
+use cimt::lubrication::area_transient::{
+    AreaWindow, AreaWindowResult, MovingMap, MovingMaps, amplitude_ramp, solve_area_window,
+};
 use cimt::lubrication::film_formulas::{hamrock_dowson_point_central, hamrock_dowson_point_min};
 use cimt::lubrication::thermal::ThermalSettings;
+use cimt::lubrication::transient::{Spread, StepSummary};
 use cimt::lubrication::{CouetteScheme, LimitingShear, Rheology};
 use cimt::problem::Problem;
 use cimt::texture::{Surface, TextureSpec};
@@ -145,18 +153,104 @@ struct AreaOutput {
     thermal: bool,
     texture: &'static str,
     texture_motion: &'static str,
+    /// The time window of `--transient` (absent otherwise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    window: Option<AreaWindowOut>,
     warnings: Vec<String>,
 }
 
-fn no_transient(args: &EhlArgs, model: &str) -> anyhow::Result<()> {
-    if args.transient {
-        return Err(RunFailed(format!(
-            "--transient is not implemented for the {model} model in cimt ehl (moving textures \
-             are time-marched by the line model only; use --model line or drop --transient)"
-        ))
-        .into());
+/// One statistic of the main outputs over the `--transient` window (units as in
+/// [`AreaOutput`]; forces of a gear strip for the whole tooth pair).
+#[derive(Debug, Clone, Serialize)]
+struct AreaStat {
+    h_central: f64,
+    h_min: f64,
+    p_max: f64,
+    friction: f64,
+    mu: f64,
+    #[serde(rename = "C_m")]
+    c_m: f64,
+    #[serde(rename = "F_s")]
+    f_s: f64,
+    #[serde(rename = "F_r")]
+    f_r: f64,
+    contact_load_ratio: f64,
+}
+
+impl AreaStat {
+    /// The outputs of one solution, integrals times `w`.
+    fn of_solution(sol: &AreaSolution, w: f64) -> Self {
+        AreaStat {
+            h_central: sol.central_film,
+            h_min: sol.min_film,
+            p_max: sol.peak_pressure,
+            friction: sol.friction_force * w,
+            mu: sol.friction_coefficient,
+            c_m: sol.damping * w,
+            f_s: sol.sliding_friction * w,
+            f_r: sol.rolling_friction * w,
+            contact_load_ratio: sol.contact_load_ratio,
+        }
     }
-    Ok(())
+}
+
+/// The `--transient` window in the JSON.
+#[derive(Debug, Clone, Serialize)]
+struct AreaWindowOut {
+    /// Time steps in the window.
+    steps: usize,
+    /// Window duration, s.
+    duration: f64,
+    /// Time step, s.
+    dt: f64,
+    /// Every step converged.
+    converged_all: bool,
+    /// Max relative discrete mass-balance error of a step.
+    mass_balance_error: f64,
+    mean: AreaStat,
+    min: AreaStat,
+    max: AreaStat,
+    std: AreaStat,
+}
+
+impl AreaWindowOut {
+    fn of(r: &AreaWindowResult, dt: f64, w: f64) -> Self {
+        let spread =
+            |f: fn(&StepSummary) -> f64| Spread::of(&r.steps.iter().map(f).collect::<Vec<_>>());
+        let all = [
+            spread(|s| s.h_central),
+            spread(|s| s.h_min),
+            spread(|s| s.p_max),
+            spread(|s| s.friction),
+            spread(|s| s.mu),
+            spread(|s| s.c_m),
+            spread(|s| s.f_s),
+            spread(|s| s.f_r),
+            spread(|s| s.contact_load_ratio),
+        ];
+        let stat = |g: fn(&Spread) -> f64| AreaStat {
+            h_central: g(&all[0]),
+            h_min: g(&all[1]),
+            p_max: g(&all[2]),
+            friction: g(&all[3]) * w,
+            mu: g(&all[4]),
+            c_m: g(&all[5]) * w,
+            f_s: g(&all[6]) * w,
+            f_r: g(&all[7]) * w,
+            contact_load_ratio: g(&all[8]),
+        };
+        AreaWindowOut {
+            steps: r.steps.len(),
+            duration: r.steps.len() as f64 * dt,
+            dt,
+            converged_all: r.converged_all,
+            mass_balance_error: r.mass_balance_error,
+            mean: stat(|s| s.mean),
+            min: stat(|s| s.min),
+            max: stat(|s| s.max),
+            std: stat(|s| s.std),
+        }
+    }
 }
 
 fn rheology(args: &EhlArgs, problem: &Problem) -> Rheology {
@@ -187,8 +281,10 @@ fn thermal_settings(problem: &Problem) -> ThermalSettings {
     }
 }
 
+/// Thermal coupling on: not `--isothermal`, `[solver] isothermal` or `--transient` (the time
+/// window is isothermal).
 fn is_thermal(args: &EhlArgs, problem: &Problem) -> bool {
-    !(args.isothermal || problem.solver.isothermal)
+    !(args.isothermal || problem.solver.isothermal || args.transient)
 }
 
 fn is_textured(args: &EhlArgs, problem: &Problem) -> bool {
@@ -197,7 +293,6 @@ fn is_textured(args: &EhlArgs, problem: &Problem) -> bool {
 
 /// Runs `cimt ehl` on a `[contact] kind = "point"` problem.
 pub fn run_point(args: &EhlArgs, problem: Problem, started: Instant) -> anyhow::Result<()> {
-    no_transient(args, "point")?;
     let c = problem.contact()?;
     let [u1, u2] = c.surface_speeds();
     let contact = AreaContact {
@@ -250,7 +345,6 @@ pub fn run_point(args: &EhlArgs, problem: Problem, started: Instant) -> anyhow::
 
 /// Runs `cimt ehl --model strip` at a gear position or on a line `[contact]`.
 pub fn run_strip(args: &EhlArgs, mut problem: Problem, started: Instant) -> anyhow::Result<()> {
-    no_transient(args, "strip")?;
     if let Some(ny) = args.ny {
         problem.solver.ny = ny;
     }
@@ -341,31 +435,42 @@ fn grid_texture(problem: &Problem, x: &[f64], y: &[f64], seed: u64) -> anyhow::R
     Ok(delta)
 }
 
-fn solve_and_report(
+/// A solved case: the solution reported and how it was reached.
+struct Solved {
+    sol: AreaSolution,
+    ramp_steps: Option<usize>,
+    ramp_ok: bool,
+    surface_rise: Option<Vec<f64>>,
+    t_max: Option<f64>,
+    /// Thermal coupling iterations and last change, K.
+    thermal_info: Option<(usize, f64)>,
+    converged: bool,
+    textured: bool,
+}
+
+/// The steady solve: the stationary composite texture reached by continuation in its
+/// amplitude from the smooth solution (isothermal, as StripTehl does), then the thermal
+/// coupling unless isothermal.
+fn steady(
     args: &EhlArgs,
     problem: &Problem,
-    case: AreaCase,
-    started: Instant,
-) -> anyhow::Result<()> {
-    case.settings
-        .validate(&case.contact.geometry)
-        .map_err(super::as_flag_error)?;
-    let mut solver = AreaSolver::new(&case.contact, &case.settings)?;
-    let (x, y) = (solver.x(), solver.y());
+    case: &AreaCase,
+    solver: &mut AreaSolver,
+    x: &[f64],
+    y: &[f64],
+) -> anyhow::Result<Solved> {
     let texture = match &case.texture {
         TextureSource::Smooth => Vec::new(),
-        TextureSource::FlankMap(strip) => strip.composite_texture(&x),
-        TextureSource::Grid => grid_texture(problem, &x, &y, args.seed)?,
+        TextureSource::FlankMap(strip) => strip.composite_texture(x),
+        TextureSource::Grid => grid_texture(problem, x, y, args.seed)?,
     };
     let textured = !texture.is_empty();
     let ap = AreaProblem {
         texture,
         ..AreaProblem::smooth(case.contact.clone())
     };
-    // Textured: continuation in the texture amplitude from the smooth solution (isothermal),
-    // the start of the thermal coupling (as StripTehl does).
     let (ramped, ramp_steps) = if textured {
-        let (sol, steps) = amplitude_ramp(&mut solver, &ap)?;
+        let (sol, steps) = amplitude_ramp(solver, &ap)?;
         (Some(sol), Some(steps))
     } else {
         (None, None)
@@ -374,7 +479,7 @@ fn solve_and_report(
     let (sol, surface_rise, t_max, thermal_info, converged) = match &case.thermal {
         Some(ts) => {
             let start = ramped.as_ref().filter(|s| s.converged());
-            let t = solve_thermal_area(&mut solver, &ap, ts, start)?;
+            let t = solve_thermal_area(solver, &ap, ts, start)?;
             let info = Some((t.iterations, t.last_change));
             (
                 t.area,
@@ -393,8 +498,150 @@ fn solve_and_report(
             (sol, None, None, None, ok)
         }
     };
-    let converged = converged && ramp_ok;
+    Ok(Solved {
+        sol,
+        ramp_steps,
+        ramp_ok,
+        surface_rise,
+        t_max,
+        thermal_info,
+        converged,
+        textured,
+    })
+}
+
+/// The `--transient` window (isothermal): each textured flank's map moves with its own
+/// surface speed, implicit Euler with one grid cell per step at the entrainment speed, over
+/// the time the slowest textured flank needs to pass one profile period (a flank at rest is
+/// floored at 1e-3 u_e), or one domain transit at u_e for dimples, other patterns and smooth
+/// pairs, from the steady solution at t = 0 (no warm-up). Returns the window and its step, s.
+fn transient_window(
+    args: &EhlArgs,
+    problem: &Problem,
+    case: &AreaCase,
+    solver: &mut AreaSolver,
+    x: &[f64],
+    y: &[f64],
+) -> anyhow::Result<(AreaWindowResult, f64)> {
+    let c = &case.contact;
+    let ue = c.entrainment_speed();
+    let textured = !matches!(case.texture, TextureSource::Smooth);
+    let (p_on, g_on) = problem.textured_flanks();
+    let pass = |len: f64, u: f64| len / u.abs().max(1e-3 * ue);
+    let duration = match problem.texture.spec.profile_period().filter(|_| textured) {
+        Some(l) => [(p_on, c.u1), (g_on, c.u2)]
+            .iter()
+            .filter(|f| f.0)
+            .map(|f| pass(l, f.1))
+            .fold(0.0, f64::max),
+        None => pass(x[x.len() - 1] - x[0], ue),
+    };
+    let dt = (x[1] - x[0]) / ue;
+    let steps = ((duration / dt - 1e-9).ceil() as usize).max(1);
+    let maps = if textured {
+        moving_maps(problem, c, x, y, steps as f64 * dt, args.seed)?
+    } else {
+        MovingMaps(Vec::new())
+    };
+    let window = AreaWindow {
+        dt,
+        steps,
+        warmup_steps: 0,
+    };
+    let r = solve_area_window(solver, c, &maps, &window, |_, _, _| {})?;
+    Ok((r, dt))
+}
+
+/// The textured flanks (pinion `seed` at u1, gear `seed + 1` at u2) as height maps moving in
+/// +x for `duration` s: generated on the solver's spacing over the flank coordinates that
+/// pass the domain of `x` (m) in that time and the rows of `y` (m), stored rotated so that the
+/// periodic seam of [`MovingMap`] stays outside the range the window samples.
+fn moving_maps(
+    problem: &Problem,
+    c: &AreaContact,
+    x: &[f64],
+    y: &[f64],
+    duration: f64,
+    seed: u64,
+) -> anyhow::Result<MovingMaps> {
+    let (dx, dy) = (x[1] - x[0], y[1] - y[0]);
+    let ny = y.len();
+    let (x0, x1) = (x[0], x[x.len() - 1]);
+    let j0 = (y[0] / dy).round() as i64;
+    let (p, g) = problem.textured_flanks();
+    let mut maps = Vec::new();
+    for (on, sd, u) in [(p, seed, c.u1), (g, seed.wrapping_add(1), c.u2)] {
+        if !on {
+            continue;
+        }
+        let lo = x0 - (u * duration).max(0.0);
+        let hi = x1 - (u * duration).min(0.0);
+        let i0 = (lo / dx).floor() as i64 - 2;
+        let len = ((hi - lo) / dx).ceil() as usize + 5;
+        let surf = problem.texture.spec.generate(len, ny, dx, dy, sd)?;
+        let mut heights = vec![0.0; len * ny];
+        for k in 0..ny {
+            let row = (k as i64 + j0).rem_euclid(ny as i64) as usize;
+            for m in 0..len {
+                let col = (m as i64 + i0).rem_euclid(len as i64) as usize;
+                heights[row * len + col] = surf.heights[k * len + m];
+            }
+        }
+        let map = MovingMap {
+            heights,
+            nx: len,
+            ny,
+            dx,
+            dy,
+            speed: u,
+        };
+        map.validate()?;
+        maps.push(map);
+    }
+    Ok(MovingMaps(maps))
+}
+
+fn solve_and_report(
+    args: &EhlArgs,
+    problem: &Problem,
+    case: AreaCase,
+    started: Instant,
+) -> anyhow::Result<()> {
+    case.settings
+        .validate(&case.contact.geometry)
+        .map_err(super::as_flag_error)?;
+    let mut solver = AreaSolver::new(&case.contact, &case.settings)?;
+    let (x, y) = (solver.x(), solver.y());
     let w = case.width_factor;
+    let (solved, window) = if args.transient {
+        let (r, dt) = transient_window(args, problem, &case, &mut solver, &x, &y)?;
+        let textured = !matches!(case.texture, TextureSource::Smooth);
+        let out = AreaWindowOut::of(&r, dt, w);
+        let solved = Solved {
+            converged: r.converged_all,
+            ramp_ok: r.initial.converged(),
+            ramp_steps: textured.then_some(r.ramp_steps),
+            sol: r.last,
+            surface_rise: None,
+            t_max: None,
+            thermal_info: None,
+            textured,
+        };
+        (solved, Some(out))
+    } else {
+        (steady(args, problem, &case, &mut solver, &x, &y)?, None)
+    };
+    let Solved {
+        sol,
+        ramp_steps,
+        ramp_ok,
+        surface_rise,
+        t_max,
+        thermal_info,
+        converged,
+        textured,
+    } = solved;
+    let converged = converged && ramp_ok;
     let c = &case.contact;
     let t_in = c.temperature;
     let flash = surface_rise
@@ -419,23 +666,30 @@ fn solve_and_report(
             hamrock_dowson_point_min(&i),
         )
     });
+    // Headline outputs: the window means with --transient, else the single solve.
+    let head = match &window {
+        Some(win) => win.mean.clone(),
+        None => AreaStat::of_solution(&sol, w),
+    };
+    // With --transient, the thinnest film of the window.
+    let h_min_worst = window.as_ref().map_or(head.h_min, |win| win.min.h_min);
     let mut out = AreaOutput {
         converged,
         iterations: sol.iterations,
         coarse_iterations: sol.coarse_iterations,
         krylov_iterations: sol.krylov_iterations,
-        h_central: sol.central_film,
-        h_min: sol.min_film,
+        h_central: head.h_central,
+        h_min: head.h_min,
         min_film_at: [sol.min_film_at.0, sol.min_film_at.1],
-        p_max: sol.peak_pressure,
+        p_max: head.p_max,
         load: c.load,
         load_source: case.source.clone(),
-        friction: sol.friction_force * w,
-        mu: sol.friction_coefficient,
-        c_m: sol.damping * w,
-        f_s: sol.sliding_friction * w,
-        f_r: sol.rolling_friction * w,
-        contact_load_ratio: sol.contact_load_ratio,
+        friction: head.friction,
+        mu: head.mu,
+        c_m: head.c_m,
+        f_s: head.f_s,
+        f_r: head.f_r,
+        contact_load_ratio: head.contact_load_ratio,
         texture_ramp_steps: ramp_steps,
         thermal_iterations: thermal_info.map(|t| t.0),
         thermal_last_change: thermal_info.map(|t| t.1),
@@ -466,8 +720,13 @@ fn solve_and_report(
         limiting_shear: c.lubricant.limiting_shear,
         thermal: case.thermal.is_some(),
         texture: if textured { "on" } else { "smooth" },
-        texture_motion: "stationary",
-        warnings: result_warnings(sol.min_film, sol.damping * w, c.u1, c.u2),
+        texture_motion: if args.transient {
+            "moving"
+        } else {
+            "stationary"
+        },
+        window,
+        warnings: result_warnings(h_min_worst, head.c_m, c.u1, c.u2),
     };
     out.warnings.extend(iso_warning);
     for w in &out.warnings {
@@ -500,7 +759,17 @@ fn solve_and_report(
         );
     }
     if !converged {
-        let msg = if !ramp_ok {
+        let msg = if let Some(win) = out.window.as_ref().filter(|w| !w.converged_all) {
+            format!(
+                "the transient window did not converge ({} of the planned steps converged{})",
+                win.steps,
+                if ramp_ok {
+                    ""
+                } else {
+                    "; the steady start did not converge"
+                }
+            )
+        } else if !ramp_ok {
             "the texture-amplitude continuation did not reach the full texture".to_string()
         } else if sol.converged() {
             let (it, change) = thermal_info.unwrap_or((0, f64::NAN));
