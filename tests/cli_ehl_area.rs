@@ -417,3 +417,56 @@ fn moving_profile_strip_window_equals_the_line_window() {
         assert!(rel(a, b) < 1e-6, "std {key}: strip {a} line {b}");
     }
 }
+
+/// A line `[contact]` (no flank path) with a sine profile on both bodies (wavelength 100 um,
+/// Rq 0.1 um), isothermal: the strip (129 x 4, texture generated on its grid) gives the line
+/// model's h_c, h_min, mu and friction (129 nodes) within 1e-6 relative, per unit length.
+/// Measured: 4e-15.
+#[test]
+fn textured_line_contact_strip_equals_the_line_model() {
+    let text = r#"
+[contact]
+kind = "line"
+radius = 0.02
+load = 1.5e5
+entrainment_speed = 3.0
+slide_roll_ratio = 0.2
+reduced_modulus = 2.2e11
+
+[lubricant]
+viscosity = 0.05
+roelands_z = 0.6
+density = 870.0
+eyring_stress = 5.0e6
+temperature = 333.15
+roelands_s0 = 1.1
+limiting_shear_coeff = 0.07
+
+[texture]
+pattern = "sine"
+rq = 0.1e-6
+wavelength = 100e-6
+flanks = "both"
+
+[solver]
+isothermal = true
+strip_periods = 4
+"#;
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("line-contact.toml");
+    std::fs::write(&file, text).unwrap();
+    let f = file.to_str().unwrap();
+    let line = run_ok(&[f, "--model", "line", "--nx", "129", "--json"]);
+    let strip = run_ok(&[f, "--model", "strip", "--nx", "129", "--ny", "4", "--json"]);
+    assert_eq!(strip["texture"], "on");
+    assert_eq!(num(&strip, "strip_width"), 4.0 * 100e-6);
+    assert!(num(&strip, "texture_ramp_steps") >= 1.0);
+    for key in ["h_central", "h_min", "mu", "friction"] {
+        let (a, b) = (num(&strip, key), num(&line, key));
+        eprintln!(
+            "[contact] {key}: strip {a:.9e} line {b:.9e} rel {:.1e}",
+            rel(a, b)
+        );
+        assert!(rel(a, b) < 1e-6, "{key}: strip {a} line {b}");
+    }
+}
