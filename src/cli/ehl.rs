@@ -1,6 +1,8 @@
-//! `cimt ehl`: one lubricated line contact, at a point of a gear pair's path of contact or the
-//! problem's explicit `[contact]`, by the Newton line-contact EHL solver (thermal unless
-//! `--isothermal`, Ree–Eyring unless `--newtonian`).
+//! `cimt ehl`: one lubricated contact, at a point of a gear pair's path of contact or the
+//! problem's explicit `[contact]`, thermal unless `--isothermal`, Ree–Eyring unless
+//! `--newtonian`: a line contact by the Newton line-contact EHL solver (here), the strip
+//! model (`--model strip`) and the point contact (`[contact] kind = "point"`) by the area
+//! (x, y) solver ([`super::ehl_area`]).
 
 use std::path::{Path, PathBuf};
 
@@ -43,7 +45,26 @@ ISO/TS 6336-20 (gear problems; null for a [contact]): \"iso_flash_temperature\" 
 position (Blok's method as the standard states it, its mu_m and load sharing 1/3..2/3 in A-B and \
 D-E, 1 in B-D), \"iso_contact_temperature_max\" along the path (K) and \"iso_scuffing_safety\"; \
 oil temperature = [lubricant] temperature, all load factors and X_L, X_R, X_S, X_J = 1.
-Not implemented yet (exit 1): --model strip, [contact] kind = \"point\".
+Strip model (--model strip or [solver] model = \"strip\"; gear position or line [contact]): \
+the area (x, y) solver on --nx by --ny nodes ([solver] nx, ny), periodic in y over \
+[solver] strip_periods y periods of the pattern (1e-4 m when smooth), the flanks' map fixed \
+in flank coordinates and the thermal settings of cimt simulate's strip model, so a gear \
+position gives what the coupled loop computes there; per-width results times the face width \
+as for the line model.
+Point contact ([contact] kind = \"point\", ball of radius R on a flat: R_x = R_y = R, load N): \
+--nx by --ny nodes (default 129 by nx; [solver] nx, ny are not used: the point contact wants \
+a square-ish grid), x in [-domain_inlet, domain_outlet] and |y| <= 3 Hertz radii; textures \
+generated on that grid per texture.flanks as one stationary composite; results per contact \
+(N, N s/m), with the Hamrock-Dowson films of the smooth contact beside them. \
+Strip and point JSON add \"model\", \"nodes_x\", \"nodes_y\", \"krylov_iterations\"; --fields \
+writes pressure.npy and film.npy (float64, shape (ny, nx), Pa and m; temperature_rise.npy \
+when thermal), fields.csv and the pressure/film plots of the grid row at the middle of the y \
+range, and film_map.png. Newton limit 60 per grid level; [solver] newtonian = true also \
+selects the Newtonian film for them (the line model reads only --newtonian). --transient \
+with them: each textured flank's map (generated on the solver grid, rows periodic in y for \
+the strip) moves at its own surface speed, isothermal implicit Euler, one cell per step at \
+the entrainment speed, over the window of the line model (one profile period passing, else \
+one domain transit), from the steady solution at t = 0; \"window\" as for the line model.
 Exit status: 0 converged, 1 not converged (JSON still printed) or not implemented, 2 bad input.";
 
 /// Arguments of `cimt ehl`.
@@ -75,7 +96,8 @@ pub struct EhlArgs {
     /// within [s_A, s_E]). Ignored (optional) for a problem with a `[contact]` section.
     #[arg(long, allow_hyphen_values = true)]
     pub at: Option<String>,
-    /// TEHL model: line or strip (strip is not implemented yet). Default: `[solver] model`.
+    /// TEHL model: line or strip (x and y, periodic in y); point for a `[contact]` kind =
+    /// "point" (its only model). Default: `[solver] model` (point for a point contact).
     #[arg(long)]
     pub model: Option<String>,
     /// Textures off (smooth flanks).
@@ -87,10 +109,15 @@ pub struct EhlArgs {
     /// Newtonian film (no Ree–Eyring shear thinning).
     #[arg(long)]
     pub newtonian: bool,
-    /// Grid nodes along x (overrides `[solver] nx`).
+    /// Grid nodes along x (overrides `[solver] nx`; point contact: default 129).
     #[arg(long)]
     pub nx: Option<usize>,
-    /// Newton iteration limit per grid level of each EHL solve (default 80).
+    /// Grid nodes along y of the strip (overrides `[solver] ny`; at least 4) or the point
+    /// contact (default: the point contact's nx; at least 16). Unused by the line model.
+    #[arg(long)]
+    pub ny: Option<usize>,
+    /// Newton iteration limit per grid level of each EHL solve (default 80; strip and point
+    /// models 60).
     #[arg(long)]
     pub max_iterations: Option<usize>,
     /// Seed of random textures (pinion flank; the gear flank uses seed + 1).
@@ -113,15 +140,15 @@ pub struct EhlArgs {
 
 /// How the contact load was obtained.
 #[derive(Debug, Clone, Serialize)]
-struct LoadSource {
+pub(super) struct LoadSource {
     /// Description of the rule.
-    rule: &'static str,
+    pub(super) rule: &'static str,
     /// Tooth pairs sharing the static tooth load (null for a `[contact]`).
-    pairs_in_contact: Option<usize>,
+    pub(super) pairs_in_contact: Option<usize>,
     /// Static tooth load T / r_b1, N (null for a `[contact]`).
-    tooth_load: Option<f64>,
+    pub(super) tooth_load: Option<f64>,
     /// Face width, m (null for a `[contact]`: results per unit length).
-    face_width: Option<f64>,
+    pub(super) face_width: Option<f64>,
 }
 
 /// The JSON result of `cimt ehl`.
@@ -302,7 +329,7 @@ fn moving_textures(
 const C_M_IMPLAUSIBLE: f64 = 1e8;
 
 /// Warnings about a converged solution whose numbers should not be trusted as they stand.
-fn result_warnings(h_min: f64, c_m: f64, u1: f64, u2: f64) -> Vec<String> {
+pub(super) fn result_warnings(h_min: f64, c_m: f64, u1: f64, u2: f64) -> Vec<String> {
     let mut w = Vec::new();
     if h_min < 0.0 {
         w.push(format!(
@@ -328,11 +355,11 @@ fn result_warnings(h_min: f64, c_m: f64, u1: f64, u2: f64) -> Vec<String> {
 }
 
 /// The contact conditions, the LOA position (gear problems) and the load source.
-struct Conditions {
-    contact: LineContact,
-    s: Option<f64>,
-    source: LoadSource,
-    solids: [SolidThermal; 2],
+pub(super) struct Conditions {
+    pub(super) contact: LineContact,
+    pub(super) s: Option<f64>,
+    pub(super) source: LoadSource,
+    pub(super) solids: [SolidThermal; 2],
 }
 
 fn parse_at(at: &str, pair: &GearPair) -> anyhow::Result<f64> {
@@ -361,7 +388,11 @@ fn parse_at(at: &str, pair: &GearPair) -> anyhow::Result<f64> {
     Ok(s)
 }
 
-fn conditions(problem: &Problem, args: &EhlArgs, lub: Lubricant) -> anyhow::Result<Conditions> {
+pub(super) fn conditions(
+    problem: &Problem,
+    args: &EhlArgs,
+    lub: Lubricant,
+) -> anyhow::Result<Conditions> {
     let temperature = problem.lubricant.temperature;
     let solids = problem.solid_thermal();
     if let Some(c) = &problem.contact {
@@ -430,13 +461,13 @@ fn conditions(problem: &Problem, args: &EhlArgs, lub: Lubricant) -> anyhow::Resu
 /// there (K), the maximum contact temperature along the path (K) and the safety factor, with
 /// the problem's torque, speed, geometry, materials, lubricant temperature (the oil temperature)
 /// and scuffing temperature, all load factors 1, X_L = X_R = X_S = X_mp = X_J = 1.
-struct IsoNumbers {
-    flash: f64,
-    contact_max: f64,
-    safety: f64,
+pub(super) struct IsoNumbers {
+    pub(super) flash: f64,
+    pub(super) contact_max: f64,
+    pub(super) safety: f64,
 }
 
-fn iso_numbers(problem: &Problem, s: f64) -> cimt::Result<IsoNumbers> {
+pub(super) fn iso_numbers(problem: &Problem, s: f64) -> cimt::Result<IsoNumbers> {
     let pair = GearPair::new(problem.gear_pair_spec()?)?;
     let op = problem.operating()?;
     let m = problem.material()?;
@@ -466,7 +497,7 @@ fn iso_numbers(problem: &Problem, s: f64) -> cimt::Result<IsoNumbers> {
 /// 0 °C in K.
 const CELSIUS_ZERO: f64 = 273.15;
 
-fn finite(v: f64) -> Option<f64> {
+pub(super) fn finite(v: f64) -> Option<f64> {
     v.is_finite().then_some(v)
 }
 
@@ -481,29 +512,31 @@ pub fn run(args: &EhlArgs) -> anyhow::Result<()> {
         .into());
     }
     let problem = Problem::load(&args.problem)?;
-    if problem.contact.as_ref().map(|c| c.kind) == Some(ContactKind::Point) {
-        return Err(RunFailed(
-            "the point-contact EHL solver is not implemented yet ([contact] kind = \"point\")"
-                .into(),
-        )
-        .into());
-    }
-    let model = match args.model.as_deref() {
-        None => problem.solver.model,
-        Some("line") => Model::Line,
-        Some("strip") => Model::Strip,
-        Some(other) => {
-            return Err(
-                UsageError(format!("invalid --model = {other}: must be line or strip")).into(),
-            );
+    let point = problem.contact.as_ref().map(|c| c.kind) == Some(ContactKind::Point);
+    let model = match (args.model.as_deref(), point) {
+        (None | Some("point"), true) => {
+            return super::ehl_area::run_point(args, problem, started);
+        }
+        (Some(other), true) => {
+            return Err(UsageError(format!(
+                "invalid --model = {other}: a [contact] kind = \"point\" is solved by the point \
+                 model (omit --model or give point)"
+            ))
+            .into());
+        }
+        (None, false) => problem.solver.model,
+        (Some("line"), false) => Model::Line,
+        (Some("strip"), false) => Model::Strip,
+        (Some(other), false) => {
+            return Err(UsageError(format!(
+                "invalid --model = {other}: must be line or strip (point: [contact] kind = \
+                 \"point\")"
+            ))
+            .into());
         }
     };
     if model == Model::Strip {
-        return Err(RunFailed(
-            "the strip model (x and y, periodic in y) is not implemented yet; use --model line"
-                .into(),
-        )
-        .into());
+        return super::ehl_area::run_strip(args, problem, started);
     }
     let nodes = args.nx.unwrap_or(problem.solver.nx);
     if nodes < 16 {
