@@ -225,23 +225,6 @@ fn position_off_the_path_is_a_usage_error_naming_at() {
 }
 
 #[test]
-fn strip_model_and_point_contacts_are_not_faked() {
-    let (out, _) = run(&[
-        problem("paper-smooth.toml").to_str().unwrap(),
-        "--at",
-        "C",
-        "--model",
-        "strip",
-    ]);
-    assert_eq!(out.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("strip model"));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("not implemented"));
-    let (out, _) = run(&[problem("ball-on-disc-mourier.toml").to_str().unwrap()]);
-    assert_eq!(out.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("point-contact"));
-}
-
-#[test]
 fn bad_problem_file_is_a_usage_error() {
     let dir = tempfile::tempdir().unwrap();
     let bad = dir.path().join("bad.toml");

@@ -54,7 +54,7 @@ fn rel(a: f64, b: f64) -> f64 {
 /// Measured: h_c = 208.6 nm (-0.7 %), p_max = 385.8 MPa (+0.7 %).
 #[test]
 fn ball_on_disc_matches_the_measured_film_and_hertz() {
-    let p = problem("ball-on-disc.toml");
+    let p = problem("ball-on-disc-mourier.toml");
     let v = run_ok(&[p.to_str().unwrap(), "--isothermal", "--newtonian", "--json"]);
     assert_eq!(v["converged"], true);
     assert_eq!(v["model"], "point");
@@ -250,7 +250,7 @@ fn npy_shape(path: &Path) -> (String, Vec<f64>) {
 fn point_fields_write_the_maps_and_the_centre_line() {
     let dir = tempfile::tempdir().unwrap();
     let out_dir = dir.path().join("f");
-    let p = problem("ball-on-disc.toml");
+    let p = problem("ball-on-disc-mourier.toml");
     let v = run_ok(&[
         p.to_str().unwrap(),
         "--nx",
@@ -269,9 +269,9 @@ fn point_fields_write_the_maps_and_the_centre_line() {
     assert_eq!(shape_h, "33,65");
     assert_eq!(pressure.len(), 33 * 65);
     assert_eq!(film.len(), 33 * 65);
-    // Grid: x over [-3a, 2a] on 65 nodes, y over [-3a, 3a] on 33 nodes.
+    // Grid: x over [-3a, 3a] on 65 nodes (the file's domain), y over [-3a, 3a] on 33 nodes.
     let a = num(&v, "hertz_half_width");
-    let (dx, dy) = (5.0 * a / 64.0, 6.0 * a / 32.0);
+    let (dx, dy) = (6.0 * a / 64.0, 6.0 * a / 32.0);
     let load: f64 = pressure.iter().sum::<f64>() * dx * dy;
     eprintln!(
         "fields: integrated load {load:.6} N (rel {:.1e})",
@@ -312,7 +312,7 @@ fn point_fields_write_the_maps_and_the_centre_line() {
 /// prints its JSON ("converged": false) and exits 1.
 #[test]
 fn bad_grids_models_and_non_convergence_are_reported() {
-    let ball = problem("ball-on-disc.toml");
+    let ball = problem("ball-on-disc-mourier.toml");
     let ball = ball.to_str().unwrap();
     let (out, _) = run(&[ball, "--ny", "2"]);
     assert_eq!(out.status.code(), Some(2));
@@ -345,7 +345,7 @@ fn bad_grids_models_and_non_convergence_are_reported() {
 /// balance below 1e-9. Measured: 2e-15, std 1.8e-15 of the mean, mass balance 3e-15.
 #[test]
 fn smooth_point_window_reproduces_the_steady_solve() {
-    let p = problem("ball-on-disc.toml");
+    let p = problem("ball-on-disc-mourier.toml");
     let p = p.to_str().unwrap();
     let steady = run_ok(&[p, "--nx", "65", "--json"]);
     let moving = run_ok(&[p, "--nx", "65", "--transient", "--json"]);
