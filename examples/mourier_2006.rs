@@ -40,12 +40,16 @@ struct RunResult {
 fn main() -> anyhow::Result<()> {
     let mut nodes = 129usize;
     let mut out = PathBuf::from("docs/mourier-2006");
+    let mut only: Option<String> = None;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
             "--nodes" => nodes = args.next().unwrap_or_default().parse()?,
             "--out" => out = PathBuf::from(args.next().unwrap_or_default()),
-            other => anyhow::bail!("unknown argument {other} (use --nodes N, --out DIR)"),
+            "--group" => only = args.next(),
+            other => {
+                anyhow::bail!("unknown argument {other} (use --nodes N, --out DIR, --group ID)")
+            }
         }
     }
     std::fs::create_dir_all(&out)?;
@@ -53,7 +57,10 @@ fn main() -> anyhow::Result<()> {
     let groups = load_case(&data)?;
     let mut snaps = Vec::new();
     let mut runs = Vec::new();
-    for g in &groups {
+    for g in groups
+        .iter()
+        .filter(|g| only.as_ref().is_none_or(|id| &g.id == id))
+    {
         let forms: &[(&'static str, bool)] = if g.measured {
             &[("rim", false), ("cut", true)]
         } else {

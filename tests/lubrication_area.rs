@@ -430,3 +430,63 @@ fn mourier_shallow_dimple_matches_the_published_simulation() {
         );
     }
 }
+
+/// A sine texture (0.2 µm, 200 µm) moving with flank 1 through a strip with sliding: every
+/// implicit-Euler step conserves mass to 1e-9 relative (recomputed in SI from the fields over
+/// the pressurized inlet box; measured about 1e-13), for both upwind schemes.
+#[test]
+fn moving_texture_on_a_strip_conserves_mass_every_step() {
+    use cimt::lubrication::area_transient::{AreaWindow, MovingMap, MovingMaps, solve_area_window};
+    use cimt::lubrication::line::CouetteScheme;
+    let lc = LineContact {
+        load_per_length: 1.95e5,
+        radius: 11.4e-3,
+        e_reduced: 229e9,
+        u1: 2.5,
+        u2: 1.86,
+        lubricant: Lubricant::default(),
+        temperature: 313.15,
+    };
+    let c = AreaContact::strip(&lc, 40e-6);
+    let (n, wl) = (400usize, 200e-6);
+    let heights: Vec<f64> = (0..n * 4)
+        .map(|k| 0.2e-6 * (2.0 * std::f64::consts::PI * (k % n) as f64 / n as f64).sin())
+        .collect();
+    let maps = MovingMaps(vec![MovingMap {
+        heights,
+        nx: n,
+        ny: 4,
+        dx: wl / n as f64,
+        dy: 10e-6,
+        speed: lc.u1,
+    }]);
+    let b = lc.hertz().unwrap().half_width;
+    for couette in [CouetteScheme::FirstOrder, CouetteScheme::SecondOrder] {
+        let s = AreaSolverSettings {
+            nx: 129,
+            ny: 4,
+            rheology: Rheology::Newtonian,
+            couette,
+            ..Default::default()
+        };
+        let mut solver = AreaSolver::new(&c, &s).unwrap();
+        let dt = 6.0 * b / 128.0 / c.entrainment_speed();
+        let w = AreaWindow {
+            dt,
+            steps: 5,
+            warmup_steps: 0,
+        };
+        let r = solve_area_window(&mut solver, &c, &maps, &w, |_, _, _| {}).unwrap();
+        assert!(r.converged_all);
+        for st in &r.steps {
+            assert!(
+                st.mass_balance_error < 1e-9,
+                "{couette:?} t {}: {:.3e}",
+                st.t,
+                st.mass_balance_error
+            );
+        }
+        // The texture moves: the film changes between steps.
+        assert!(r.h_min.max - r.h_min.min > 1e-9, "{:?}", r.h_min);
+    }
+}

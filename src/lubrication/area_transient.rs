@@ -269,7 +269,7 @@ pub fn amplitude_ramp(
 /// Relative mass-balance error of one implicit-Euler step, recomputed in SI units from the
 /// solution fields with the solver's flux discretization: over the box of columns
 /// `1..=k` (k the last column before the first cavitated node of any row, so the box is
-/// fully pressurized) and all interior rows, the storage `Σ (rho h - rho h_prev)/dt dA` plus
+/// fully pressurized; cavitated = below 1e-9 of the peak pressure) and all interior rows, the storage `Σ (rho h - rho h_prev)/dt dA` plus
 /// the net outflow through the box faces (x faces: Poiseuille + upwind Couette; y faces:
 /// Poiseuille side leakage, zero net for a periodic strip) divided by the inflow. NaN when no
 /// such box exists.
@@ -298,11 +298,14 @@ pub fn area_mass_balance(
         })
         .collect();
     let (j0, j1) = if periodic { (0, ny - 1) } else { (1, ny - 2) };
-    // Last column such that every node of columns 1..=k in the box is pressurized.
+    // Last column such that every node of columns 1..=k in the box is pressurized. A cavitated
+    // node holds P = 0 only to the round-off of the Newton steps (its row is `P = 0`, not
+    // Reynolds): "pressurized" is above 1e-9 of the peak pressure.
+    let floor = 1e-9 * p.iter().fold(0.0f64, |a, &v| a.max(v));
     let mut k = 0;
     'cols: while k + 2 < nx {
         for j in j0..=j1 {
-            if p[j * nx + k + 1] <= 0.0 {
+            if p[j * nx + k + 1] <= floor {
                 break 'cols;
             }
         }
