@@ -112,3 +112,41 @@ fn inconsistent_centre_distance_exits_2_naming_the_field() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("[contact]"));
 }
+
+/// `[solver] model = "strip"` runs the coupled loop on the strip model: the smooth paper case
+/// (4 rows, 96 nodes, 4 positions) converges and its mean friction equals the line model's on
+/// the same x grid within 1e-4 relative (a y-uniform strip is a line contact).
+#[test]
+fn strip_model_runs_and_matches_the_line_model_when_uniform() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string("problems/paper-smooth.toml").unwrap();
+    let mut doc: toml::Table = text.parse().unwrap();
+    let solver = doc
+        .get_mut("solver")
+        .and_then(|v| v.as_table_mut())
+        .unwrap();
+    solver.insert("model".into(), toml::Value::String("strip".into()));
+    solver.insert("ny".into(), toml::Value::Integer(4));
+    let strip = dir.path().join("strip.toml");
+    std::fs::write(&strip, toml::to_string(&doc).unwrap()).unwrap();
+    let run = |file: &std::path::Path, out: &str| -> serde_json::Value {
+        let o = cimt()
+            .arg("simulate")
+            .arg(file)
+            .args(["--positions", "4", "--nx", "96", "--quiet", "--json", "-o"])
+            .arg(dir.path().join(out))
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_slice(&o.stdout).unwrap()
+    };
+    let vs = run(&strip, "strip");
+    let vl = run(std::path::Path::new("problems/paper-smooth.toml"), "line");
+    assert_eq!(vs["converged"], true);
+    let (ms, ml) = (
+        vs["mean_friction"].as_f64().unwrap(),
+        vl["mean_friction"].as_f64().unwrap(),
+    );
+    eprintln!("mean friction strip {ms:.6} line {ml:.6}");
+    assert!((ms / ml - 1.0).abs() < 1e-4, "{ms} vs {ml}");
+}
