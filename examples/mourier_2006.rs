@@ -181,6 +181,11 @@ fn compare_snapshot(
         &out.join(format!("{}-{form}-{}.svg", g.id, s.number)),
         &plot,
     )?;
+    let mut csv = String::from("x_um,film_nm,pressure_mpa\n");
+    for ((x, hh), pp) in hist.x.iter().zip(&h).zip(&p) {
+        let _ = writeln!(csv, "{:.4},{:.3},{:.4}", x * 1e6, hh * 1e9, pp / 1e6);
+    }
+    std::fs::write(out.join(format!("{}-{form}-{}.csv", g.id, s.number)), csv)?;
     Ok(SnapshotResult {
         group: g.id.clone(),
         form,
