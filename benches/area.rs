@@ -136,7 +136,9 @@ fn bench_strip(c: &mut Criterion) {
 
 criterion_group! {
     name = benches;
-    config = Criterion::default().warm_up_time(std::time::Duration::from_millis(500));
+    config = Criterion::default()
+        .without_plots()
+        .warm_up_time(std::time::Duration::from_millis(500));
     targets = bench_point, bench_strip
 }
 criterion_main!(benches);
