@@ -681,26 +681,28 @@ impl AreaSolver {
         Ok(sol)
     }
 
-    /// Grid sequencing: a cold start is solved on the grid with every other node (down to
-    /// [`COARSEST`] nodes) and interpolated bilinearly; `None` when the grid cannot be
-    /// coarsened or the coarse solve failed.
+    /// Grid sequencing: a cold start is solved on the grid with every other node in x (and in
+    /// a non-periodic y; half the rows of a periodic y), down to [`COARSEST`] nodes, and
+    /// interpolated bilinearly; `None` when the grid cannot be coarsened or the coarse solve
+    /// failed.
     fn coarse_start(&mut self, problem: &AreaProblem) -> Result<Option<(Vec<f64>, f64)>> {
         self.coarse_iterations = 0;
         let g = self.g;
-        let coarsen = |n: usize, periodic: bool| {
-            if periodic {
-                (n.is_multiple_of(2) && n / 2 >= 4).then_some(n / 2)
-            } else {
-                ((n - 1).is_multiple_of(2) && (n - 1) / 2 + 1 >= COARSEST)
-                    .then_some((n - 1) / 2 + 1)
-            }
-        };
-        let (Some(nxc), Some(nyc)) = (coarsen(g.nx, false), coarsen(g.ny, g.periodic_y)) else {
-            return Ok(None);
-        };
+        // Every other node in x (and in a non-periodic y), half the rows of a periodic y:
+        // any grid size, the levels matched by position (bilinear resampling).
+        let nxc = (g.nx - 1) / 2 + 1;
         if nxc < COARSEST {
             return Ok(None);
         }
+        let nyc = if g.periodic_y {
+            if g.ny / 2 >= 4 { g.ny / 2 } else { g.ny }
+        } else {
+            let m = (g.ny - 1) / 2 + 1;
+            if m < COARSEST {
+                return Ok(None);
+            }
+            m
+        };
         if self.coarse.is_none() {
             let settings = AreaSolverSettings {
                 nx: nxc,
@@ -712,18 +714,8 @@ impl AreaSolver {
         let Some(coarse) = self.coarse.as_mut() else {
             return Ok(None);
         };
-        let restrict = |v: &[f64]| -> Vec<f64> {
-            if v.is_empty() {
-                return Vec::new();
-            }
-            let mut out = vec![0.0; nxc * nyc];
-            for jc in 0..nyc {
-                for ic in 0..nxc {
-                    out[jc * nxc + ic] = v[(2 * jc) * g.nx + 2 * ic];
-                }
-            }
-            out
-        };
+        let periodic = g.periodic_y;
+        let restrict = |v: &[f64]| resample_field(v, (g.nx, g.ny), (nxc, nyc), periodic);
         let cp = AreaProblem {
             contact: problem.contact.clone(),
             texture: restrict(&problem.texture),
@@ -740,22 +732,7 @@ impl AreaSolver {
         }
         // Bilinear prolongation of P (dimensionless); H0 carries over.
         let pc: Vec<f64> = sol.pressure.iter().map(|p| p / self.g.p_h).collect();
-        let mut p = vec![0.0; g.n()];
-        for j in 0..g.ny {
-            for i in 0..g.nx {
-                let (i0, ti) = (i / 2, (i % 2) as f64 * 0.5);
-                let (j0, tj) = (j / 2, (j % 2) as f64 * 0.5);
-                let i1 = (i0 + 1).min(nxc - 1);
-                let j1 = if g.periodic_y {
-                    (j0 + 1) % nyc
-                } else {
-                    (j0 + 1).min(nyc - 1)
-                };
-                let at = |a: usize, b: usize| pc[b * nxc + a];
-                p[j * g.nx + i] = (1.0 - tj) * ((1.0 - ti) * at(i0, j0) + ti * at(i1, j0))
-                    + tj * ((1.0 - ti) * at(i0, j1) + ti * at(i1, j1));
-            }
-        }
+        let p = resample_field(&pc, (nxc, nyc), (g.nx, g.ny), periodic);
         Ok(Some((p, sol.h0 / self.g.h_scale())))
     }
 
@@ -952,6 +929,46 @@ const NONE: usize = usize::MAX;
 /// The sparse LU kernel of the preconditioner: faer's choice (supernodal on these grids).
 /// Measured on the Mourier transient at 129^2: simplicial 2.4x slower per step.
 const LU_KERNEL: LuKernel = LuKernel::Auto;
+
+/// Bilinear resampling of a nodal field (row-major, x fastest) from an `src` grid to a `dst`
+/// grid over the same extent: x (and a non-periodic y) from the first to the last node, a
+/// periodic y over one period. Empty stays empty.
+fn resample_field(
+    v: &[f64],
+    (sx, sy): (usize, usize),
+    (dx, dy): (usize, usize),
+    periodic_y: bool,
+) -> Vec<f64> {
+    if v.is_empty() {
+        return Vec::new();
+    }
+    let frac = |k: usize, s: usize, d: usize, periodic: bool| -> (usize, usize, f64) {
+        if periodic {
+            let f = k as f64 * s as f64 / d as f64;
+            let i = (f.floor() as usize).min(s - 1);
+            (i, (i + 1) % s, f - i as f64)
+        } else if s == 1 || d == 1 {
+            (0, 0, 0.0)
+        } else {
+            let f = k as f64 * (s - 1) as f64 / (d - 1) as f64;
+            let i = (f.floor() as usize).min(s - 2);
+            (i, i + 1, f - i as f64)
+        }
+    };
+    let mut out = Vec::with_capacity(dx * dy);
+    for j in 0..dy {
+        let (j0, j1, tj) = frac(j, sy, dy, periodic_y);
+        for i in 0..dx {
+            let (i0, i1, ti) = frac(i, sx, dx, false);
+            let at = |a: usize, b: usize| v[b * sx + a];
+            out.push(
+                (1.0 - tj) * ((1.0 - ti) * at(i0, j0) + ti * at(i1, j0))
+                    + tj * ((1.0 - ti) * at(i0, j1) + ti * at(i1, j1)),
+            );
+        }
+    }
+    out
+}
 
 /// Fewest nodes per direction of a grid-sequencing level.
 pub const COARSEST: usize = 33;
