@@ -4,6 +4,7 @@ use serde::Serialize;
 
 use crate::error::Result;
 use crate::gear::FrictionTable;
+use crate::lubrication::SolveStatus;
 
 /// The load and kinematics of one tooth pair at one position of its path of contact.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -97,6 +98,97 @@ impl PositionOutput {
             thermal_iterations: 0,
             seconds: 0.0,
             note: "unloaded".into(),
+        }
+    }
+}
+
+/// The figures of one TEHL solve per unit face width (line model, strip model), from which
+/// [`PositionOutput::of_solve`] builds the loop's output.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct SolveFigures {
+    /// Friction force per width, N/m.
+    pub friction: f64,
+    /// Friction coefficient.
+    pub mu: f64,
+    /// C_m per width, N s/m^2.
+    pub c_m: f64,
+    /// F_s per width, N/m.
+    pub f_s: f64,
+    /// F_r per width, N/m.
+    pub f_r: f64,
+    /// Central film, m.
+    pub h_central: f64,
+    /// Minimum film, m.
+    pub h_min: f64,
+    /// Peak pressure, Pa.
+    pub p_max: f64,
+    /// Asperity load ratio.
+    pub contact_load_ratio: f64,
+    /// Newton iterations of the last EHL solve.
+    pub iterations: usize,
+    /// How the last EHL solve ended (the thermal coupling may still have failed).
+    pub status: SolveStatus,
+    /// Its final residual.
+    pub residual: f64,
+}
+
+impl PositionOutput {
+    /// The output of a TEHL model's solve at `input`: per-width figures times the face
+    /// width, the flash temperature above `bulk_temperature`, and a note when the solve
+    /// (EHL, or the thermal coupling unless `isothermal`) did not converge or the minimum
+    /// film is negative.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn of_solve(
+        input: &PositionInput,
+        f: &SolveFigures,
+        converged: bool,
+        isothermal: bool,
+        flash: f64,
+        bulk_temperature: f64,
+        thermal_iterations: usize,
+        seconds: f64,
+    ) -> Self {
+        let note = if !converged {
+            format!(
+                "EHL {:?} after {} iterations (residual {:.2e}){}",
+                f.status,
+                f.iterations,
+                f.residual,
+                if f.status == SolveStatus::Converged && !isothermal {
+                    "; the thermal coupling did not converge"
+                } else {
+                    ""
+                }
+            )
+        } else if f.h_min < 0.0 {
+            format!(
+                "negative minimum film {:.3e} m: mixed regime not resolved at this grid",
+                f.h_min
+            )
+        } else {
+            String::new()
+        };
+        let w = input.face_width;
+        PositionOutput {
+            s: input.s,
+            force: input.force,
+            sliding_speed: input.sliding_speed(),
+            converged,
+            friction: f.friction * w,
+            mu: f.mu,
+            c_m: f.c_m * w,
+            f_s: f.f_s * w,
+            f_r: f.f_r * w,
+            h_central: f.h_central,
+            h_min: f.h_min,
+            p_max: f.p_max,
+            contact_load_ratio: f.contact_load_ratio,
+            flash_temperature_max: flash,
+            max_contact_temperature: bulk_temperature + flash,
+            iterations: f.iterations,
+            thermal_iterations,
+            seconds,
+            note,
         }
     }
 }

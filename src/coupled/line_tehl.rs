@@ -10,7 +10,7 @@ use crate::lubrication::{CouetteScheme, FftLineDeformation, Lubricant, Rheology}
 use crate::problem::Problem;
 use crate::texture::TextureSpec;
 
-use super::contact_model::{ContactModel, PositionInput, PositionOutput};
+use super::contact_model::{ContactModel, PositionInput, PositionOutput, SolveFigures};
 
 /// Under-relaxation of the temperature update of the thermal coupling of a gear contact (also
 /// `cimt ehl`'s). The library default 0.7 oscillates at the sliding-dominated ends A and E of
@@ -301,7 +301,6 @@ impl ContactModel for LineTehl {
     ) -> Result<(PositionOutput, Option<LineTehlState>)> {
         let started = Instant::now();
         let mut attempt = self.solve_once(input, warm)?;
-        let mut note = String::new();
         if !attempt.4 && warm.is_some() {
             // A warm start from another load can fail where a cold start does not.
             let cold = self.solve_once(input, None)?;
@@ -310,46 +309,29 @@ impl ContactModel for LineTehl {
             }
         }
         let (sol, rise, flash, thermal_iterations, converged, half_width) = attempt;
-        if !converged {
-            note = format!(
-                "EHL {:?} after {} iterations (residual {:.2e}){}",
-                sol.status,
-                sol.iterations,
-                sol.residual,
-                if sol.converged() && !self.options.isothermal {
-                    "; the thermal coupling did not converge"
-                } else {
-                    ""
-                }
-            );
-        } else if sol.min_film < 0.0 {
-            note = format!(
-                "negative minimum film {:.3e} m: mixed regime not resolved at this grid",
-                sol.min_film
-            );
-        }
-        let w = input.face_width;
-        let out = PositionOutput {
-            s: input.s,
-            force: input.force,
-            sliding_speed: input.sliding_speed(),
+        let out = PositionOutput::of_solve(
+            input,
+            &SolveFigures {
+                friction: sol.friction_force,
+                mu: sol.friction_coefficient,
+                c_m: sol.damping,
+                f_s: sol.sliding_friction,
+                f_r: sol.rolling_friction,
+                h_central: sol.central_film,
+                h_min: sol.min_film,
+                p_max: sol.peak_pressure,
+                contact_load_ratio: sol.contact_load_ratio,
+                iterations: sol.iterations,
+                status: sol.status,
+                residual: sol.residual,
+            },
             converged,
-            friction: sol.friction_force * w,
-            mu: sol.friction_coefficient,
-            c_m: sol.damping * w,
-            f_s: sol.sliding_friction * w,
-            f_r: sol.rolling_friction * w,
-            h_central: sol.central_film,
-            h_min: sol.min_film,
-            p_max: sol.peak_pressure,
-            contact_load_ratio: sol.contact_load_ratio,
-            flash_temperature_max: flash,
-            max_contact_temperature: self.temperature + flash,
-            iterations: sol.iterations,
+            self.options.isothermal,
+            flash,
+            self.temperature,
             thermal_iterations,
-            seconds: started.elapsed().as_secs_f64(),
-            note,
-        };
+            started.elapsed().as_secs_f64(),
+        );
         let state = if converged {
             Some(LineTehlState {
                 line: sol,

@@ -16,7 +16,7 @@ use crate::lubrication::{CouetteScheme, Lubricant, Rheology};
 use crate::problem::Problem;
 use crate::texture::TextureSpec;
 
-use super::contact_model::{ContactModel, PositionInput, PositionOutput};
+use super::contact_model::{ContactModel, PositionInput, PositionOutput, SolveFigures};
 use super::line_tehl::{
     LineTehlOptions, THERMAL_MAX_ITERATIONS, THERMAL_RELAXATION, THERMAL_TOLERANCE,
 };
@@ -337,48 +337,29 @@ impl ContactModel for StripTehl {
             }
         }
         let (sol, rise, flash, thermal_iterations, converged, half_width) = attempt;
-        let note = if !converged {
-            format!(
-                "EHL {:?} after {} iterations (residual {:.2e}){}",
-                sol.status,
-                sol.iterations,
-                sol.residual,
-                if sol.converged() && !self.options.isothermal {
-                    "; the thermal coupling did not converge"
-                } else {
-                    ""
-                }
-            )
-        } else if sol.min_film < 0.0 {
-            format!(
-                "negative minimum film {:.3e} m: mixed regime not resolved at this grid",
-                sol.min_film
-            )
-        } else {
-            String::new()
-        };
-        let w = input.face_width;
-        let out = PositionOutput {
-            s: input.s,
-            force: input.force,
-            sliding_speed: input.sliding_speed(),
+        let out = PositionOutput::of_solve(
+            input,
+            &SolveFigures {
+                friction: sol.friction_force,
+                mu: sol.friction_coefficient,
+                c_m: sol.damping,
+                f_s: sol.sliding_friction,
+                f_r: sol.rolling_friction,
+                h_central: sol.central_film,
+                h_min: sol.min_film,
+                p_max: sol.peak_pressure,
+                contact_load_ratio: sol.contact_load_ratio,
+                iterations: sol.iterations,
+                status: sol.status,
+                residual: sol.residual,
+            },
             converged,
-            friction: sol.friction_force * w,
-            mu: sol.friction_coefficient,
-            c_m: sol.damping * w,
-            f_s: sol.sliding_friction * w,
-            f_r: sol.rolling_friction * w,
-            h_central: sol.central_film,
-            h_min: sol.min_film,
-            p_max: sol.peak_pressure,
-            contact_load_ratio: sol.contact_load_ratio,
-            flash_temperature_max: flash,
-            max_contact_temperature: self.temperature + flash,
-            iterations: sol.iterations,
+            self.options.isothermal,
+            flash,
+            self.temperature,
             thermal_iterations,
-            seconds: started.elapsed().as_secs_f64(),
-            note,
-        };
+            started.elapsed().as_secs_f64(),
+        );
         let state = converged.then_some(StripTehlState {
             area: sol,
             temperature_rise: rise,

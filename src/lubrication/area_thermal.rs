@@ -6,7 +6,7 @@
 
 use super::area::{AreaProblem, AreaSolution, AreaSolver};
 use super::thermal::{
-    ThermalSettings, couple_temperature, flash_temperature, mid_film_temperature_rise,
+    ThermalSettings, couple_temperature, film_temperature_target, flash_temperature,
 };
 use crate::error::{CimtError, Result};
 
@@ -106,21 +106,15 @@ pub fn solve_thermal_area(
         |sol| {
             let q = area_heat_flux(sol, u_s, c.lubricant.mu_boundary);
             let surface = area_flash_temperature(sol, &q, thermal, c.u1, c.u2)?;
-            let target = (0..n)
-                .map(|k| {
-                    let film = if thermal.mid_film && sol.contact_weight[k] < 0.5 {
-                        mid_film_temperature_rise(
-                            sol.shear_stress[k],
-                            u_s,
-                            sol.film[k],
-                            c.lubricant.conductivity,
-                        )
-                    } else {
-                        0.0
-                    };
-                    surface[k] + film
-                })
-                .collect();
+            let target = film_temperature_target(
+                thermal,
+                &surface,
+                &sol.shear_stress,
+                &sol.film,
+                |k| sol.contact_weight[k] >= 0.5,
+                u_s,
+                c.lubricant.conductivity,
+            );
             Ok((surface, target))
         },
         |s| s.converged(),

@@ -260,21 +260,15 @@ pub fn solve_thermal_line_with<D: LineDeformation>(
             let dx = sol.x[1] - sol.x[0];
             let q = frictional_heat_flux(sol, u_s, c.lubricant.mu_boundary);
             let surface = flash_temperature(&q, dx, &thermal.solid1, c.u1, &thermal.solid2, c.u2)?;
-            let target = (0..n)
-                .map(|i| {
-                    let film = if thermal.mid_film && !sol.in_contact[i] {
-                        mid_film_temperature_rise(
-                            sol.shear_stress[i],
-                            u_s,
-                            sol.film[i],
-                            c.lubricant.conductivity,
-                        )
-                    } else {
-                        0.0
-                    };
-                    surface[i] + film
-                })
-                .collect();
+            let target = film_temperature_target(
+                thermal,
+                &surface,
+                &sol.shear_stress,
+                &sol.film,
+                |i| sol.in_contact[i],
+                u_s,
+                c.lubricant.conductivity,
+            );
             Ok((surface, target))
         },
         |sol| sol.converged(),
@@ -289,6 +283,30 @@ pub fn solve_thermal_line_with<D: LineDeformation>(
         last_change: out.last_change,
         converged: out.converged,
     })
+}
+
+/// The temperature rise the viscosity sees, K per node: the surface flash rise plus, when
+/// `thermal.mid_film`, the mid-film shear-heating rise of the film cells (not of the cells
+/// `in_contact`).
+pub fn film_temperature_target(
+    thermal: &ThermalSettings,
+    surface: &[f64],
+    shear_stress: &[f64],
+    film: &[f64],
+    in_contact: impl Fn(usize) -> bool,
+    u_s: f64,
+    k_oil: f64,
+) -> Vec<f64> {
+    (0..surface.len())
+        .map(|i| {
+            let mid = if thermal.mid_film && !in_contact(i) {
+                mid_film_temperature_rise(shear_stress[i], u_s, film[i], k_oil)
+            } else {
+                0.0
+            };
+            surface[i] + mid
+        })
+        .collect()
 }
 
 /// The outcome of [`couple_temperature`].
