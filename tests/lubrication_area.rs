@@ -4,7 +4,8 @@
 
 use cimt::lubrication::Lubricant;
 use cimt::lubrication::area::{
-    AreaContact, AreaGeometry, AreaProblem, AreaSolution, AreaSolver, AreaSolverSettings,
+    AreaContact, AreaGeometry, AreaPreconditioner, AreaProblem, AreaSolution, AreaSolver,
+    AreaSolverSettings,
 };
 use cimt::lubrication::film_formulas::{hamrock_dowson_point_central, hamrock_dowson_point_min};
 use cimt::lubrication::line::{self, LineContact, LineProblem, LineSolverSettings, Rheology};
@@ -212,6 +213,41 @@ fn point_contact_film_matches_the_venner_lubrecht_program() {
 /// plateau film against the measured and simulated 209–212 nm, the centre-line outlet minimum
 /// against the 163–185 nm of the 20 digitised profiles, the peak pressure against Hertz
 /// (383 MPa) and the side-lobe minimum off the centre line.
+/// The preconditioner changes the path, not the answer: the smooth Mourier ball at 129^2 by
+/// Newton–GMRES with one multigrid V-cycle (three levels: 129, 65 and 33 x lines) and with the
+/// exact sparse LU of the truncated Jacobian. Both stop at a Newton update below 1e-8 p_H, so
+/// the fields agree to about that; asserted 1e-6 of p_H and of h_c. The multigrid run must not
+/// have fallen back to the LU.
+#[test]
+fn multigrid_and_sparse_lu_preconditioners_give_the_same_solution() {
+    let c = mourier();
+    let solve_with = |preconditioner| {
+        let s = AreaSolverSettings {
+            preconditioner,
+            ..point_settings(129, -3.0)
+        };
+        solve(&c, &s)
+    };
+    let mg = solve_with(AreaPreconditioner::Multigrid);
+    let lu = solve_with(AreaPreconditioner::SparseLu);
+    assert_eq!(mg.preconditioner, AreaPreconditioner::Multigrid);
+    assert_eq!(lu.preconditioner, AreaPreconditioner::SparseLu);
+    let p_h = mg.hertz.1;
+    let dp = mg
+        .pressure
+        .iter()
+        .zip(&lu.pressure)
+        .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
+    let dh = mg
+        .film
+        .iter()
+        .zip(&lu.film)
+        .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
+    assert!(dp < 1e-6 * p_h, "max |dp| {dp:.3e} Pa");
+    assert!(dh < 1e-6 * lu.central_film, "max |dh| {dh:.3e} m");
+    assert!((mg.min_film - lu.min_film).abs() < 1e-6 * lu.min_film);
+}
+
 #[test]
 fn mourier_smooth_contact_matches_measured_film() {
     let c = mourier();

@@ -45,6 +45,7 @@ use super::film_formulas::{
 };
 use super::krylov::{GmresReport, gmres};
 use super::line::{CouetteScheme, LineContact, Rheology, SolveStatus};
+use super::multigrid::{GridShape, Multigrid, MultigridSettings};
 use super::rheology::{LimitingShear, Lubricant};
 use super::sparse_lu::{LuKernel, SparseLu};
 use crate::contact::{Boundary, Deformation, FftDeformation};
@@ -186,6 +187,25 @@ impl AreaContact {
     }
 }
 
+/// The preconditioner of the Newton–Krylov steps: how the locally truncated Jacobian is
+/// inverted approximately for GMRES.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AreaPreconditioner {
+    /// One Galerkin multigrid V-cycle ([`Multigrid`]): cost linear in the nodes.
+    #[default]
+    Multigrid,
+    /// faer's sparse LU (exact inverse of the truncated Jacobian; its fill grows faster than
+    /// the grid).
+    SparseLu,
+}
+
+/// The factorized preconditioner of the current Jacobian.
+enum Preconditioner {
+    Lu(SparseLu),
+    Multigrid(Multigrid),
+}
+
 /// Settings of the area solver, with documented defaults.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -217,6 +237,8 @@ pub struct AreaSolverSettings {
     /// measured on the smooth Mourier ball, cold, one core: 129^2 0.53 / 1.06 / 3.06 s and
     /// 257^2 7.0 s (window 0) vs 25 s (window 2).
     pub window: usize,
+    /// How the locally truncated Jacobian is inverted inside GMRES (default multigrid).
+    pub preconditioner: AreaPreconditioner,
     /// GMRES restart length (default 60).
     pub gmres_restart: usize,
     /// Maximum GMRES products per Newton step (default 400).
@@ -237,6 +259,7 @@ impl Default for AreaSolverSettings {
             max_iterations: 60,
             contact_film: 5e-9,
             window: 0,
+            preconditioner: AreaPreconditioner::default(),
             gmres_restart: 60,
             gmres_max_iterations: 400,
         }
@@ -396,8 +419,11 @@ pub struct AreaSolution {
     pub coarse_iterations: usize,
     /// GMRES products over all Newton steps.
     pub krylov_iterations: usize,
-    /// Sparse LU factorizations of the preconditioner.
+    /// Preconditioner builds (multigrid hierarchies or sparse LU factorizations).
     pub factorizations: usize,
+    /// The preconditioner of the last Newton step: [`AreaPreconditioner::SparseLu`] after a
+    /// fallback from a multigrid cycle under which GMRES did not converge.
+    pub preconditioner: AreaPreconditioner,
     /// Deformation evaluations.
     pub deformation_evaluations: usize,
     /// Final max |Newton update of P|.
@@ -542,8 +568,11 @@ pub struct AreaSolver {
     window: Vec<f64>,
     /// `R/b^2 * p_H`: converts SI displacement per unit P into H.
     k_scale: f64,
-    /// The preconditioner's sparse LU (pattern analysed once per grid).
-    lu: Option<SparseLu>,
+    /// The preconditioner (an LU's pattern is analysed once per grid and kept).
+    lu: Option<Preconditioner>,
+    /// The multigrid preconditioner was given up (GMRES did not converge with it, or its
+    /// line smoother met a zero pivot): the sparse LU is used from then on.
+    lu_fallback: bool,
     /// GMRES products the current factorization needed when fresh; `None`: no valid
     /// factorization (none yet, or stale).
     lu_fresh: Option<usize>,
@@ -597,10 +626,21 @@ impl AreaSolver {
             window,
             k_scale,
             lu: None,
+            lu_fallback: false,
             lu_fresh: None,
             coarse_iterations: 0,
             coarse: None,
         })
+    }
+
+    /// The preconditioner the next Newton step uses (the setting, or the sparse LU after a
+    /// fallback).
+    pub fn preconditioner_in_use(&self) -> AreaPreconditioner {
+        if self.lu_fallback {
+            AreaPreconditioner::SparseLu
+        } else {
+            self.settings.preconditioner
+        }
     }
 
     /// Node x positions, m.
@@ -1227,12 +1267,38 @@ impl AreaSolver {
             .collect();
         let mat = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &triplets)
             .map_err(|e| CimtError::Numerical(format!("preconditioner assembly: {e:?}")))?;
-        if self.lu.is_none() {
-            self.lu = Some(SparseLu::analyse(mat.as_ref(), LU_KERNEL)?);
-        }
-        match self.lu.as_mut() {
-            Some(lu) => lu.factorize(&mat),
-            None => Ok(()),
+        match self.preconditioner_in_use() {
+            AreaPreconditioner::SparseLu => {
+                if !matches!(self.lu, Some(Preconditioner::Lu(_))) {
+                    self.lu = Some(Preconditioner::Lu(SparseLu::analyse(
+                        mat.as_ref(),
+                        LU_KERNEL,
+                    )?));
+                }
+                match self.lu.as_mut() {
+                    Some(Preconditioner::Lu(lu)) => lu.factorize(&mat),
+                    _ => Ok(()),
+                }
+            }
+            AreaPreconditioner::Multigrid => {
+                let shape = GridShape {
+                    nx: g.nx,
+                    ny: g.ny,
+                    periodic_y: g.periodic_y,
+                };
+                self.lu = None;
+                match Multigrid::new(&mat, shape, MultigridSettings::default()) {
+                    Ok(mg) => {
+                        self.lu = Some(Preconditioner::Multigrid(mg));
+                        Ok(())
+                    }
+                    Err(_) => {
+                        // A zero pivot of the line smoother: the exact LU instead.
+                        self.lu_fallback = true;
+                        self.factorize(rows)
+                    }
+                }
+            }
         }
     }
 
@@ -1243,9 +1309,10 @@ impl AreaSolver {
         rhs: &[f64],
         step: &mut [f64],
         forcing: f64,
+        max_products: usize,
     ) -> GmresReport {
         let n = self.g.n();
-        let Some(mut lu) = self.lu.take() else {
+        let Some(mut pre) = self.lu.take() else {
             return GmresReport {
                 iterations: 0,
                 relative_residual: f64::INFINITY,
@@ -1254,18 +1321,23 @@ impl AreaSolver {
         };
         let (restart, max_it) = (
             self.settings.gmres_restart,
-            self.settings.gmres_max_iterations,
+            self.settings.gmres_max_iterations.min(max_products),
         );
         let mut col = Mat::<f64>::zeros(n, 1);
         let report = gmres(
             |v, w| self.jacobian_apply(rows, v, w),
             |v, z| {
-                for k in 0..n {
-                    col[(k, 0)] = v[k];
-                }
-                lu.solve_in_place(col.as_mut());
-                for k in 0..n {
-                    z[k] = col[(k, 0)];
+                match &mut pre {
+                    Preconditioner::Lu(lu) => {
+                        for k in 0..n {
+                            col[(k, 0)] = v[k];
+                        }
+                        lu.solve_in_place(col.as_mut());
+                        for k in 0..n {
+                            z[k] = col[(k, 0)];
+                        }
+                    }
+                    Preconditioner::Multigrid(mg) => mg.apply(&v[..n], &mut z[..n]),
                 }
                 z[n] = v[n];
             },
@@ -1275,7 +1347,7 @@ impl AreaSolver {
             restart,
             max_it,
         );
-        self.lu = Some(lu);
+        self.lu = Some(pre);
         report
     }
 
@@ -1324,7 +1396,22 @@ impl AreaSolver {
                     fresh = true;
                 }
                 step = vec![0.0; n + 1];
-                report = self.krylov_step(&rows, &rhs, &mut step, forcing);
+                // A fresh multigrid cycle gets two restart cycles to converge GMRES; if it
+                // does not, the exact sparse LU takes over for the rest of this solver's life.
+                let trial = fresh && self.preconditioner_in_use() == AreaPreconditioner::Multigrid;
+                let max_products = if trial {
+                    2 * settings.gmres_restart
+                } else {
+                    usize::MAX
+                };
+                report = self.krylov_step(&rows, &rhs, &mut step, forcing, max_products);
+                if trial && !report.converged {
+                    krylov += report.iterations;
+                    self.lu_fallback = true;
+                    self.lu_fresh = None;
+                    fresh = false;
+                    continue;
+                }
                 if fresh {
                     self.lu_fresh = Some(report.iterations);
                     break;
@@ -1517,6 +1604,7 @@ impl AreaSolver {
             coarse_iterations: 0,
             krylov_iterations: out.krylov,
             factorizations: out.factorizations,
+            preconditioner: self.preconditioner_in_use(),
             deformation_evaluations: self.deformation.evaluations() - evals0,
             update_norm: out.update,
             residual: out.residual,

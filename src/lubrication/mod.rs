@@ -27,6 +27,7 @@ pub mod iso_scuffing;
 pub mod krylov;
 pub mod line;
 pub mod mourier2006;
+pub mod multigrid;
 pub mod rheology;
 pub mod sparse_lu;
 pub mod thermal;
