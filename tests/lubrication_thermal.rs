@@ -138,3 +138,126 @@ mod coupled {
         assert_eq!(roll.max_contact_temperature, 313.15);
     }
 }
+
+/// The thermal coupling of a sliding-dominated line contact (u1 = 3.0, u2 = 1.4 m/s, R = 9 mm,
+/// 195 kN/m, the paper's oil and steels from problems/paper-case.toml), the case the damped
+/// iteration crept on: Anderson-accelerated it converges within 25 iterations (measured 20;
+/// the damped iteration with the old relaxation halving: 45, declared at a residual of
+/// 0.28 K), and its maximum flash temperature equals that of the plain damped iteration
+/// (depth 0) driven to a 1e-4 K residual within 0.01 K (measured 2e-4 K): the fixed point,
+/// not the path, sets the answer.
+mod accelerated {
+    use cimt::lubrication::line::{LineContact, LineProblem, LineSolverSettings};
+    use cimt::lubrication::thermal::{ThermalLineSolution, ThermalSettings, solve_thermal_line};
+    use cimt::problem::Problem;
+
+    fn solve(depth: usize, tolerance: f64, max_iterations: usize) -> ThermalLineSolution {
+        let p = Problem::load(
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/paper-case.toml"),
+        )
+        .unwrap();
+        let solids = p.solid_thermal();
+        let c = LineContact {
+            load_per_length: 1.95e5,
+            radius: 9e-3,
+            e_reduced: 207e9 / (1.0 - 0.31f64 * 0.31),
+            u1: 3.0,
+            u2: 1.4,
+            lubricant: p.lubricant.lubricant_model().unwrap(),
+            temperature: p.lubricant.temperature,
+        };
+        let s = LineSolverSettings {
+            nodes: 256,
+            ..Default::default()
+        };
+        let ts = ThermalSettings {
+            solid1: solids[0],
+            solid2: solids[1],
+            max_iterations,
+            relaxation: 0.3,
+            tolerance,
+            anderson_depth: depth,
+            ..ThermalSettings::default()
+        };
+        solve_thermal_line(&LineProblem::smooth(c), &s, &ts).unwrap()
+    }
+
+    fn flash_max(t: &ThermalLineSolution) -> f64 {
+        t.surface_temperature_rise
+            .iter()
+            .cloned()
+            .fold(0.0, f64::max)
+    }
+
+    #[test]
+    fn sliding_line_contact_converges_fast_to_the_same_temperature() {
+        let fast = solve(4, 0.05, 60);
+        assert!(
+            fast.converged,
+            "{} iterations, residual {} K",
+            fast.iterations, fast.last_change
+        );
+        assert!(fast.iterations <= 25, "{} iterations", fast.iterations);
+        assert!(fast.last_change < 0.05);
+        let reference = solve(0, 1e-4, 200);
+        assert!(
+            reference.converged,
+            "reference: {} K",
+            reference.last_change
+        );
+        let (a, b) = (flash_max(&fast), flash_max(&reference));
+        eprintln!(
+            "flash max {a:.5} K ({} it) vs damped {b:.5} K ({} it)",
+            fast.iterations, reference.iterations
+        );
+        assert!(a > 30.0, "a sliding contact heats up: {a} K");
+        assert!((a - b).abs() < 0.01, "{a} vs {b} K");
+    }
+}
+
+/// The strip model at gear position B of problems/paper-dimples-strip.toml on a 256 x 32 grid,
+/// where the damped coupling stalled (60 iterations, residual still 35 K, relaxation cut to
+/// 1/16): it converges within 20 iterations (measured 15) and `cimt ehl` exits 0.
+#[test]
+fn dimpled_strip_at_b_on_256_by_32_converges() {
+    let dir = tempfile::tempdir().unwrap();
+    let src = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/paper-dimples-strip.toml"),
+    )
+    .unwrap();
+    let text: String = src
+        .lines()
+        .map(|l| {
+            if l.starts_with("nx = ") {
+                "nx = 256".to_string()
+            } else if l.starts_with("ny = ") {
+                "ny = 32".to_string()
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    assert!(text.contains("nx = 256") && text.contains("ny = 32"));
+    let file = dir.path().join("strip.toml");
+    std::fs::write(&file, text).unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_cimt"))
+        .args(["ehl", file.to_str().unwrap(), "--at", "B", "--json"])
+        .output()
+        .unwrap();
+    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(
+        out.status.success(),
+        "{}\n{j}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(j["converged"], true);
+    assert_eq!(
+        (j["nodes_x"].as_u64(), j["nodes_y"].as_u64()),
+        (Some(256), Some(32))
+    );
+    let it = j["thermal_iterations"].as_u64().unwrap();
+    let change = j["thermal_last_change"].as_f64().unwrap();
+    assert!(it <= 20, "{it} iterations");
+    assert!(change < 0.05, "residual {change} K");
+}

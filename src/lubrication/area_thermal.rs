@@ -8,7 +8,7 @@ use super::area::{AreaProblem, AreaSolution, AreaSolver};
 use super::thermal::{
     ThermalSettings, couple_temperature, film_temperature_target, flash_temperature,
 };
-use crate::error::{CimtError, Result};
+use crate::error::Result;
 
 /// A thermally coupled area solution.
 #[derive(Debug, Clone, PartialEq)]
@@ -72,20 +72,7 @@ pub fn solve_thermal_area(
     thermal: &ThermalSettings,
     warm: Option<&AreaSolution>,
 ) -> Result<ThermalAreaSolution> {
-    if !(thermal.relaxation > 0.0 && thermal.relaxation <= 1.0) {
-        return Err(CimtError::invalid(
-            "thermal.relaxation",
-            thermal.relaxation,
-            "must lie in (0, 1]",
-        ));
-    }
-    if !(thermal.tolerance.is_finite() && thermal.tolerance > 0.0) {
-        return Err(CimtError::invalid(
-            "thermal.tolerance",
-            thermal.tolerance,
-            "must be > 0 K",
-        ));
-    }
+    thermal.validate()?;
     let c = &problem.contact;
     let u_s = c.sliding_speed();
     let n = solver.x().len() * solver.y().len();

@@ -9,11 +9,14 @@
 //! `T(x) = 1/(sqrt(pi) (B1 + B2)) ∫ q(s)/sqrt(x - s) ds`.
 //!
 //! [`solve_thermal_line`] feeds the temperature back into the viscosity (fixed-point iteration
-//! with under-relaxation, each EHL solve warm-started from the previous one).
+//! [`couple_temperature`], Anderson-accelerated, each EHL solve warm-started from the previous
+//! one).
 //!
 //! Discretization: `q` piecewise constant on the cells `[x_j - dx/2, x_j + dx/2]`; the kernel is
 //! integrated exactly per cell, `∫ ds/sqrt(x - s) = 2 [sqrt(x - s_lo) - sqrt(x - s_hi)]`
 //! (with negative arguments taken as 0).
+
+pub mod anderson;
 
 use std::f64::consts::PI;
 
@@ -150,13 +153,18 @@ pub struct ThermalSettings {
     /// Add the mid-film rise `tau |u_s| h/(8 k_oil)` to the surface flash temperature for the
     /// viscosity (default true).
     pub mid_film: bool,
-    /// Maximum coupling iterations (default 20).
+    /// Maximum coupling iterations (EHL solves, default 20).
     pub max_iterations: usize,
-    /// Convergence: max change of the temperature rise between iterations, K (default 0.2).
+    /// Convergence: the fixed-point residual, the max difference between the temperature rise
+    /// a solve used and the rise its frictional heat implies, K (default 0.2).
     pub tolerance: f64,
-    /// Under-relaxation of the temperature update, in (0, 1] (default 0.7); halved each time
-    /// the change between iterations grows, down to 1/16 of this value.
+    /// Mixing (under-relaxation) of the temperature update, in (0, 1] (default 0.7): the
+    /// damped step `rise + relaxation (target - rise)` of an empty Anderson history; the
+    /// safeguard halves it (down to 1/16 of this value) when the residual grows.
     pub relaxation: f64,
+    /// Depth `m` of the Anderson acceleration of the update, the number of previous iterates
+    /// combined (default 4; 0: the damped iteration alone), in 0..=10.
+    pub anderson_depth: usize,
 }
 
 impl Default for ThermalSettings {
@@ -168,7 +176,44 @@ impl Default for ThermalSettings {
             max_iterations: 20,
             tolerance: 0.2,
             relaxation: 0.7,
+            anderson_depth: 4,
         }
+    }
+}
+
+impl ThermalSettings {
+    /// Checks the coupling settings and the solids; names the offending field.
+    pub fn validate(&self) -> Result<()> {
+        if !(self.relaxation > 0.0 && self.relaxation <= 1.0) {
+            return Err(CimtError::invalid(
+                "thermal.relaxation",
+                self.relaxation,
+                "accepted range (0, 1]",
+            ));
+        }
+        if !(self.tolerance.is_finite() && self.tolerance > 0.0) {
+            return Err(CimtError::invalid(
+                "thermal.tolerance",
+                self.tolerance,
+                "must be > 0 K",
+            ));
+        }
+        if self.max_iterations == 0 {
+            return Err(CimtError::invalid(
+                "thermal.max_iterations",
+                self.max_iterations,
+                "must be >= 1",
+            ));
+        }
+        if self.anderson_depth > 10 {
+            return Err(CimtError::invalid(
+                "thermal.anderson_depth",
+                self.anderson_depth,
+                "accepted range 0..=10",
+            ));
+        }
+        self.solid1.validate("thermal.solid1")?;
+        self.solid2.validate("thermal.solid2")
     }
 }
 
@@ -225,20 +270,7 @@ pub fn solve_thermal_line_with<D: LineDeformation>(
     deformation: &mut D,
     start: Option<&LineSolution>,
 ) -> Result<ThermalLineSolution> {
-    if !(thermal.relaxation > 0.0 && thermal.relaxation <= 1.0) {
-        return Err(CimtError::invalid(
-            "thermal.relaxation",
-            thermal.relaxation,
-            "must lie in (0, 1]",
-        ));
-    }
-    if !(thermal.tolerance.is_finite() && thermal.tolerance > 0.0) {
-        return Err(CimtError::invalid(
-            "thermal.tolerance",
-            thermal.tolerance,
-            "must be > 0 K",
-        ));
-    }
+    thermal.validate()?;
     let c = &problem.contact;
     let u_s = c.sliding_speed();
     let n = settings.nodes;
@@ -320,18 +352,32 @@ pub struct Coupled<S> {
     pub rise: Vec<f64>,
     /// Coupling iterations.
     pub iterations: usize,
-    /// Max change of the rise in the last iteration, K.
+    /// Fixed-point residual `max |target - rise|` of the last solution, K.
     pub last_change: f64,
-    /// The change met `thermal.tolerance` and the last solve converged.
+    /// The residual met `thermal.tolerance` and the last solve converged.
     pub converged: bool,
+    /// The residual `max |target - rise|` of every iteration, K.
+    pub history: Vec<f64>,
 }
+
+/// Growth of the residual max-norm over the best one so far beyond which the last
+/// accelerated step counts as a failure: the safeguard then restarts from the best iterate
+/// with a damped step and halves the mixing. Anderson steps are not monotone in the max-norm;
+/// a factor 2 lets the secant steps through and stops a divergence within one step.
+const RESIDUAL_GROWTH_LIMIT: f64 = 2.0;
 
 /// The flash-temperature fixed point shared by the line and area models: solve with the
 /// current rise (`solve(rise, warm)`), evaluate the surface rise and the film rise it implies
-/// (`heat(solution) -> (surface, target)`), move the rise towards the target by the
-/// under-relaxation (halved whenever the change grows, down to 1/16 of the setting: the
-/// oscillation of sliding-dominated contacts), until it changes by less than
-/// `thermal.tolerance`; then a final solve with the final rise.
+/// (`heat(solution) -> (surface, target)`), and update the rise until the fixed-point
+/// residual `max |target - rise|` is below `thermal.tolerance` K (and the solve converged).
+///
+/// The update is Anderson acceleration of depth `thermal.anderson_depth` (Walker & Ni 2011,
+/// see [`anderson`]) with mixing `thermal.relaxation`; depth 0 is the damped iteration
+/// `rise + relaxation (target - rise)`. Safeguard: when the residual grows beyond
+/// [`RESIDUAL_GROWTH_LIMIT`] times the best one, the history is dropped, the mixing halved
+/// (down to 1/16 of the setting; it doubles back after each decreasing step) and the next
+/// iterate is a damped step from the best iterate. Rises never go below `min(0, target)`.
+/// The returned solution is the one solved with the returned `rise` (no extra solve).
 pub fn couple_temperature<S>(
     thermal: &ThermalSettings,
     mut rise: Vec<f64>,
@@ -340,52 +386,159 @@ pub fn couple_temperature<S>(
     mut heat: impl FnMut(&S) -> Result<(Vec<f64>, Vec<f64>)>,
     converged: impl Fn(&S) -> bool,
 ) -> Result<Coupled<S>> {
+    thermal.validate()?;
     let mut warm = start;
     let mut iterations = 0;
-    let mut last_change: f64;
-    let mut surface;
-    let mut relaxation = thermal.relaxation;
-    let mut previous_change = f64::INFINITY;
+    let mut history = Vec::new();
+    let mut accel = anderson::Anderson::new(thermal.anderson_depth);
+    let floor = thermal.relaxation / 16.0;
+    let mut beta = thermal.relaxation;
+    // (residual max-norm, iterate, residual) of the best iterate so far.
+    let mut best: Option<(f64, Vec<f64>, Vec<f64>)> = None;
     loop {
         let sol = solve(&rise, warm.as_ref())?;
         iterations += 1;
-        let (s, target) = heat(&sol)?;
-        surface = s;
-        let change: f64 = rise
-            .iter()
+        let (surface, target) = heat(&sol)?;
+        let f: Vec<f64> = target.iter().zip(&rise).map(|(g, t)| g - t).collect();
+        let r = f.iter().fold(0.0, |a: f64, v| a.max(v.abs()));
+        history.push(r);
+        let ok = r < thermal.tolerance && converged(&sol);
+        if ok || iterations >= thermal.max_iterations || !r.is_finite() {
+            return Ok(Coupled {
+                solution: sol,
+                surface,
+                rise,
+                iterations,
+                last_change: r,
+                converged: ok,
+                history,
+            });
+        }
+        let next = match best.as_ref() {
+            Some((rb, xb, fb)) if r > RESIDUAL_GROWTH_LIMIT * rb => {
+                beta = (0.5 * beta).max(floor);
+                accel.restart(Some((xb, fb)));
+                xb.iter().zip(fb).map(|(x, f)| x + beta * f).collect()
+            }
+            _ => {
+                if best.as_ref().is_some_and(|b| r < b.0) {
+                    beta = (2.0 * beta).min(thermal.relaxation);
+                }
+                let step = accel.step(&rise, &f, beta);
+                if best.as_ref().is_none_or(|b| r < b.0) {
+                    best = Some((r, rise, f));
+                }
+                step
+            }
+        };
+        rise = next
+            .into_iter()
             .zip(&target)
-            .fold(0.0, |a, (t, new)| a.max((new - t).abs()));
-        if change > previous_change {
-            relaxation = (0.5 * relaxation).max(thermal.relaxation / 16.0);
-        }
-        previous_change = change;
-        last_change = 0.0;
-        for (t, new) in rise.iter_mut().zip(&target) {
-            let next = *t + relaxation * (new - *t);
-            last_change = last_change.max((next - *t).abs());
-            *t = next;
-        }
-        let done = last_change < thermal.tolerance && converged(&sol);
+            .map(|(t, g)| t.max(g.min(0.0)))
+            .collect();
         warm = Some(sol);
-        if done || iterations >= thermal.max_iterations {
-            break;
-        }
     }
-    let solution = solve(&rise, warm.as_ref())?;
-    let ok = last_change < thermal.tolerance && converged(&solution);
-    Ok(Coupled {
-        solution,
-        surface,
-        rise,
-        iterations,
-        last_change,
-        converged: ok,
-    })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The coupling on a synthetic linear map `target = A rise + b` (2 nodes, "solution" = the
+    /// rise itself) with Jacobian eigenvalues -1.5 (the undamped iteration diverges in a
+    /// 2-cycle) and 0.95 (slow creep): the damped iteration, relaxation 0.7, contracts those
+    /// modes by -0.75 and 0.965 per step and misses 1e-6 K after 60 steps; Anderson depth 4
+    /// meets it in a handful of steps (a 2-D linear map is exact after 2 differences) at the
+    /// fixed point `(I - A)^-1 b`.
+    #[test]
+    fn anderson_converges_where_damping_stalls_on_a_linear_map() {
+        // A = V diag(-1.5, 0.95) V^-1, V = [[1, 0.4], [0.3, 1]] (non-normal).
+        let (v, lam) = ([[1.0, 0.4], [0.3, 1.0]], [-1.5, 0.95]);
+        let det = v[0][0] * v[1][1] - v[0][1] * v[1][0];
+        let vi = [
+            [v[1][1] / det, -v[0][1] / det],
+            [-v[1][0] / det, v[0][0] / det],
+        ];
+        let a: Vec<Vec<f64>> = (0..2)
+            .map(|i| {
+                (0..2)
+                    .map(|j| (0..2).map(|k| v[i][k] * lam[k] * vi[k][j]).sum())
+                    .collect()
+            })
+            .collect();
+        let b = [40.0, 25.0];
+        // Fixed point (I - A) x = b by Cramer's rule.
+        let (m00, m01, m10, m11) = (1.0 - a[0][0], -a[0][1], -a[1][0], 1.0 - a[1][1]);
+        let d = m00 * m11 - m01 * m10;
+        let xs = [(b[0] * m11 - m01 * b[1]) / d, (m00 * b[1] - m10 * b[0]) / d];
+        let run = |depth: usize| {
+            let ts = ThermalSettings {
+                max_iterations: 60,
+                tolerance: 1e-6,
+                relaxation: 0.7,
+                anderson_depth: depth,
+                ..ThermalSettings::default()
+            };
+            couple_temperature(
+                &ts,
+                vec![0.0; 2],
+                None,
+                |rise, _| Ok(rise.to_vec()),
+                |x: &Vec<f64>| {
+                    let t: Vec<f64> = (0..2)
+                        .map(|i| a[i][0] * x[0] + a[i][1] * x[1] + b[i])
+                        .collect();
+                    Ok((t.clone(), t))
+                },
+                |_| true,
+            )
+            .unwrap()
+        };
+        let damped = run(0);
+        eprintln!(
+            "damped: residual {:.3e} K after {} iterations",
+            damped.last_change, damped.iterations
+        );
+        assert!(!damped.converged, "damped: {} K", damped.last_change);
+        assert!(
+            damped.last_change > 1e-3,
+            "damped: {} K",
+            damped.last_change
+        );
+        let fast = run(4);
+        let err = (fast.rise[0] - xs[0])
+            .abs()
+            .max((fast.rise[1] - xs[1]).abs());
+        eprintln!(
+            "Anderson: {} iterations, error {err:.2e} K, residuals {:?}",
+            fast.iterations, fast.history
+        );
+        assert!(fast.converged, "{:?}", fast.history);
+        assert!(fast.iterations <= 8, "{} iterations", fast.iterations);
+        assert!(err < 1e-5, "error {err:e} K at {:?} vs {xs:?}", fast.rise);
+        assert_eq!(fast.history.len(), fast.iterations);
+    }
+
+    #[test]
+    fn settings_out_of_range_are_named() {
+        let bad = ThermalSettings {
+            anderson_depth: 11,
+            ..ThermalSettings::default()
+        };
+        let e = bad.validate().unwrap_err().to_string();
+        assert!(e.contains("thermal.anderson_depth"), "{e}");
+        let bad = ThermalSettings {
+            relaxation: 0.0,
+            ..ThermalSettings::default()
+        };
+        assert!(
+            bad.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("thermal.relaxation")
+        );
+        assert!(ThermalSettings::default().validate().is_ok());
+    }
 
     #[test]
     fn zero_heat_gives_zero_temperature() {
