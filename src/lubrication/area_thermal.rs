@@ -21,9 +21,10 @@ pub struct ThermalAreaSolution {
     pub film_temperature_rise: Vec<f64>,
     /// Maximum surface (contact) temperature, bulk plus flash, K.
     pub max_contact_temperature: f64,
-    /// Coupling iterations.
+    /// Coupling iterations (one EHL solve each).
     pub iterations: usize,
-    /// Max change of the temperature rise in the last iteration, K.
+    /// Fixed-point residual of the last iteration, K: the max difference between the rise the
+    /// last solve used and the rise its frictional heat implies (the coupling tolerance).
     pub last_change: f64,
     /// True when the coupling met its tolerance and the last solve converged.
     pub converged: bool,

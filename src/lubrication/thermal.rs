@@ -228,9 +228,10 @@ pub struct ThermalLineSolution {
     pub film_temperature_rise: Vec<f64>,
     /// Maximum surface (contact) temperature, bulk plus flash, K.
     pub max_contact_temperature: f64,
-    /// Coupling iterations performed.
+    /// Coupling iterations performed (one EHL solve each).
     pub iterations: usize,
-    /// Max change of the temperature rise in the last iteration, K.
+    /// Fixed-point residual of the last iteration, K: the max difference between the rise the
+    /// last solve used and the rise its frictional heat implies (the coupling tolerance).
     pub last_change: f64,
     /// True when the coupling met its tolerance and the last EHL solve converged.
     pub converged: bool,
@@ -249,7 +250,8 @@ pub fn frictional_heat_flux(sol: &LineSolution, u_s: f64, mu_boundary: f64) -> V
 
 /// Solves the line contact with the flash temperature fed back into the viscosity and density:
 /// EHL solve → frictional heat → flash temperature (Blok) → temperature field → EHL solve
-/// (warm-started), until the temperature changes by less than `thermal.tolerance`.
+/// (warm-started), [`couple_temperature`], until the temperature rise a solve used and the rise
+/// its heat implies differ by less than `thermal.tolerance` K.
 pub fn solve_thermal_line(
     problem: &LineProblem,
     settings: &LineSolverSettings,
@@ -350,7 +352,7 @@ pub struct Coupled<S> {
     pub surface: Vec<f64>,
     /// The temperature rise the last solution was solved with, K per node.
     pub rise: Vec<f64>,
-    /// Coupling iterations.
+    /// Coupling iterations (one EHL solve each).
     pub iterations: usize,
     /// Fixed-point residual `max |target - rise|` of the last solution, K.
     pub last_change: f64,
@@ -364,7 +366,7 @@ pub struct Coupled<S> {
 /// accelerated step counts as a failure: the safeguard then restarts from the best iterate
 /// with a damped step and halves the mixing. Anderson steps are not monotone in the max-norm;
 /// a factor 2 lets the secant steps through and stops a divergence within one step.
-const RESIDUAL_GROWTH_LIMIT: f64 = 2.0;
+pub const RESIDUAL_GROWTH_LIMIT: f64 = 2.0;
 
 /// The flash-temperature fixed point shared by the line and area models: solve with the
 /// current rise (`solve(rise, warm)`), evaluate the surface rise and the film rise it implies
@@ -378,6 +380,14 @@ const RESIDUAL_GROWTH_LIMIT: f64 = 2.0;
 /// (down to 1/16 of the setting; it doubles back after each decreasing step) and the next
 /// iterate is a damped step from the best iterate. Rises never go below `min(0, target)`.
 /// The returned solution is the one solved with the returned `rise` (no extra solve).
+///
+/// The map is smooth (no noise floor from the EHL solve tolerance down to 1e-6 K on a line
+/// contact, 1e-4 K on the strip) but strongly nonlinear from a cold start (cold oil: a first
+/// target of 500-600 K) and oscillating (an undamped 2-cycle). The former damping alone, with
+/// its relaxation halved at every growth of the max-norm change and never restored and the
+/// tolerance checked on the relaxed step, stalled: the 256 x 32 dimpled strip at position B
+/// ended at a 35 K residual after 60 iterations (reported as a 0.66 K change); accelerated it
+/// converges in 15.
 pub fn couple_temperature<S>(
     thermal: &ThermalSettings,
     mut rise: Vec<f64>,
