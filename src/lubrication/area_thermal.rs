@@ -8,7 +8,7 @@ use super::area::{AreaProblem, AreaSolution, AreaSolver};
 use super::thermal::{
     ThermalSettings, couple_temperature, film_temperature_target, flash_temperature,
 };
-use crate::error::{CimtError, Result};
+use crate::error::Result;
 
 /// A thermally coupled area solution.
 #[derive(Debug, Clone, PartialEq)]
@@ -21,9 +21,10 @@ pub struct ThermalAreaSolution {
     pub film_temperature_rise: Vec<f64>,
     /// Maximum surface (contact) temperature, bulk plus flash, K.
     pub max_contact_temperature: f64,
-    /// Coupling iterations.
+    /// Coupling iterations (one EHL solve each).
     pub iterations: usize,
-    /// Max change of the temperature rise in the last iteration, K.
+    /// Fixed-point residual of the last iteration, K: the max difference between the rise the
+    /// last solve used and the rise its frictional heat implies (the coupling tolerance).
     pub last_change: f64,
     /// True when the coupling met its tolerance and the last solve converged.
     pub converged: bool,
@@ -72,20 +73,7 @@ pub fn solve_thermal_area(
     thermal: &ThermalSettings,
     warm: Option<&AreaSolution>,
 ) -> Result<ThermalAreaSolution> {
-    if !(thermal.relaxation > 0.0 && thermal.relaxation <= 1.0) {
-        return Err(CimtError::invalid(
-            "thermal.relaxation",
-            thermal.relaxation,
-            "must lie in (0, 1]",
-        ));
-    }
-    if !(thermal.tolerance.is_finite() && thermal.tolerance > 0.0) {
-        return Err(CimtError::invalid(
-            "thermal.tolerance",
-            thermal.tolerance,
-            "must be > 0 K",
-        ));
-    }
+    thermal.validate()?;
     let c = &problem.contact;
     let u_s = c.sliding_speed();
     let n = solver.x().len() * solver.y().len();
