@@ -183,7 +183,9 @@ struct EhlOutput {
     texture_ramp_steps: Option<usize>,
     /// Thermal coupling iterations (null when isothermal).
     thermal_iterations: Option<usize>,
-    /// Max change of the temperature rise in the last coupling iteration, K (null: isothermal).
+    /// Fixed-point residual of the thermal coupling, K: the max difference between the
+    /// temperature rise the last solve used and the rise its frictional heat implies (null:
+    /// isothermal).
     thermal_last_change: Option<f64>,
     /// Maximum surface flash temperature rise, K (null when isothermal).
     flash_temperature_max: Option<f64>,

@@ -120,6 +120,7 @@ struct AreaOutput {
     contact_load_ratio: f64,
     texture_ramp_steps: Option<usize>,
     thermal_iterations: Option<usize>,
+    /// Fixed-point residual of the thermal coupling, K (as in the line output).
     thermal_last_change: Option<f64>,
     /// Maximum surface flash temperature rise, K (null when isothermal).
     flash_temperature_max: Option<f64>,

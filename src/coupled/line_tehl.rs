@@ -12,10 +12,12 @@ use crate::texture::TextureSpec;
 
 use super::contact_model::{ContactModel, PositionInput, PositionOutput, SolveFigures};
 
-/// Under-relaxation of the temperature update of the thermal coupling of a gear contact (also
-/// `cimt ehl`'s). The library default 0.7 oscillates at the sliding-dominated ends A and E of
-/// the paper case (a 50 K swing after 20 iterations, smooth); 0.5 converges smooth but still
-/// oscillates (30–40 K) with the Case 2 texture; 0.3 converges on A–E in 11–19 iterations.
+/// Mixing of the temperature update of the thermal coupling of a gear contact (also `cimt
+/// ehl`'s): the damped step of the Anderson-accelerated fixed point
+/// ([`crate::lubrication::thermal::couple_temperature`]). Chosen under the former damped-only
+/// scheme, where the library default 0.7 oscillated at the sliding-dominated ends A and E of
+/// the paper case; with the acceleration the paper case converges at every position in at
+/// most 11 iterations on its last pass (was 14).
 pub const THERMAL_RELAXATION: f64 = 0.3;
 /// Convergence of the thermal coupling per position, K (tighter than the library's 0.2 K:
 /// the coupled loop compares mesh forces to 1e-5).
