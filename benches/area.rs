@@ -18,12 +18,14 @@ use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 fn report(label: &str, sol: &AreaSolution, seconds: f64) {
     println!(
         "{label}: {:?} in {seconds:.3} s, Newton {} (+{} on coarser grids), GMRES products {}, \
-         LU factorizations {}, deformation evaluations {}, h_c {:.4e} m, p_max {:.4e} Pa",
+         preconditioner builds {} ({:?} at the end), deformation evaluations {}, h_c {:.4e} m, \
+         p_max {:.4e} Pa",
         sol.status,
         sol.iterations,
         sol.coarse_iterations,
         sol.krylov_iterations,
         sol.factorizations,
+        sol.preconditioner,
         sol.deformation_evaluations,
         sol.central_film,
         sol.peak_pressure

@@ -66,11 +66,15 @@ pub struct MultigridSettings {
     /// Line sweeps after it, in decreasing y (default 1: a symmetric cycle).
     pub post_sweeps: usize,
     /// y is coarsened only while the coarser level keeps at least this many lines (default
-    /// 33); the coarsest level is solved directly. Measured on the area EHL Jacobian: deeper
-    /// hierarchies (Galerkin operators over 17 or 9 lines) make the cycle a poor
-    /// preconditioner at 1 GPa (129^2: 915 GMRES products against 198), and the band-like LU
-    /// of 33 lines is cheap.
+    /// 33); the coarsest level is solved directly. Measured on the area EHL Jacobian (smooth
+    /// ball, 257^2, cold, back to back): 33 lines 3.5-4.5 s at 383 MPa and 7.7-8.0 s at 1 GPa;
+    /// 9 lines 6.0-6.6 s and 6.4-7.0 s (more Newton steps at 383 MPa); the band-like LU of 33
+    /// lines is cheap.
     pub min_coarse_lines: usize,
+    /// Operator-dependent interpolation in y (default true): a node of a dropped line takes
+    /// its two coarse neighbours' values weighted by its own y couplings to them, instead of
+    /// their mean. Robust where the y diffusion jumps (film and contact zones, dimples).
+    pub operator_dependent: bool,
 }
 
 impl Default for MultigridSettings {
@@ -79,6 +83,7 @@ impl Default for MultigridSettings {
             pre_sweeps: 1,
             post_sweeps: 1,
             min_coarse_lines: 33,
+            operator_dependent: true,
         }
     }
 }
@@ -94,13 +99,6 @@ struct Axis {
 }
 
 impl Axis {
-    fn identity(n: usize) -> Self {
-        Axis {
-            coarse_len: n,
-            weights: (0..n).map(|i| [(i, 1.0), (i, 0.0)]).collect(),
-        }
-    }
-
     /// Every other node (even indices), plus the last node of a non-periodic line.
     fn coarsen(n: usize, periodic: bool) -> Option<Self> {
         if (periodic && n < 8) || (!periodic && n < 5) {
@@ -228,6 +226,99 @@ impl LineFactors {
     }
 }
 
+/// Interpolation in y from the next coarser level: per fine line its (up to two) coarse lines
+/// (from the [`Axis`]), per fine node the weights of those two lines.
+struct LineInterpolation {
+    axis: Axis,
+    nx: usize,
+    weights: Vec<[f64; 2]>,
+}
+
+impl LineInterpolation {
+    /// Linear weights, or, `operator_dependent`, for a node of a dropped line `j`, weights
+    /// proportional to its couplings `-a` to lines `j - 1` and `j + 1` (their negative parts;
+    /// the mean where it has none).
+    fn new(level: &Level, axis: Axis, operator_dependent: bool) -> Self {
+        let (nx, ny) = (level.shape.nx, level.shape.ny);
+        let mut weights = Vec::with_capacity(nx * ny);
+        for j in 0..ny {
+            let lines = axis.weights[j];
+            for i in 0..nx {
+                let mut w = [lines[0].1, lines[1].1];
+                if operator_dependent && w[1] != 0.0 {
+                    let k = j * nx + i;
+                    let (below, above) = (j - 1, (j + 1) % ny);
+                    let (mut sb, mut sa) = (0.0, 0.0);
+                    for e in level.off_ptr[k]..level.off_ptr[k + 1] {
+                        let line = level.off_col[e] / nx;
+                        if line == below {
+                            sb -= level.off_val[e];
+                        } else if line == above {
+                            sa -= level.off_val[e];
+                        }
+                    }
+                    let (sb, sa) = (f64::max(sb, 0.0), f64::max(sa, 0.0));
+                    if sb + sa > 0.0 {
+                        w = [sb / (sb + sa), sa / (sb + sa)];
+                    }
+                }
+                weights.push(w);
+            }
+        }
+        LineInterpolation { axis, nx, weights }
+    }
+
+    /// The interpolation matrix `P` (fine x coarse).
+    fn matrix(&self) -> Result<SparseColMat<usize, f64>> {
+        let nx = self.nx;
+        let ny = self.axis.weights.len();
+        let mut t = Vec::with_capacity(nx * ny * 2);
+        for j in 0..ny {
+            for i in 0..nx {
+                let k = j * nx + i;
+                for (o, &(cj, _)) in self.axis.weights[j].iter().enumerate() {
+                    let w = self.weights[k][o];
+                    if w != 0.0 {
+                        t.push(Triplet::new(k, cj * nx + i, w));
+                    }
+                }
+            }
+        }
+        SparseColMat::try_new_from_triplets(nx * ny, nx * self.axis.coarse_len, &t)
+            .map_err(|e| CimtError::Numerical(format!("multigrid interpolation: {e:?}")))
+    }
+
+    /// `coarse += P^T fine`.
+    fn restrict(&self, fine: &[f64], coarse: &mut [f64]) {
+        let nx = self.nx;
+        for (j, lines) in self.axis.weights.iter().enumerate() {
+            let r = &fine[j * nx..(j + 1) * nx];
+            let w = &self.weights[j * nx..(j + 1) * nx];
+            for (o, &(cj, _)) in lines.iter().enumerate() {
+                let b = &mut coarse[cj * nx..(cj + 1) * nx];
+                for i in 0..nx {
+                    b[i] += w[i][o] * r[i];
+                }
+            }
+        }
+    }
+
+    /// `fine += P coarse`.
+    fn prolong(&self, coarse: &[f64], fine: &mut [f64]) {
+        let nx = self.nx;
+        for (j, lines) in self.axis.weights.iter().enumerate() {
+            let x = &mut fine[j * nx..(j + 1) * nx];
+            let w = &self.weights[j * nx..(j + 1) * nx];
+            for (o, &(cj, _)) in lines.iter().enumerate() {
+                let c = &coarse[cj * nx..(cj + 1) * nx];
+                for i in 0..nx {
+                    x[i] += w[i][o] * c[i];
+                }
+            }
+        }
+    }
+}
+
 /// One level: its operator in compressed rows (split into the in-line part, factorized per x
 /// line, and the coupling to other lines), and the interpolation from the next coarser level.
 struct Level {
@@ -241,7 +332,7 @@ struct Level {
     off_val: Vec<f64>,
     lines: LineFactors,
     /// Interpolation in y from the next level (absent on the coarsest).
-    to_coarse: Option<Axis>,
+    to_coarse: Option<LineInterpolation>,
     x: Vec<f64>,
     b: Vec<f64>,
     r: Vec<f64>,
@@ -330,26 +421,6 @@ impl Level {
     }
 }
 
-/// The interpolation matrix `P` (fine x coarse) of two axes.
-fn interpolation(fine: GridShape, ax: &Axis, ay: &Axis) -> Result<SparseColMat<usize, f64>> {
-    let ncx = ax.coarse_len;
-    let mut t = Vec::with_capacity(fine.len() * 4);
-    for j in 0..fine.ny {
-        for i in 0..fine.nx {
-            for &(cj, wy) in &ay.weights[j] {
-                for &(ci, wx) in &ax.weights[i] {
-                    let w = wx * wy;
-                    if w != 0.0 {
-                        t.push(Triplet::new(j * fine.nx + i, cj * ncx + ci, w));
-                    }
-                }
-            }
-        }
-    }
-    SparseColMat::try_new_from_triplets(fine.len(), ncx * ay.coarse_len, &t)
-        .map_err(|e| CimtError::Numerical(format!("multigrid interpolation: {e:?}")))
-}
-
 /// A V-cycle hierarchy for one operator.
 pub struct Multigrid {
     settings: MultigridSettings,
@@ -386,8 +457,8 @@ impl Multigrid {
                 levels.push(level);
                 break;
             };
-            let ax = Axis::identity(shape.nx);
-            let p = interpolation(shape, &ax, &ay)?;
+            let interp = LineInterpolation::new(&level, ay, settings.operator_dependent);
+            let p = interp.matrix()?;
             let ap = sparse_sparse_matmul(op.as_ref(), p.as_ref(), 1.0, Par::Seq)
                 .map_err(|e| CimtError::Numerical(format!("multigrid A P: {e:?}")))?;
             let pt = p
@@ -398,11 +469,11 @@ impl Multigrid {
             op = sparse_sparse_matmul(pt.as_ref(), ap.as_ref(), 1.0, Par::Seq)
                 .map_err(|e| CimtError::Numerical(format!("multigrid P^T A P: {e:?}")))?;
             shape = GridShape {
-                nx: ax.coarse_len,
-                ny: ay.coarse_len,
+                nx: shape.nx,
+                ny: interp.axis.coarse_len,
                 periodic_y: shape.periodic_y,
             };
-            level.to_coarse = Some(ay);
+            level.to_coarse = Some(interp);
             levels.push(level);
         }
         let mut coarse_lu = SparseLu::analyse(op.as_ref(), LuKernel::Auto)?;
@@ -460,35 +531,15 @@ impl Multigrid {
         let Some(ay) = fine.to_coarse.as_ref() else {
             return;
         };
-        // Restriction b_c = P^T r, line by line (x is not coarsened).
-        let nx = fine.shape.nx;
         coarse.b.iter_mut().for_each(|v| *v = 0.0);
-        for j in 0..fine.shape.ny {
-            let r = &fine.r[j * nx..(j + 1) * nx];
-            for &(cj, wy) in &ay.weights[j] {
-                if wy != 0.0 {
-                    let b = &mut coarse.b[cj * nx..(cj + 1) * nx];
-                    b.iter_mut().zip(r).for_each(|(b, r)| *b += wy * r);
-                }
-            }
-        }
+        ay.restrict(&fine.r, &mut coarse.b);
         self.cycle(l + 1);
         let (fine, rest) = self.levels.split_at_mut(l + 1);
         let (fine, coarse) = (&mut fine[l], &rest[0]);
         let Some(ay) = fine.to_coarse.as_ref() else {
             return;
         };
-        // Correction x += P x_c, line by line.
-        let nx = fine.shape.nx;
-        for j in 0..fine.shape.ny {
-            let x = &mut fine.x[j * nx..(j + 1) * nx];
-            for &(cj, wy) in &ay.weights[j] {
-                if wy != 0.0 {
-                    let xc = &coarse.x[cj * nx..(cj + 1) * nx];
-                    x.iter_mut().zip(xc).for_each(|(x, c)| *x += wy * c);
-                }
-            }
-        }
+        ay.prolong(&coarse.x, &mut fine.x);
         for _ in 0..s.post_sweeps {
             fine.sweep(true);
         }
@@ -643,6 +694,68 @@ mod tests {
         assert!(err < 1e-8, "convection: {err}");
     }
 
+    /// Diffusion whose coefficient jumps by 1e4 across bands of five lines (thick film beside
+    /// contact): with linear interpolation in y the V-cycle slows to a measured 0.42 per
+    /// cycle, the operator-dependent one keeps 0.17 (as on smooth coefficients); asserted
+    /// < 0.2 and the linear one more than twice slower.
+    #[test]
+    fn operator_dependent_interpolation_survives_jumping_coefficients() {
+        let shape = GridShape {
+            nx: 33,
+            ny: 129,
+            periodic_y: false,
+        };
+        let (nx, ny) = (shape.nx, shape.ny);
+        let coeff = |j: usize| if (j / 5).is_multiple_of(2) { 1.0 } else { 1e-4 };
+        let mut t = Vec::new();
+        for j in 0..ny {
+            for i in 0..nx {
+                let k = j * nx + i;
+                if i == 0 || i == nx - 1 || j == 0 || j == ny - 1 {
+                    t.push(Triplet::new(k, k, 1.0));
+                    continue;
+                }
+                // Face coefficients: harmonic means of the line coefficients.
+                let face = |a: f64, b: f64| 2.0 * a * b / (a + b);
+                let (dn, ds) = (face(coeff(j), coeff(j + 1)), face(coeff(j), coeff(j - 1)));
+                let dx = coeff(j);
+                t.push(Triplet::new(k, k, 2.0 * dx + dn + ds));
+                t.push(Triplet::new(k, k + 1, -dx));
+                t.push(Triplet::new(k, k - 1, -dx));
+                t.push(Triplet::new(k, k + nx, -dn));
+                t.push(Triplet::new(k, k - nx, -ds));
+            }
+        }
+        let a = SparseColMat::try_new_from_triplets(shape.len(), shape.len(), &t).unwrap();
+        let rate = |operator_dependent| {
+            let s = MultigridSettings {
+                min_coarse_lines: 5,
+                operator_dependent,
+                ..Default::default()
+            };
+            let mut mg = Multigrid::new(&a, shape, s).unwrap();
+            let n = shape.len();
+            let b: Vec<f64> = (0..n)
+                .map(|k| ((k * 7919) % 101) as f64 / 50.0 - 1.0)
+                .collect();
+            let mut x = vec![0.0; n];
+            let r0 = norm(&b);
+            let mut rn = r0;
+            for _ in 0..12 {
+                let ax = apply(&a, &x);
+                let r: Vec<f64> = b.iter().zip(&ax).map(|(b, a)| b - a).collect();
+                rn = norm(&r);
+                let mut dx = vec![0.0; n];
+                mg.apply(&r, &mut dx);
+                x.iter_mut().zip(&dx).for_each(|(x, d)| *x += d);
+            }
+            (rn / r0).powf(1.0 / 11.0)
+        };
+        let (linear, dependent) = (rate(false), rate(true));
+        assert!(dependent < 0.2, "operator-dependent: {dependent}");
+        assert!(linear > 2.0 * dependent, "linear {linear} vs {dependent}");
+    }
+
     #[test]
     fn coarse_operator_is_the_galerkin_product() {
         let shape = GridShape {
@@ -664,18 +777,30 @@ mod tests {
                 periodic_y: false
             }
         );
-        // Naive dense P^T A P from the interpolation weights.
-        let ay = Axis::coarsen(9, false).unwrap();
+        // The operator-dependent weights of a dropped line: its y couplings, normalized (the
+        // operator's y coupling is -d(y) on both sides, so the mean in the interior).
+        let ip = mg.levels[0].to_coarse.as_ref().unwrap();
+        let ad = dense(&a);
+        for j in (1..9).step_by(2) {
+            for i in 1..6 {
+                let k = j * 7 + i;
+                let (below, above) = (-ad[k][k - 7], -ad[k][k + 7]);
+                let w = ip.weights[k];
+                assert!((w[0] - below / (below + above)).abs() < 1e-15, "{w:?}");
+                assert!((w[0] + w[1] - 1.0).abs() < 1e-15);
+            }
+        }
+        // Naive dense P^T A P from those weights.
         let (n, nc) = (63, 35);
         let mut p = vec![vec![0.0; nc]; n];
         for j in 0..9 {
             for i in 0..7 {
-                for &(cj, w) in &ay.weights[j] {
-                    p[j * 7 + i][cj * 7 + i] += w;
+                let k = j * 7 + i;
+                for (o, &(cj, _)) in ip.axis.weights[j].iter().enumerate() {
+                    p[k][cj * 7 + i] += ip.weights[k][o];
                 }
             }
         }
-        let ad = dense(&a);
         let level = &mg.levels[1];
         let mut coarse = vec![vec![0.0; nc]; nc];
         for (k, row) in coarse.iter_mut().enumerate() {
