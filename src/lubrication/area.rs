@@ -633,10 +633,16 @@ impl AreaSolver {
         })
     }
 
-    /// The preconditioner the next Newton step uses (the setting, or the sparse LU after a
-    /// fallback).
+    /// The preconditioner the next Newton step uses: the setting, or the sparse LU after a
+    /// fallback or on a grid too narrow in y for a coarser multigrid level (fewer than 65
+    /// lines, or 66 periodic: the cycle would be the LU alone).
     pub fn preconditioner_in_use(&self) -> AreaPreconditioner {
-        if self.lu_fallback {
+        let shape = GridShape {
+            nx: self.g.nx,
+            ny: self.g.ny,
+            periodic_y: self.g.periodic_y,
+        };
+        if self.lu_fallback || !Multigrid::coarsens(shape, &MultigridSettings::default()) {
             AreaPreconditioner::SparseLu
         } else {
             self.settings.preconditioner

@@ -487,6 +487,13 @@ impl Multigrid {
         })
     }
 
+    /// Whether `shape` has a coarser level under `settings` (otherwise the "cycle" would be
+    /// the direct solve alone).
+    pub fn coarsens(shape: GridShape, settings: &MultigridSettings) -> bool {
+        Axis::coarsen(shape.ny, shape.periodic_y)
+            .is_some_and(|a| a.coarse_len >= settings.min_coarse_lines)
+    }
+
     /// Number of levels, the directly solved one included.
     pub fn depth(&self) -> usize {
         self.levels.len()
