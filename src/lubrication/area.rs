@@ -25,8 +25,13 @@
 //! the first-kind integral equation `d(rho H)/dX = 0`; Hu & Zhu's semi-system cure is to keep
 //! the deformation's near-diagonal influence coefficients in the linearization. Here that
 //! *locally truncated* Jacobian (the kernel kept within `window` cells of every stencil node)
-//! is factorized by a sparse LU (faer, COLAMD ordering) and used as the right preconditioner
-//! of GMRES on the exact Newton system, whose products cost one FFT deformation each. So the
+//! is the right preconditioner of GMRES on the exact Newton system, whose products cost one
+//! FFT deformation each. The preconditioner is inverted approximately by one multigrid V-cycle
+//! ([`super::multigrid`]: x-line Gauss–Seidel, which solves the Hertz zone's transport rows
+//! exactly, and semi-coarsening in y), or exactly by a sparse LU (faer, COLAMD ordering) on
+//! grids too narrow in y to coarsen and as the fallback when GMRES does not converge with the
+//! cycle; the LU's triangular solves, whose fill grows faster than the grid, were 60 % of a
+//! 257^2 solve. So the
 //! Newton steps are exact (quadratic convergence near the solution, the line solver's
 //! semismooth `min(P, -R/d)` treatment of cavitation and its line search), while the
 //! preconditioner carries the stiff local coupling and GMRES the long-range elastic part.
