@@ -60,6 +60,8 @@ fn ball_on_disc_matches_the_measured_film_and_hertz() {
     assert_eq!(v["model"], "point");
     assert_eq!(v["nodes_x"], 129);
     assert_eq!(v["nodes_y"], 129);
+    // 129 lines in y: the multigrid preconditioner, without fallback.
+    assert_eq!(v["preconditioner"], "multigrid");
     let (f, r, e): (f64, f64, f64) = (15.0, 12.5e-3, 110e9);
     let a = (3.0 * f * r / (2.0 * e)).cbrt();
     let p_h = 3.0 * f / (2.0 * PI * a * a);
@@ -114,6 +116,8 @@ fn smooth_strip_equals_the_line_model_at_c_and_b() {
         let strip = run_ok(&[&common[..], &["--model", "strip", "--ny", "4"]].concat());
         assert_eq!(strip["model"], "strip");
         assert_eq!(strip["nodes_y"], 4);
+        // Four lines cannot be coarsened: the exact LU.
+        assert_eq!(strip["preconditioner"], "sparse_lu");
         assert_eq!(num(&strip, "load"), num(&line, "load"));
         for key in STRIP_KEYS {
             let (a, b) = (num(&strip, key), num(&line, key));

@@ -33,7 +33,8 @@ use cimt::coupled::{
 };
 use cimt::io::plot::LinePlot;
 use cimt::lubrication::area::{
-    AreaContact, AreaGeometry, AreaProblem, AreaSolution, AreaSolver, AreaSolverSettings,
+    AreaContact, AreaGeometry, AreaPreconditioner, AreaProblem, AreaSolution, AreaSolver,
+    AreaSolverSettings,
 };
 use cimt::lubrication::area_thermal::solve_thermal_area;
 use cimt::lubrication::area_transient::{
@@ -96,6 +97,10 @@ struct AreaOutput {
     coarse_iterations: usize,
     /// GMRES products over all Newton steps of the last solve.
     krylov_iterations: usize,
+    /// The GMRES preconditioner of the last solve's last Newton step: "multigrid", or
+    /// "sparse_lu" (grids under 65 lines in y, 66 periodic, or after a fallback when GMRES
+    /// did not converge with the multigrid cycle).
+    preconditioner: AreaPreconditioner,
     /// Central film thickness (strip: mean over y at x = 0), m.
     h_central: f64,
     /// Minimum film thickness, m.
@@ -679,6 +684,7 @@ fn solve_and_report(
         iterations: sol.iterations,
         coarse_iterations: sol.coarse_iterations,
         krylov_iterations: sol.krylov_iterations,
+        preconditioner: sol.preconditioner,
         h_central: head.h_central,
         h_min: head.h_min,
         min_film_at: [sol.min_film_at.0, sol.min_film_at.1],
