@@ -1395,8 +1395,11 @@ impl AreaSolver {
             // clearly more products than right after the last factorization (the Jacobian
             // drifts slowly between Newton steps and between time steps), or failed.
             let rhs: Vec<f64> = f.iter().map(|v| -v).collect();
-            // Inexact Newton: a loose linear solve far from the solution, tight near it.
-            let forcing = (0.1 * fmerit).clamp(1e-8, 1e-2);
+            // Inexact Newton: a loose linear solve far from the solution, tight near it. The
+            // forcing 0.5 |F|^(1/2) keeps the convergence superlinear (order 1.5) without
+            // over-solving the last steps, as 0.1 |F| did: cold 257^2 point contact 146 -> 101
+            // GMRES products (383 MPa), 307 -> 197 (1 GPa); strip 512 x 64 210 -> 158.
+            let forcing = (0.5 * fmerit.sqrt()).clamp(1e-8, 1e-2);
             let mut report;
             let mut step;
             let mut fresh = false;
