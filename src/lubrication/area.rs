@@ -940,14 +940,12 @@ impl<'a> Model<'a> {
                 (l.dln_viscosity_dp(pp, t) * self.g.p_h, 0.0)
             }
             Rheology::ReeEyring => {
-                let dp = 1e-6 * (1.0 + p.abs());
-                let dh = 1e-6 * h;
-                let fp = (self.eta_bar(k, p + dp, h).ln()
-                    - self.eta_bar(k, (p - dp).max(0.0), h).ln())
-                    / (p + dp - (p - dp).max(0.0));
-                let fh = (self.eta_bar(k, p, h + dh).ln() - self.eta_bar(k, p, h - dh).ln())
-                    / (2.0 * dh);
-                (fp, fh)
+                let (s_eta, s_h) = l.effective_viscosity_log_slopes(
+                    l.viscosity(pp, t),
+                    c.sliding_speed(),
+                    h.max(1e-12) * self.g.h_scale(),
+                );
+                (l.dln_viscosity_dp(pp, t) * self.g.p_h * s_eta, s_h / h)
             }
         };
         Local {

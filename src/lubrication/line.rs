@@ -822,15 +822,12 @@ impl Model<'_> {
         let (dln_eta_dp, dln_eta_dh) = match self.settings.rheology {
             Rheology::Newtonian => (l.dln_viscosity_dp(pp, t) * self.s.p_h, 0.0),
             Rheology::ReeEyring => {
-                let dp = 1e-6 * (1.0 + p.abs());
-                let dh = 1e-6 * h;
-                let fp = (self.eta_bar(i, p + dp, h).ln()
-                    - self.eta_bar(i, (p - dp).max(0.0), h).ln())
-                    / (p + dp - (p - dp).max(0.0));
-                let fh = (self.eta_bar_from(eta_p, p, h + dh).ln()
-                    - self.eta_bar_from(eta_p, p, h - dh).ln())
-                    / (2.0 * dh);
-                (fp, fh)
+                let (s_eta, s_h) = l.effective_viscosity_log_slopes(
+                    eta_p,
+                    c.sliding_speed(),
+                    h.max(1e-12) * self.s.h_scale(),
+                );
+                (l.dln_viscosity_dp(pp, t) * self.s.p_h * s_eta, s_h / h)
             }
         };
         Local {

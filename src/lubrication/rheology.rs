@@ -267,7 +267,27 @@ impl Lubricant {
             return cap;
         }
         let g = eta * u_s.abs() / (self.tau0 * h);
-        (self.tau0 * g.asinh()).min(cap)
+        (self.tau0 * asinh(g)).min(cap)
+    }
+
+    /// Logarithmic slopes of the uncapped Ree–Eyring effective viscosity
+    /// `eta# = eta asinh(g)/g`, `g = eta |u_s|/(tau0 h)`: `(d ln eta#/d ln eta,
+    /// d ln eta#/d ln h)`, dimensionless, both from `psi = d ln(asinh(g)/g)/d ln g =
+    /// g/(sqrt(1 + g^2) asinh g) - 1` as `(1 + psi, -psi)`. `(1, 0)` for `u_s = 0` or `h <= 0`
+    /// (Newtonian). The analytic form of what the EHL Jacobians differenced before (three
+    /// extra Roelands and four Ree–Eyring evaluations per node).
+    pub fn effective_viscosity_log_slopes(&self, eta: f64, u_s: f64, h: f64) -> (f64, f64) {
+        if u_s == 0.0 || h <= 0.0 {
+            return (1.0, 0.0);
+        }
+        let g = eta * u_s.abs() / (self.tau0 * h);
+        let psi = if g < 1e-4 {
+            // Series: asinh(g)/g = 1 - g^2/6 + 3 g^4/40.
+            -g * g / 3.0
+        } else {
+            g / ((1.0 + g * g).sqrt() * asinh(g)) - 1.0
+        };
+        (1.0 + psi, -psi)
     }
 
     /// Ree–Eyring effective viscosity eta# (paper Eq. 15), Pa s: `eta# = tau_e h / |u_s|` with
@@ -280,7 +300,7 @@ impl Lubricant {
         let phi = if g < 1e-4 {
             1.0 - g * g / 6.0
         } else {
-            g.asinh() / g
+            asinh(g) / g
         };
         let cap = self.limiting_shear_stress(p);
         if self.tau0 * g * phi > cap {
@@ -291,9 +311,54 @@ impl Lubricant {
     }
 }
 
+/// `asinh(x)` for `x >= 0` as `ln_1p(x + x^2/(1 + sqrt(1 + x^2)))`: as accurate as
+/// `f64::asinh` (which costs a `hypot` more, about a tenth of a gear simulation's time) for
+/// every non-negative `x` below 1e150.
+fn asinh(x: f64) -> f64 {
+    if x > 1e150 {
+        return x.asinh();
+    }
+    (x + x * x / (1.0 + (1.0 + x * x).sqrt())).ln_1p()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn asinh_matches_the_standard_library() {
+        for k in -300..=300 {
+            let x = 10f64.powf(k as f64 / 2.0);
+            let (a, b) = (asinh(x), x.asinh());
+            assert!((a - b).abs() <= 4.0 * f64::EPSILON * b, "x {x:e}: {a:e} vs {b:e}");
+        }
+        assert_eq!(asinh(0.0), 0.0);
+    }
+
+    /// The analytic log-slopes against central differences of `effective_viscosity` in
+    /// ln eta and ln h, across the Newtonian, transition and shear-thinning ranges of g.
+    #[test]
+    fn effective_viscosity_log_slopes_match_differences() {
+        let l = Lubricant {
+            limiting_shear: LimitingShear::None,
+            ..Lubricant::default()
+        };
+        let (u, h) = (0.5, 1e-7);
+        for k in -8..=8 {
+            // g = eta u / (tau0 h) = 10^(k/2).
+            let eta = 10f64.powf(k as f64 / 2.0) * l.tau0 * h / u;
+            let (se, sh) = l.effective_viscosity_log_slopes(eta, u, h);
+            let d = 1e-5;
+            let f = |eta: f64, h: f64| l.effective_viscosity(eta, u, h, 1e9).ln();
+            let fe = (f(eta * (1.0 + d), h) - f(eta * (1.0 - d), h))
+                / ((1.0 + d).ln() - (1.0 - d).ln());
+            let fh = (f(eta, h * (1.0 + d)) - f(eta, h * (1.0 - d)))
+                / ((1.0 + d).ln() - (1.0 - d).ln());
+            assert!((se - fe).abs() < 1e-6, "g 1e{}: {se} vs {fe}", k as f64 / 2.0);
+            assert!((sh - fh).abs() < 1e-6, "g 1e{}: {sh} vs {fh}", k as f64 / 2.0);
+        }
+        assert_eq!(l.effective_viscosity_log_slopes(1.0, 0.0, h), (1.0, 0.0));
+    }
 
     #[test]
     fn viscosity_at_ambient_is_eta0() {
