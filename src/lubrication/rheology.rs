@@ -330,7 +330,10 @@ mod tests {
         for k in -300..=300 {
             let x = 10f64.powf(k as f64 / 2.0);
             let (a, b) = (asinh(x), x.asinh());
-            assert!((a - b).abs() <= 4.0 * f64::EPSILON * b, "x {x:e}: {a:e} vs {b:e}");
+            assert!(
+                (a - b).abs() <= 4.0 * f64::EPSILON * b,
+                "x {x:e}: {a:e} vs {b:e}"
+            );
         }
         assert_eq!(asinh(0.0), 0.0);
     }
@@ -350,12 +353,20 @@ mod tests {
             let (se, sh) = l.effective_viscosity_log_slopes(eta, u, h);
             let d = 1e-5;
             let f = |eta: f64, h: f64| l.effective_viscosity(eta, u, h, 1e9).ln();
-            let fe = (f(eta * (1.0 + d), h) - f(eta * (1.0 - d), h))
-                / ((1.0 + d).ln() - (1.0 - d).ln());
-            let fh = (f(eta, h * (1.0 + d)) - f(eta, h * (1.0 - d)))
-                / ((1.0 + d).ln() - (1.0 - d).ln());
-            assert!((se - fe).abs() < 1e-6, "g 1e{}: {se} vs {fe}", k as f64 / 2.0);
-            assert!((sh - fh).abs() < 1e-6, "g 1e{}: {sh} vs {fh}", k as f64 / 2.0);
+            let fe =
+                (f(eta * (1.0 + d), h) - f(eta * (1.0 - d), h)) / ((1.0 + d).ln() - (1.0 - d).ln());
+            let fh =
+                (f(eta, h * (1.0 + d)) - f(eta, h * (1.0 - d))) / ((1.0 + d).ln() - (1.0 - d).ln());
+            assert!(
+                (se - fe).abs() < 1e-6,
+                "g 1e{}: {se} vs {fe}",
+                k as f64 / 2.0
+            );
+            assert!(
+                (sh - fh).abs() < 1e-6,
+                "g 1e{}: {sh} vs {fh}",
+                k as f64 / 2.0
+            );
         }
         assert_eq!(l.effective_viscosity_log_slopes(1.0, 0.0, h), (1.0, 0.0));
     }
