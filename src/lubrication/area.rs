@@ -894,10 +894,15 @@ impl<'a> Model<'a> {
 
     /// Effective viscosity eta#/eta0 at node `k` and dimensionless (P, H).
     fn eta_bar(&self, k: usize, p: f64, h: f64) -> f64 {
+        let l = &self.problem.contact.lubricant;
+        self.eta_bar_from(l.viscosity(p * self.g.p_h, self.temperature(k)), p, h)
+    }
+
+    /// [`Model::eta_bar`] from the low-shear viscosity `eta` (Pa s) at P.
+    fn eta_bar_from(&self, eta: f64, p: f64, h: f64) -> f64 {
         let c = &self.problem.contact;
         let l = &c.lubricant;
         let pp = p * self.g.p_h;
-        let eta = l.viscosity(pp, self.temperature(k));
         let e = match self.settings.rheology {
             Rheology::Newtonian => eta,
             Rheology::ReeEyring => {
@@ -932,7 +937,8 @@ impl<'a> Model<'a> {
                 deps_dh: 0.0,
             };
         }
-        let eta = self.eta_bar(k, p, h);
+        let eta_p = l.viscosity(pp, t);
+        let eta = self.eta_bar_from(eta_p, p, h);
         let eps = rho * h.powi(3) / (eta * self.g.lambda);
         let (dln_eta_dp, dln_eta_dh) = match self.settings.rheology {
             Rheology::Newtonian => (l.dln_viscosity_dp(pp, t) * self.g.p_h, 0.0),
@@ -941,7 +947,7 @@ impl<'a> Model<'a> {
             }
             Rheology::ReeEyring => {
                 let (s_eta, s_h) = l.effective_viscosity_log_slopes(
-                    l.viscosity(pp, t),
+                    eta_p,
                     c.sliding_speed(),
                     h.max(1e-12) * self.g.h_scale(),
                 );
