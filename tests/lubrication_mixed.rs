@@ -5,7 +5,7 @@
 //! about 1 to 24. And the dry limit: at vanishing speed the unified equation's contact
 //! pressure is the dry contact solver's.
 
-use cimt::contact::{DrySettings, FftDeformation, Loading, solve_dry};
+use cimt::contact::{DryContact, DrySettings, FftDeformation, Loading, solve_dry};
 use cimt::lubrication::line::{self, CouetteScheme, LineContact, LineProblem, LineSolverSettings};
 use cimt::lubrication::transient::amplitude_ramp;
 use cimt::lubrication::{FftLineDeformation, LimitingShear, LineSolution, Lubricant, Rheology};
@@ -126,6 +126,67 @@ fn stribeck_sweep_is_monotone_and_bounded() {
     );
 }
 
+/// The entrainment-speed sweep of the dry-limit tests: `steps` solves from 0.3 m/s down by a
+/// decade per four, each warm-started from the last (the first by the amplitude ramp), every
+/// one asserted converged with load balance to 1e-6 and p >= 0. Returns the last solution.
+fn sweep_to_rest(
+    texture: &[f64],
+    s: &LineSolverSettings,
+    steps: usize,
+    label: &str,
+) -> LineSolution {
+    let mut d = FftLineDeformation::hertzian(s.nodes, s.dx()).unwrap();
+    let mut warm: Option<LineSolution> = None;
+    for k in 0..steps {
+        let ue = 0.3 * (0.1f64).powf(k as f64 / 4.0);
+        let p = LineProblem {
+            texture: texture.to_vec(),
+            ..LineProblem::smooth(pitch_contact(ue))
+        };
+        let sol = match warm.as_ref() {
+            Some(w) => line::solve(&p, s, &mut d, Some(w)).unwrap(),
+            None => amplitude_ramp(&p, s, &mut d).unwrap().0,
+        };
+        assert!(sol.converged(), "{label} u_e {ue:.2e}: {:?}", sol.status);
+        assert!(sol.load_error < 1e-6, "load error {:.2e}", sol.load_error);
+        assert!(sol.pressure.iter().all(|&p| p >= 0.0));
+        warm = Some(sol);
+    }
+    warm.unwrap()
+}
+
+/// The dry contact (Polonsky–Keer, the same DC-FFT line operator) of the pitch-point
+/// cylinder plus `texture` on the cells of `s`, and its number of contact patches.
+fn dry_reference(texture: &[f64], s: &LineSolverSettings) -> (DryContact, usize) {
+    let base = pitch_contact(0.3);
+    let b = base.hertz().unwrap().half_width;
+    let dx = s.dx() * b;
+    let mut op = FftDeformation::line(s.nodes, dx, base.e_reduced, false).unwrap();
+    let separation: Vec<f64> = (0..s.nodes)
+        .map(|i| {
+            let x = s.x_start * b + i as f64 * dx;
+            x * x / (2.0 * base.radius) + texture[i]
+        })
+        .collect();
+    let mean = base.load_per_length / (s.nodes as f64 * dx);
+    let dry = solve_dry(
+        &mut op,
+        &separation,
+        Loading::MeanPressure(mean),
+        &DrySettings::default(),
+        None,
+    )
+    .unwrap()
+    .require_converged(DrySettings::default().tolerance)
+    .unwrap();
+    let patches = dry
+        .pressure
+        .windows(2)
+        .filter(|w| w[0] == 0.0 && w[1] > 0.0)
+        .count();
+    (dry, patches)
+}
+
 /// The dry limit. A wavy cylinder (sine, Rq = 0.3 µm, wavelength 150 µm: three contact
 /// patches and two closed pockets in the dry solution) under the paper's pitch-point load;
 /// the entrainment speed falls from 0.3 m/s to 5.3e-6 m/s (warm starts, a decade per four
@@ -148,49 +209,9 @@ fn dry_limit_matches_the_dry_contact_solver() {
     let s = textured_settings(nodes);
     let b = base.hertz().unwrap().half_width;
     let dx = s.dx() * b;
-    let x: Vec<f64> = (0..nodes).map(|i| s.x_start * b + i as f64 * dx).collect();
     let texture = sine_texture(rq, wavelength, &s, b);
-    let mut d = FftLineDeformation::hertzian(nodes, s.dx()).unwrap();
-    let mut warm: Option<LineSolution> = None;
-    for k in 0..20 {
-        let ue = 0.3 * (0.1f64).powf(k as f64 / 4.0);
-        let p = LineProblem {
-            texture: texture.clone(),
-            ..LineProblem::smooth(pitch_contact(ue))
-        };
-        let sol = match warm.as_ref() {
-            Some(w) => line::solve(&p, &s, &mut d, Some(w)).unwrap(),
-            None => amplitude_ramp(&p, &s, &mut d).unwrap().0,
-        };
-        assert!(sol.converged(), "u_e {ue:.2e}: {:?}", sol.status);
-        assert!(sol.load_error < 1e-6, "load error {:.2e}", sol.load_error);
-        assert!(sol.pressure.iter().all(|&p| p >= 0.0));
-        warm = Some(sol);
-    }
-    let wet = warm.unwrap();
-    // The dry contact of the same profile on the same cells.
-    let mut op = FftDeformation::line(nodes, dx, base.e_reduced, false).unwrap();
-    let separation: Vec<f64> = x
-        .iter()
-        .zip(&texture)
-        .map(|(x, t)| x * x / (2.0 * base.radius) + t)
-        .collect();
-    let mean = base.load_per_length / (nodes as f64 * dx);
-    let dry = solve_dry(
-        &mut op,
-        &separation,
-        Loading::MeanPressure(mean),
-        &DrySettings::default(),
-        None,
-    )
-    .unwrap()
-    .require_converged(DrySettings::default().tolerance)
-    .unwrap();
-    let patches = dry
-        .pressure
-        .windows(2)
-        .filter(|w| w[0] == 0.0 && w[1] > 0.0)
-        .count();
+    let wet = sweep_to_rest(&texture, &s, 20, "sine");
+    let (dry, patches) = dry_reference(&texture, &s);
     assert_eq!(patches, 3, "the dry contact should have three patches");
     // No film: over the dry contact the film is within 2 nm of zero.
     let film_in_contact = wet
@@ -271,7 +292,6 @@ fn dry_limit_holds_on_random_rough_profiles() {
     let s = textured_settings(nodes);
     let b = base.hertz().unwrap().half_width;
     let dx = s.dx() * b;
-    let x: Vec<f64> = (0..nodes).map(|i| s.x_start * b + i as f64 * dx).collect();
     let spec = cimt::texture::TextureSpec::SelfAffine {
         rq: 0.3e-6,
         hurst: 0.8,
@@ -285,50 +305,8 @@ fn dry_limit_holds_on_random_rough_profiles() {
             .unwrap()
             .row(0)
             .to_vec();
-        let mut d = FftLineDeformation::hertzian(nodes, s.dx()).unwrap();
-        let mut warm: Option<LineSolution> = None;
-        for k in 0..25 {
-            let ue = 0.3 * (0.1f64).powf(k as f64 / 4.0);
-            let p = LineProblem {
-                texture: texture.clone(),
-                ..LineProblem::smooth(pitch_contact(ue))
-            };
-            let sol = match warm.as_ref() {
-                Some(w) => line::solve(&p, &s, &mut d, Some(w)).unwrap(),
-                None => amplitude_ramp(&p, &s, &mut d).unwrap().0,
-            };
-            assert!(
-                sol.converged(),
-                "seed {seed} u_e {ue:.2e}: {:?}",
-                sol.status
-            );
-            assert!(sol.load_error < 1e-6, "load error {:.2e}", sol.load_error);
-            assert!(sol.pressure.iter().all(|&p| p >= 0.0));
-            warm = Some(sol);
-        }
-        let wet = warm.unwrap();
-        let mut op = FftDeformation::line(nodes, dx, base.e_reduced, false).unwrap();
-        let separation: Vec<f64> = x
-            .iter()
-            .zip(&texture)
-            .map(|(x, t)| x * x / (2.0 * base.radius) + t)
-            .collect();
-        let mean = base.load_per_length / (nodes as f64 * dx);
-        let dry = solve_dry(
-            &mut op,
-            &separation,
-            Loading::MeanPressure(mean),
-            &DrySettings::default(),
-            None,
-        )
-        .unwrap()
-        .require_converged(DrySettings::default().tolerance)
-        .unwrap();
-        let patches = dry
-            .pressure
-            .windows(2)
-            .filter(|w| w[0] == 0.0 && w[1] > 0.0)
-            .count();
+        let wet = sweep_to_rest(&texture, &s, 25, &format!("seed {seed}"));
+        let (dry, patches) = dry_reference(&texture, &s);
         assert_eq!(patches, patches_expected, "seed {seed}: dry patches");
         let threshold = 1e-9;
         let area_wet = wet.film.iter().filter(|&&h| h <= threshold).count() as f64;
