@@ -638,19 +638,24 @@ mod tests {
 
     /// Runs V-cycles as a stationary iteration; returns the mean residual reduction per
     /// cycle and the final relative error against the exact (sparse LU) solution.
-    fn cycle_rate(shape: GridShape, c: f64, settings: MultigridSettings) -> (f64, f64, usize) {
-        let a = operator(shape, c);
+    /// Twelve V-cycles of `settings` on `a x = b` (a fixed pseudo-random `b`) as a stationary
+    /// iteration: the mean residual reduction per cycle, the iterate, `b` and the depth.
+    fn stationary(
+        a: &SparseColMat<usize, f64>,
+        shape: GridShape,
+        settings: MultigridSettings,
+    ) -> (f64, Vec<f64>, Vec<f64>, usize) {
         let n = shape.len();
         let b: Vec<f64> = (0..n)
             .map(|k| ((k * 7919) % 101) as f64 / 50.0 - 1.0)
             .collect();
-        let mut mg = Multigrid::new(&a, shape, settings).unwrap();
+        let mut mg = Multigrid::new(a, shape, settings).unwrap();
         let mut x = vec![0.0; n];
         let r0 = norm(&b);
         let cycles = 12;
         let mut rn = r0;
         for _ in 0..cycles {
-            let ax = apply(&a, &x);
+            let ax = apply(a, &x);
             let r: Vec<f64> = b.iter().zip(&ax).map(|(b, a)| b - a).collect();
             rn = norm(&r);
             let mut dx = vec![0.0; n];
@@ -658,6 +663,13 @@ mod tests {
             x.iter_mut().zip(&dx).for_each(|(x, d)| *x += d);
         }
         let rate = (rn / r0).powf(1.0 / (cycles - 1) as f64);
+        (rate, x, b, mg.depth())
+    }
+
+    fn cycle_rate(shape: GridShape, c: f64, settings: MultigridSettings) -> (f64, f64, usize) {
+        let a = operator(shape, c);
+        let n = shape.len();
+        let (rate, x, b, depth) = stationary(&a, shape, settings);
         let mut lu = SparseLu::analyse(a.as_ref(), LuKernel::Auto).unwrap();
         lu.factorize(&a).unwrap();
         let mut exact = Mat::<f64>::zeros(n, 1);
@@ -670,7 +682,7 @@ mod tests {
             .sum::<f64>()
             .sqrt();
         let xn: f64 = (0..n).map(|k| exact[(k, 0)].powi(2)).sum::<f64>().sqrt();
-        (rate, err / xn, mg.depth())
+        (rate, err / xn, depth)
     }
 
     #[test]
@@ -740,23 +752,7 @@ mod tests {
                 operator_dependent,
                 ..Default::default()
             };
-            let mut mg = Multigrid::new(&a, shape, s).unwrap();
-            let n = shape.len();
-            let b: Vec<f64> = (0..n)
-                .map(|k| ((k * 7919) % 101) as f64 / 50.0 - 1.0)
-                .collect();
-            let mut x = vec![0.0; n];
-            let r0 = norm(&b);
-            let mut rn = r0;
-            for _ in 0..12 {
-                let ax = apply(&a, &x);
-                let r: Vec<f64> = b.iter().zip(&ax).map(|(b, a)| b - a).collect();
-                rn = norm(&r);
-                let mut dx = vec![0.0; n];
-                mg.apply(&r, &mut dx);
-                x.iter_mut().zip(&dx).for_each(|(x, d)| *x += d);
-            }
-            (rn / r0).powf(1.0 / 11.0)
+            stationary(&a, shape, s).0
         };
         let (linear, dependent) = (rate(false), rate(true));
         assert!(dependent < 0.2, "operator-dependent: {dependent}");
