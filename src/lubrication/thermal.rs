@@ -454,6 +454,34 @@ pub fn couple_temperature<S>(
 mod tests {
     use super::*;
 
+    /// The coupling on a synthetic map `target = map(rise)` (the "solution" is the rise
+    /// itself) from a zero rise on `n` nodes: relaxation 0.7, tolerance 1e-6 K, 60 iterations.
+    fn run_synthetic(
+        n: usize,
+        depth: usize,
+        map: impl Fn(&[f64]) -> Vec<f64>,
+    ) -> Coupled<Vec<f64>> {
+        let ts = ThermalSettings {
+            max_iterations: 60,
+            tolerance: 1e-6,
+            relaxation: 0.7,
+            anderson_depth: depth,
+            ..ThermalSettings::default()
+        };
+        couple_temperature(
+            &ts,
+            vec![0.0; n],
+            None,
+            |rise, _| Ok(rise.to_vec()),
+            |x: &Vec<f64>| {
+                let t = map(x);
+                Ok((t.clone(), t))
+            },
+            |_| true,
+        )
+        .unwrap()
+    }
+
     /// The coupling on a synthetic linear map `target = A rise + b` (2 nodes, "solution" = the
     /// rise itself) with Jacobian eigenvalues -1.5 (the undamped iteration diverges in a
     /// 2-cycle) and 0.95 (slow creep): the damped iteration, relaxation 0.7, contracts those
@@ -482,27 +510,11 @@ mod tests {
         let d = m00 * m11 - m01 * m10;
         let xs = [(b[0] * m11 - m01 * b[1]) / d, (m00 * b[1] - m10 * b[0]) / d];
         let run = |depth: usize| {
-            let ts = ThermalSettings {
-                max_iterations: 60,
-                tolerance: 1e-6,
-                relaxation: 0.7,
-                anderson_depth: depth,
-                ..ThermalSettings::default()
-            };
-            couple_temperature(
-                &ts,
-                vec![0.0; 2],
-                None,
-                |rise, _| Ok(rise.to_vec()),
-                |x: &Vec<f64>| {
-                    let t: Vec<f64> = (0..2)
-                        .map(|i| a[i][0] * x[0] + a[i][1] * x[1] + b[i])
-                        .collect();
-                    Ok((t.clone(), t))
-                },
-                |_| true,
-            )
-            .unwrap()
+            run_synthetic(2, depth, |x| {
+                (0..2)
+                    .map(|i| a[i][0] * x[0] + a[i][1] * x[1] + b[i])
+                    .collect()
+            })
         };
         let damped = run(0);
         eprintln!(
@@ -560,27 +572,7 @@ mod tests {
             slopes.iter().all(|&s| 1.0 - 0.7 * (1.0 - s) < -1.0),
             "{slopes:?}"
         );
-        let run = |depth: usize| {
-            let ts = ThermalSettings {
-                max_iterations: 60,
-                tolerance: 1e-6,
-                relaxation: 0.7,
-                anderson_depth: depth,
-                ..ThermalSettings::default()
-            };
-            couple_temperature(
-                &ts,
-                vec![0.0; amp.len()],
-                None,
-                |rise, _| Ok(rise.to_vec()),
-                |x: &Vec<f64>| {
-                    let t = g(x);
-                    Ok((t.clone(), t))
-                },
-                |_| true,
-            )
-            .unwrap()
-        };
+        let run = |depth: usize| run_synthetic(amp.len(), depth, |x| g(x));
         let mut counts = Vec::new();
         for depth in [0, 4] {
             let out = run(depth);
