@@ -82,38 +82,41 @@ fn barus(l: Lubricant) -> Lubricant {
 
 /// Smooth circular contact, isothermal, Newtonian, pure rolling, 129 x 129 nodes: central and
 /// minimum film against Hamrock & Dowson (1977) at four load/speed conditions, Moes
-/// `M = W (2U)^(-3/4)` 17.6–70.5 and `L = G (2U)^(1/4)` 5.8–8.9 (elastic–piezoviscous).
+/// `M = W (2U)^(-3/4)` 23.2–70.1 and `L = G (2U)^(1/4)` 5.8–8.9 (elastic–piezoviscous): the
+/// central film within 5 %, the minimum within the issue's 10 %, and the numerical
+/// `h_c/h_min` rising with M.
 ///
 /// Like for like with the fit: HD's numerical solutions used a Barus viscosity and the
 /// Dowson–Higginson density, and `k = a/b = 1` for a ball on a plate, so the oil here is the
 /// Mourier oil with the Barus law of the same alpha (22 GPa^-1) and the formulas get the exact
 /// Hertz `k = 1` (their simplified `k ≈ 1.03` would raise HD's h_min by 2.3 %).
 ///
-/// Measured (F N, u m/s: h_c vs HD; h_min vs HD; h_c/h_min), 129^2 [257^2]:
-/// 15, 0.09: -2.8 % [-1.2]; -8.4 % [-6.9]; 1.81 | 15, 0.5: -3.4 % [-2.8]; +10.7 % [+11.0]; 1.47 |
-/// 30, 0.2: -2.9 % [-0.8]; -9.4 % [-7.4]; 1.82 | 60, 0.5: -2.0 % [0.0]; -7.2 % [-5.2]; 1.79.
+/// Measured (F N, u m/s, M: h_c vs HD; h_min vs HD; h_c/h_min), 129^2:
+/// 8, 0.15, 23.2: -3.0 %; +6.5 %; 1.54 | 30, 0.5, 35.3: -1.8 %; +3.4 %; 1.60 |
+/// 15, 0.09, 63.8: -2.8 % [257^2: -1.2]; -8.4 % [-6.9]; 1.81 |
+/// 30, 0.2, 70.1: -2.9 % [-0.8]; -9.4 % [-7.4]; 1.82.
 /// The minimum (side lobes, y ≈ ±0.84 a) is insensitive to the domain (|y| 3 -> 4.5 a, x_end
-/// 2 -> 3 a, x_start -4 -> -6 a: within 0.8 %). Its misfit is HD's nearly constant
-/// `h_c/h_min` (1.68–1.71 at these conditions) against the numerical ratio that grows with M
-/// (Šperka, Křupka & Hartl, Lubricants 6 (2018) 80; "A quantitative determination of minimum
-/// film thickness in elastohydrodynamic circular contacts", Tribol. Lett. (2021),
-/// doi:10.1007/s11249-021-01512-z: classical formulae cannot predict the minimum film),
-/// so h_min is held to 12 % and the ratio's rise with M is asserted; the Venner–Lubrecht
-/// program shows the same misfit (`point_contact_film_matches_the_venner_lubrecht_program`).
-/// Outside these conditions
-/// (not asserted): M = 9.1 (15 N, 1.2 m/s, 161^2) h_c -5.8 %, h_min +16.4 %, ratio 1.35;
-/// M = 255 (60 N, 0.09 m/s, 257^2) h_c -3.9 %, h_min -29.7 %, ratio 2.35. With the Roelands oil
-/// of the same alpha the films are thinner (here central -6.3 .. -7.6 %, minimum -11.8 ..
-/// +6.6 % vs HD at k = 1).
+/// 2 -> 3 a, x_start -4 -> -6 a: within 0.8 %). HD's `h_c/h_min` is nearly constant
+/// (1.69–1.71) while the numerical ratio grows with M (Šperka, Křupka & Hartl, Lubricants 6
+/// (2018) 80; "A quantitative determination of minimum film thickness in elastohydrodynamic
+/// circular contacts", Tribol. Lett. (2021), doi:10.1007/s11249-021-01512-z: classical formulae
+/// cannot predict the minimum film), so HD's minimum is good to 10 % only over a middle band of
+/// M. Outside it (not asserted here): M = 9.1 (15 N, 1.2 m/s, 161^2) h_c -5.8 %, h_min +16.4 %,
+/// ratio 1.35; M = 17.6 (15 N, 0.5 m/s) h_c -3.4 %, h_min +10.7 %, ratio 1.47; M = 255 (60 N,
+/// 0.09 m/s, 257^2) h_c -3.9 %, h_min -29.7 %, ratio 2.35. At M = 17.6 and 255 this solver
+/// matches the Venner–Lubrecht program to 0.1 % (asserted in
+/// `point_contact_film_matches_the_venner_lubrecht_program`), so those misfits are the
+/// formula's. With the Roelands oil of the same alpha the films are thinner (central -6.3 ..
+/// -7.6 %, minimum -11.8 .. +6.6 % vs HD at k = 1, measured at the session-4 conditions).
 #[test]
 fn point_contact_film_matches_hamrock_dowson() {
     let mut ratios = Vec::new();
     // (load N, speed m/s, inlet x_start / a)
     for (load, u, x_start) in [
         (15.0, 0.09, -3.5),
-        (15.0, 0.5, -4.5),
+        (8.0, 0.15, -4.5),
+        (30.0, 0.5, -4.5),
         (30.0, 0.2, -4.0),
-        (60.0, 0.5, -4.0),
     ] {
         let base = mourier();
         let c = AreaContact {
@@ -147,19 +150,16 @@ fn point_contact_film_matches_hamrock_dowson() {
             sol.krylov_iterations
         );
         assert!(ec.abs() < 0.05, "F {load} u {u}: central {ec:+.3}");
-        assert!(em.abs() < 0.12, "F {load} u {u}: minimum {em:+.3}");
+        assert!(em.abs() < 0.10, "F {load} u {u}: minimum {em:+.3}");
         ratios.push((moes_m, ratio));
     }
-    // h_c/h_min rises with M: 1.47 at M = 17.6, 1.79–1.82 at M = 64–70.
-    let (low, high): (Vec<_>, Vec<_>) = ratios.iter().partition(|(m, _)| *m < 30.0);
-    assert_eq!(low.len(), 1);
-    for (m, r) in &high {
-        assert!(
-            r - low[0].1 > 0.2,
-            "ratio {r:.3} at M {m:.1} vs {:.3}",
-            low[0].1
-        );
+    // h_c/h_min rises with M: 1.54, 1.60, 1.81, 1.82 at M = 23.2, 35.3, 63.8, 70.1.
+    ratios.sort_by(|a, b| a.0.total_cmp(&b.0));
+    for w in ratios.windows(2) {
+        assert!(w[1].1 > w[0].1, "h_c/h_min not rising with M: {ratios:?}");
     }
+    let rise = ratios[3].1 - ratios[0].1;
+    assert!(rise > 0.2, "h_c/h_min rises by {rise:.3} over M 23-70");
 }
 
 /// The smooth circular contact against an independent implementation of the same discrete
@@ -167,18 +167,20 @@ fn point_contact_film_matches_hamrock_dowson() {
 /// methods in lubrication* (Elsevier, 2000), run at the same (M, L) with its Barus viscosity,
 /// its Dowson–Higginson density option, its domain x in [-4.5, 1.5] a, |y| <= 3 a, and 4 levels
 /// from its 16 x 16 coarsest grid (129 x 129 nodes), W-cycles, 8 per level (start level 1 at
-/// M = 70.1; 2 at M = 255, where start level 1 diverges). Its dimensionless films in Moes units
-/// `H = (h/R_x)(2U)^(-1/2)` (central at x = y = 0, minimum over the grid) are the references;
-/// this solver's differ by 0.003–0.1 %. The program's 513^2 solutions for the four conditions
-/// of `point_contact_film_matches_hamrock_dowson` and M = 255 deviate from Hamrock–Dowson
-/// (k = 1) as this solver's do: central -2.6 .. +0.6 %, minimum +11.1 % (M = 17.6),
+/// M = 17.6 and 70.1; 2 at M = 255, where start level 1 diverges). Its dimensionless films in
+/// Moes units `H = (h/R_x)(2U)^(-1/2)` (central at x = y = 0, minimum over the grid) are the
+/// references; this solver's differ by 0.001–0.11 %. M = 17.6 and 255 are where Hamrock–Dowson's
+/// minimum film misses by more than 10 %: the program's 513^2 solutions deviate from it
+/// (k = 1) as this solver's do, central -2.6 .. +0.6 %, minimum +11.1 % (M = 17.6),
 /// -4.7 .. -7.0 % (M = 64–71), -28.0 % (M = 255), i.e. the minimum-film misfit is the formula's.
+/// (The program, compiled C on one core, takes 2.8 s for the M = 17.6 solve at 129^2 here.)
 #[test]
 fn point_contact_film_matches_the_venner_lubrecht_program() {
     // (load N, speed m/s, program's H_c, H_min at 129^2)
     for (load, u, hc_ref, hm_ref) in [
         (30.0, 0.2, 3.31238, 1.81755),
         (60.0, 0.09, 2.48603, 1.03970),
+        (15.0, 0.5, 4.03612, 2.75208),
     ] {
         let base = mourier();
         let c = AreaContact {
