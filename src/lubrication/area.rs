@@ -231,7 +231,10 @@ pub struct AreaSolverSettings {
     pub rheology: Rheology,
     /// Couette upwind scheme (default second order).
     pub couette: CouetteScheme,
-    /// Convergence: max |Newton update of P| below this (default 1e-8).
+    /// Convergence: the estimated error of P (units of p_H) below this (default 1e-8), with
+    /// the max-norm residual below 1e-8 (1e-12 for a transient step, whose mass balance holds
+    /// to about its residual). The estimate is the last Newton update times the residual's
+    /// contraction `r` over it, `r/(1 - r)` (the update itself when `r >= 1/2`).
     pub tolerance: f64,
     /// Maximum Newton iterations (default 60).
     pub max_iterations: usize,
@@ -585,7 +588,22 @@ pub struct AreaSolver {
     coarse_iterations: usize,
     /// The next coarser grid's solver (grid sequencing of cold starts), built on first use.
     coarse: Option<Box<AreaSolver>>,
+    /// Newton stops once max |F| is below this and the estimated error of P below the
+    /// tolerance: [`NEWTON_RESIDUAL`] on the grid the caller asked for, looser on the grids
+    /// of the grid sequencing, whose solutions only start the next finer grid.
+    residual_target: f64,
 }
+
+/// Max-norm Newton residual (scaled rows) a solve must reach to count as converged.
+const NEWTON_RESIDUAL: f64 = 1e-8;
+/// Residual target of a transient (squeeze) step: its mass balance against the previous step
+/// holds to about the residual, and the window's per-step check asks for 1e-9.
+const TRANSIENT_RESIDUAL: f64 = 1e-12;
+/// Residual target of a coarse-start grid of the grid sequencing.
+const COARSE_START_RESIDUAL: f64 = 1e-6;
+/// Error tolerance (of P, units of p_H) of a coarse-start grid: far below the O(h^2)
+/// difference between the levels (the first finer Newton update is 1e-2..1e-1).
+const COARSE_START_TOLERANCE: f64 = 1e-4;
 
 impl AreaSolver {
     /// Plans the solver for `contact` on the grid of `settings` (validates both).
@@ -635,6 +653,7 @@ impl AreaSolver {
             lu_fresh: None,
             coarse_iterations: 0,
             coarse: None,
+            residual_target: NEWTON_RESIDUAL,
         })
     }
 
@@ -761,9 +780,12 @@ impl AreaSolver {
             let settings = AreaSolverSettings {
                 nx: nxc,
                 ny: nyc,
+                tolerance: self.settings.tolerance.max(COARSE_START_TOLERANCE),
                 ..self.settings.clone()
             };
-            self.coarse = Some(Box::new(AreaSolver::new(&problem.contact, &settings)?));
+            let mut coarse = AreaSolver::new(&problem.contact, &settings)?;
+            coarse.residual_target = COARSE_START_RESIDUAL;
+            self.coarse = Some(Box::new(coarse));
         }
         let Some(coarse) = self.coarse.as_mut() else {
             return Ok(None);
@@ -1399,6 +1421,7 @@ impl AreaSolver {
             // clearly more products than right after the last factorization (the Jacobian
             // drifts slowly between Newton steps and between time steps), or failed.
             let rhs: Vec<f64> = f.iter().map(|v| -v).collect();
+            let fnorm_before = fnorm;
             // Inexact Newton: a loose linear solve far from the solution, tight near it. The
             // forcing 0.5 |F|^(1/2) keeps the convergence superlinear (order 1.5) without
             // over-solving the last steps, as 0.1 |F| did: cold 257^2 point contact 146 -> 101
@@ -1486,7 +1509,23 @@ impl AreaSolver {
                 };
                 break;
             }
-            if update < settings.tolerance && fnorm < 1e-8 {
+            // The error left in P, estimated as the last update times the residual's
+            // contraction over the step: near the solution Newton converges superlinearly and
+            // the next update is about that small (257^2 point contact: estimate 1.7e-9,
+            // next update 1.5e-9), so the step that would only confirm it is saved. A slowly
+            // contracting residual (ratio >= 1/2) falls back to the update itself.
+            let ratio = fnorm / fnorm_before;
+            let error = if ratio < 0.5 {
+                update * ratio / (1.0 - ratio)
+            } else {
+                update
+            };
+            let target = if problem.squeeze.is_some() {
+                TRANSIENT_RESIDUAL.min(self.residual_target)
+            } else {
+                self.residual_target
+            };
+            if error < settings.tolerance && fnorm < target {
                 status = SolveStatus::Converged;
                 break;
             }
@@ -1662,6 +1701,68 @@ mod tests {
             u2: 1.5,
             lubricant: Lubricant::default(),
             temperature: 313.15,
+        }
+    }
+
+    /// The stopping rule's error estimate is honest: a point contact and a strip stopped by
+    /// it (tolerance 1e-8) lie within 1e-8 p_H of the same solves driven further
+    /// (tolerance 1e-12; measured 1.2e-10 and 1.0e-10), and stopping saves at least one
+    /// Newton step on the finest grid (7 vs 8, 6 vs 8).
+    #[test]
+    fn newton_error_estimate_bounds_the_true_error() {
+        for (geometry, load, nx, ny) in [
+            (
+                AreaGeometry::Point {
+                    radius_x: 0.01,
+                    radius_y: 0.02,
+                },
+                50.0,
+                65,
+                65,
+            ),
+            (
+                AreaGeometry::Strip {
+                    radius: 0.0114,
+                    width: 60e-6,
+                },
+                1.95e5,
+                128,
+                8,
+            ),
+        ] {
+            let c = contact(geometry, load);
+            let run = |tolerance: f64| {
+                let settings = AreaSolverSettings {
+                    nx,
+                    ny,
+                    tolerance,
+                    ..Default::default()
+                };
+                let mut solver = AreaSolver::new(&c, &settings).unwrap();
+                let sol = solver.solve(&AreaProblem::smooth(c.clone()), None).unwrap();
+                assert!(sol.converged(), "{tolerance}: {:?}", sol.status);
+                sol
+            };
+            let (stopped, exact) = (run(1e-8), run(1e-12));
+            let err = stopped
+                .pressure
+                .iter()
+                .zip(&exact.pressure)
+                .fold(0.0f64, |a, (s, e)| a.max((s - e).abs()));
+            let p_h = c.hertz_scales().unwrap().1;
+            eprintln!(
+                "{nx}x{ny}: error {:.2e} p_H, Newton {} vs {}",
+                err / p_h,
+                stopped.iterations,
+                exact.iterations
+            );
+            assert!(err / p_h < 1e-8, "{nx}x{ny}: error {:.2e} p_H", err / p_h);
+            assert!(
+                stopped.iterations < exact.iterations,
+                "{nx}x{ny}: {} vs {} Newton steps",
+                stopped.iterations,
+                exact.iterations
+            );
         }
     }
 
