@@ -474,3 +474,57 @@ strip_periods = 4
         assert!(rel(a, b) < 1e-6, "{key}: strip {a} line {b}");
     }
 }
+
+/// `[solver] cavitation = "mass-conserving"` on the ball on disc (65 x 65, isothermal,
+/// Newtonian): the JSON names the model and the smallest film fraction, `--fields` adds
+/// film_fraction.npy, and the smooth contact's films equal the Reynolds-condition run's
+/// (1e-6 relative; measured to the printed digits). The line model refuses the key with
+/// exit 2, naming it.
+#[test]
+fn mass_conserving_cavitation_from_the_problem_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(problem("ball-on-disc-mourier.toml")).unwrap();
+    let jfo_text = text.replacen(
+        "[solver]\n",
+        "[solver]\ncavitation = \"mass-conserving\"\n",
+        1,
+    );
+    assert_ne!(jfo_text, text);
+    let jfo = dir.path().join("ball-jfo.toml");
+    std::fs::write(&jfo, &jfo_text).unwrap();
+    let fields = dir.path().join("fields");
+    let common = ["--nx", "65", "--isothermal", "--newtonian", "--json"];
+    let mut args = vec![jfo.to_str().unwrap(), "--fields", fields.to_str().unwrap()];
+    args.extend(common);
+    let v = run_ok(&args);
+    assert_eq!(v["cavitation"], "mass-conserving");
+    let theta_min = num(&v, "film_fraction_min");
+    assert!((0.0..0.9).contains(&theta_min), "{theta_min}");
+    let (shape, theta) = npy_shape(&fields.join("film_fraction.npy"));
+    assert_eq!(shape, "65,65");
+    assert!(theta.iter().all(|t| (0.0..=1.0).contains(t)));
+    let ball = problem("ball-on-disc-mourier.toml");
+    let mut args = vec![ball.to_str().unwrap()];
+    args.extend(common);
+    let r = run_ok(&args);
+    assert_eq!(r["cavitation"], "reynolds");
+    assert_eq!(num(&r, "film_fraction_min"), 1.0);
+    for key in ["h_central", "h_min", "p_max"] {
+        assert!(rel(num(&v, key), num(&r, key)) < 1e-6, "{key}: {v} vs {r}");
+    }
+    let smooth = std::fs::read_to_string(problem("paper-smooth.toml")).unwrap();
+    let line = dir.path().join("line-jfo.toml");
+    std::fs::write(
+        &line,
+        smooth.replacen(
+            "[solver]\n",
+            "[solver]\ncavitation = \"mass-conserving\"\n",
+            1,
+        ),
+    )
+    .unwrap();
+    let (out, _) = run(&[line.to_str().unwrap(), "--at", "C"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("solver.cavitation"), "{err}");
+}

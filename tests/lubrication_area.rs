@@ -5,7 +5,7 @@
 use cimt::lubrication::Lubricant;
 use cimt::lubrication::area::{
     AreaContact, AreaGeometry, AreaPreconditioner, AreaProblem, AreaSolution, AreaSolver,
-    AreaSolverSettings,
+    AreaSolverSettings, Cavitation,
 };
 use cimt::lubrication::film_formulas::{hamrock_dowson_point_central, hamrock_dowson_point_min};
 use cimt::lubrication::line::{self, LineContact, LineProblem, LineSolverSettings, Rheology};
@@ -622,5 +622,147 @@ fn moving_texture_on_a_strip_conserves_mass_every_step() {
         }
         // The texture moves: the film changes between steps.
         assert!(r.h_min.max - r.h_min.min > 1e-9, "{:?}", r.h_min);
+    }
+}
+
+/// JFO cavitation on the smooth ball on disc (383 and 1000 MPa, 129^2): a fully flooded smooth
+/// contact ruptures once, at the outlet, and never reforms inside the domain, so the mass-
+/// conserving solution is the Reynolds-condition one (measured: central and minimum film and
+/// peak pressure equal to 1e-6 relative) with a film fraction below 1 only where P = 0
+/// (measured min theta 0.06 and 0.001, far downstream in the outlet).
+#[test]
+fn mass_conserving_cavitation_equals_the_reynolds_condition_on_a_smooth_contact() {
+    for load in [15.0, 15.0 * (1.0f64 / 0.383).powi(3)] {
+        let c = AreaContact { load, ..mourier() };
+        let reynolds = solve(&c, &point_settings(129, -3.0));
+        let jfo = solve(
+            &c,
+            &AreaSolverSettings {
+                cavitation: Cavitation::MassConserving,
+                ..point_settings(129, -3.0)
+            },
+        );
+        let rel = |a: f64, b: f64| (a / b - 1.0).abs();
+        let theta_min = jfo.film_fraction.iter().fold(1.0f64, |a, &t| a.min(t));
+        eprintln!(
+            "{load:.1} N: h_c {:.4e} vs {:.4e}, h_min {:.4e} vs {:.4e}, p_max {:.4e} vs {:.4e}, \
+             min theta {theta_min:.3}, Newton {} vs {}",
+            jfo.central_film,
+            reynolds.central_film,
+            jfo.min_film,
+            reynolds.min_film,
+            jfo.peak_pressure,
+            reynolds.peak_pressure,
+            jfo.iterations,
+            reynolds.iterations
+        );
+        assert!(rel(jfo.central_film, reynolds.central_film) < 1e-6);
+        assert!(rel(jfo.min_film, reynolds.min_film) < 1e-6);
+        assert!(rel(jfo.peak_pressure, reynolds.peak_pressure) < 1e-6);
+        assert!(theta_min < 0.9, "no ruptured zone: min theta {theta_min}");
+        for (k, (&th, &p)) in jfo.film_fraction.iter().zip(&jfo.pressure).enumerate() {
+            assert!((0.0..=1.0).contains(&th), "node {k}: theta {th}");
+            assert!(th == 1.0 || p == 0.0, "node {k}: theta {th} with p {p} Pa");
+        }
+    }
+}
+
+/// A deep sine texture (2 µm, 200 µm, on the faster flank) moving through a strip of the
+/// paper's pitch-point contact ruptures and reforms inside the contact inlet (min film fraction
+/// 0.60–0.72 upstream of x = 0.9 b). Under JFO every implicit-Euler step conserves mass over
+/// the whole interior, ruptured zones included, to 1e-9 relative (measured at most 5e-10), for
+/// both upwind schemes; the Reynolds condition's solution of the same steps, put through the
+/// same balance, loses or makes 190–360 % of the inflow (it is not mass-conserving where
+/// P = 0).
+#[test]
+fn mass_conserving_cavitation_conserves_mass_through_rupture_and_reformation() {
+    use cimt::lubrication::area_transient::{
+        AreaWindow, MovingMap, MovingMaps, area_mass_balance, solve_area_window,
+    };
+    use cimt::lubrication::line::CouetteScheme;
+    let lc = LineContact {
+        load_per_length: 1.95e5,
+        radius: 11.4e-3,
+        e_reduced: 229e9,
+        u1: 2.5,
+        u2: 1.86,
+        lubricant: Lubricant::default(),
+        temperature: 313.15,
+    };
+    let c = AreaContact::strip(&lc, 40e-6);
+    let (n, wl) = (400usize, 200e-6);
+    let heights: Vec<f64> = (0..n * 4)
+        .map(|k| 2e-6 * (2.0 * std::f64::consts::PI * (k % n) as f64 / n as f64).sin())
+        .collect();
+    let maps = MovingMaps(vec![MovingMap {
+        heights,
+        nx: n,
+        ny: 4,
+        dx: wl / n as f64,
+        dy: 10e-6,
+        speed: lc.u1,
+    }]);
+    let b = lc.hertz().unwrap().half_width;
+    let dt = 6.0 * b / 128.0 / c.entrainment_speed();
+    let w = AreaWindow {
+        dt,
+        steps: 5,
+        warmup_steps: 0,
+    };
+    for couette in [CouetteScheme::FirstOrder, CouetteScheme::SecondOrder] {
+        // The whole-interior balance of every step (the JFO box), for both models.
+        let balance = |cavitation: Cavitation| {
+            let s = AreaSolverSettings {
+                nx: 129,
+                ny: 4,
+                rheology: Rheology::Newtonian,
+                couette,
+                cavitation,
+                ..Default::default()
+            };
+            let mut solver = AreaSolver::new(&c, &s).unwrap();
+            let mut prev: Option<AreaSolution> = None;
+            let mut errors = Vec::new();
+            let r = solve_area_window(&mut solver, &c, &maps, &w, |_, _, sol| {
+                if let Some(p) = &prev {
+                    let whole = AreaSolution {
+                        cavitation: Cavitation::MassConserving,
+                        ..sol.clone()
+                    };
+                    errors.push(area_mass_balance(&c, couette, p, &whole, dt));
+                }
+                prev = Some(sol.clone());
+            })
+            .unwrap();
+            assert!(r.converged_all, "{cavitation:?} {couette:?}");
+            check_basic(&r.last);
+            (r, errors)
+        };
+        let (jfo, errors) = balance(Cavitation::MassConserving);
+        let show = |v: &[f64]| v.iter().map(|e| format!("{e:.1e}")).collect::<Vec<_>>();
+        eprintln!("{couette:?}: JFO step balances {:?}", show(&errors));
+        assert_eq!(errors.len(), 4);
+        for e in &errors {
+            assert!(*e < 1e-9, "{couette:?}: JFO step balance {e:.2e}");
+        }
+        // The steps' own balance (the window's) is the same whole-interior one.
+        assert!(jfo.mass_balance_error < 1e-9);
+        let nx = jfo.last.x.len();
+        let inlet_theta = (0..nx * 4)
+            .filter(|k| jfo.last.x[k % nx] < 0.9 * b)
+            .map(|k| jfo.last.film_fraction[k])
+            .fold(1.0f64, f64::min);
+        assert!(
+            inlet_theta < 0.8,
+            "{couette:?}: no rupture in the inlet (min theta {inlet_theta})"
+        );
+        let (_, errors) = balance(Cavitation::Reynolds);
+        eprintln!(
+            "{couette:?}: Reynolds-condition step balances {:?}",
+            show(&errors)
+        );
+        for e in &errors {
+            assert!(*e > 0.5, "{couette:?}: Reynolds-condition balance {e:.2e}");
+        }
     }
 }

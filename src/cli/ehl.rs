@@ -13,6 +13,7 @@ use serde::Serialize;
 use cimt::coupled::{THERMAL_MAX_ITERATIONS, THERMAL_RELAXATION};
 use cimt::gear::GearPair;
 use cimt::io::plot::LinePlot;
+use cimt::lubrication::area::Cavitation;
 use cimt::lubrication::iso_scuffing::{
     IsoScuffingInput, iso_flash_temperature, iso_scuffing_rating, thermal_contact_coefficient,
 };
@@ -539,6 +540,15 @@ pub fn run(args: &EhlArgs) -> anyhow::Result<()> {
     };
     if model == Model::Strip {
         return super::ehl_area::run_strip(args, problem, started);
+    }
+    if problem.solver.cavitation == Cavitation::MassConserving {
+        return Err(UsageError(
+            "invalid [solver] cavitation = \"mass-conserving\" with the line model: it is \
+             solved by the strip and point models only (--model strip, or cavitation = \
+             \"reynolds\")"
+                .to_string(),
+        )
+        .into());
     }
     let nodes = args.nx.unwrap_or(problem.solver.nx);
     if nodes < 16 {

@@ -34,7 +34,7 @@ use cimt::coupled::{
 use cimt::io::plot::LinePlot;
 use cimt::lubrication::area::{
     AreaContact, AreaGeometry, AreaPreconditioner, AreaProblem, AreaSolution, AreaSolver,
-    AreaSolverSettings,
+    AreaSolverSettings, Cavitation,
 };
 use cimt::lubrication::area_thermal::solve_thermal_area;
 use cimt::lubrication::area_transient::{
@@ -101,6 +101,11 @@ struct AreaOutput {
     /// "sparse_lu" (grids under 65 lines in y, 66 periodic, or after a fallback when GMRES
     /// did not converge with the multigrid cycle).
     preconditioner: AreaPreconditioner,
+    /// Cavitation model: "reynolds" (p >= 0) or "mass-conserving" (JFO).
+    cavitation: Cavitation,
+    /// Smallest film fraction theta over the grid (1 under the Reynolds condition; below 1
+    /// where a JFO film is ruptured).
+    film_fraction_min: f64,
     /// Central film thickness (strip: mean over y at x = 0), m.
     h_central: f64,
     /// Minimum film thickness, m.
@@ -323,6 +328,7 @@ pub fn run_point(args: &EhlArgs, problem: Problem, started: Instant) -> anyhow::
         y_half: POINT_Y_HALF,
         rheology: rheology(args, &problem),
         couette: couette(textured),
+        cavitation: problem.solver.cavitation,
         max_iterations: args.max_iterations.unwrap_or(60),
         ..AreaSolverSettings::default()
     };
@@ -379,6 +385,7 @@ pub fn run_strip(args: &EhlArgs, mut problem: Problem, started: Instant) -> anyh
         x_end: problem.solver.domain_outlet,
         rheology: rheology(args, &problem),
         couette: couette(textured),
+        cavitation: problem.solver.cavitation,
         max_iterations: args.max_iterations.unwrap_or(60),
         ..AreaSolverSettings::default()
     };
@@ -685,6 +692,8 @@ fn solve_and_report(
         coarse_iterations: sol.coarse_iterations,
         krylov_iterations: sol.krylov_iterations,
         preconditioner: sol.preconditioner,
+        cavitation: sol.cavitation,
+        film_fraction_min: sol.film_fraction.iter().fold(1.0f64, |a, &t| a.min(t)),
         h_central: head.h_central,
         h_min: head.h_min,
         min_film_at: [sol.min_film_at.0, sol.min_film_at.1],
@@ -795,8 +804,8 @@ fn solve_and_report(
     Ok(())
 }
 
-/// Writes DIR/pressure.npy, film.npy (and temperature_rise.npy when thermal), float64
-/// `(ny, nx)` in Pa, m and K; fields.csv of the grid row nearest the middle of the y range
+/// Writes DIR/pressure.npy, film.npy (and temperature_rise.npy when thermal,
+/// film_fraction.npy under JFO cavitation), float64 `(ny, nx)` in Pa, m, K and 1; fields.csv of the grid row nearest the middle of the y range
 /// (the point contact's centre line y = 0); pressure and film plots of that row (svg, png);
 /// film_map.png, a heat map of the film thickness.
 fn write_area_fields(dir: &Path, sol: &AreaSolution, rise: Option<&[f64]>) -> anyhow::Result<()> {
@@ -806,6 +815,9 @@ fn write_area_fields(dir: &Path, sol: &AreaSolution, rise: Option<&[f64]>) -> an
     let mut maps = vec![("pressure", &sol.pressure[..]), ("film", &sol.film[..])];
     if let Some(r) = rise {
         maps.push(("temperature_rise", r));
+    }
+    if sol.cavitation == Cavitation::MassConserving {
+        maps.push(("film_fraction", &sol.film_fraction[..]));
     }
     for (name, v) in maps {
         let path = dir.join(format!("{name}.npy"));

@@ -159,6 +159,7 @@ impl StripTehl {
             } else {
                 CouetteScheme::SecondOrder
             },
+            cavitation: problem.solver.cavitation,
             ..AreaSolverSettings::default()
         };
         let period = if textured {

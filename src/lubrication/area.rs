@@ -205,6 +205,23 @@ pub enum AreaPreconditioner {
     SparseLu,
 }
 
+/// The cavitation model: what holds where the film ruptures (outlet, diverging texture walls).
+/// In problem files and JSON: `"reynolds"` or `"mass-conserving"`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Cavitation {
+    /// The Reynolds (Swift–Stieber) condition as a complementarity problem: `P >= 0`, the
+    /// Reynolds equation where `P > 0`, `P = 0` elsewhere. Not mass-conserving: oil appears
+    /// or vanishes where the film reforms or ruptures.
+    #[default]
+    Reynolds,
+    /// Jakobsson–Floberg–Olsson (Elrod–Adams): a film fraction `theta` in [0, 1] carries the
+    /// Couette and squeeze mass, `P (1 - theta) = 0`, and the Reynolds equation holds
+    /// everywhere, so mass is conserved through rupture and reformation. Solved in the
+    /// universal variable `phi` (`P = max(phi, 0)`, `theta = 1 + min(phi, 0)`).
+    MassConserving,
+}
+
 /// The factorized preconditioner of the current Jacobian.
 enum Preconditioner {
     Lu(SparseLu),
@@ -231,6 +248,8 @@ pub struct AreaSolverSettings {
     pub rheology: Rheology,
     /// Couette upwind scheme (default second order).
     pub couette: CouetteScheme,
+    /// Cavitation model (default the Reynolds condition `P >= 0`).
+    pub cavitation: Cavitation,
     /// Convergence: the estimated error of P (units of p_H) below this (default 1e-8), with
     /// the max-norm residual below 1e-8 (1e-12 for a transient step, whose mass balance holds
     /// to about its residual). The estimate is the last Newton update times the residual's
@@ -263,6 +282,7 @@ impl Default for AreaSolverSettings {
             y_half: 3.0,
             rheology: Rheology::ReeEyring,
             couette: CouetteScheme::SecondOrder,
+            cavitation: Cavitation::Reynolds,
             tolerance: 1e-8,
             max_iterations: 60,
             contact_film: 5e-9,
@@ -385,8 +405,13 @@ pub struct AreaSolution {
     pub pressure: Vec<f64>,
     /// Film thickness, m.
     pub film: Vec<f64>,
-    /// `rho h` on the nodes, kg/m^2 (the previous level of a transient step).
+    /// `theta rho h` on the nodes, kg/m^2 (the previous level of a transient step).
     pub mass_per_area: Vec<f64>,
+    /// Film fraction theta on the nodes (JFO; 1 where the film is full and everywhere under
+    /// the Reynolds condition).
+    pub film_fraction: Vec<f64>,
+    /// The cavitation model of the solve.
+    pub cavitation: Cavitation,
     /// Effective viscosity eta# of the flow factor on the nodes, Pa s.
     pub viscosity: Vec<f64>,
     /// Mid-film shear stress on the nodes (signed with u_s; its film part only), Pa.
@@ -446,6 +471,15 @@ impl AreaSolution {
     /// True when the solve converged.
     pub fn converged(&self) -> bool {
         self.status == SolveStatus::Converged
+    }
+    /// The solver's unknowns on the nodes: `P = p/p_h`, and under JFO `theta - 1` where the
+    /// film is ruptured (`phi = P + theta - 1`, since `P (1 - theta) = 0`).
+    fn unknowns(&self, p_h: f64) -> Vec<f64> {
+        self.pressure
+            .iter()
+            .zip(&self.film_fraction)
+            .map(|(p, &th)| if th < 1.0 { th - 1.0 } else { p / p_h })
+            .collect()
     }
     /// Index of the grid row nearest `y` (m).
     pub fn row_near(&self, y: f64) -> usize {
@@ -599,6 +633,12 @@ const NEWTON_RESIDUAL: f64 = 1e-8;
 /// Residual target of a transient (squeeze) step: its mass balance against the previous step
 /// holds to about the residual, and the window's per-step check asks for 1e-9.
 const TRANSIENT_RESIDUAL: f64 = 1e-12;
+/// Non-monotone (watchdog) full steps a JFO solve may take when its line search fails.
+const JFO_WATCHDOG: usize = 8;
+/// Largest growth of the merit a watchdog step may cause.
+const JFO_WATCHDOG_GROWTH: f64 = 10.0;
+/// The unknown of a node that has just ruptured under JFO: `theta = 1 - JFO_RUPTURE`.
+const JFO_RUPTURE: f64 = 1e-12;
 /// Residual target of a coarse-start grid of the grid sequencing.
 const COARSE_START_RESIDUAL: f64 = 1e-6;
 /// Error tolerance (of P, units of p_H) of a coarse-start grid: far below the O(h^2)
@@ -738,17 +778,31 @@ impl AreaSolver {
             }
         }
         let start = match warm {
-            Some(w) if w.pressure.len() == n => (
-                w.pressure.iter().map(|p| p / self.g.p_h).collect(),
-                w.h0 / self.g.h_scale(),
-            ),
+            Some(w) if w.pressure.len() == n => (w.unknowns(self.g.p_h), w.h0 / self.g.h_scale()),
             _ => match self.coarse_start(problem)? {
                 Some(st) => st,
                 None => self.hertz_start(problem),
             },
         };
         let evals0 = self.deformation.evaluations();
-        let out = self.newton(problem, start, warm.is_none())?;
+        let jfo = self.settings.cavitation == Cavitation::MassConserving;
+        let out = if jfo && start.0.iter().all(|&v| v >= 0.0) {
+            // A JFO solve without film fractions to start from (a cold start, or a warm one
+            // from the Reynolds condition): from scratch, Newton moves the rupture boundary
+            // about one node per step. So the Reynolds-condition problem is solved first and
+            // its ruptured zone filled by Couette transport, which is the JFO film fraction
+            // of a zone without pressure gradients; JFO's Newton then starts next to its root.
+            let first = self.newton(problem, start, warm.is_none(), Cavitation::Reynolds)?;
+            let phi = self.transported_fraction(problem, &first);
+            let mut out =
+                self.newton(problem, (phi, first.h0), false, Cavitation::MassConserving)?;
+            out.iterations += first.iterations;
+            out.krylov += first.krylov;
+            out.factorizations += first.factorizations;
+            out
+        } else {
+            self.newton(problem, start, warm.is_none(), self.settings.cavitation)?
+        };
         let mut sol = self.outputs(problem, out, evals0);
         sol.coarse_iterations = self.coarse_iterations;
         Ok(sol)
@@ -781,6 +835,9 @@ impl AreaSolver {
                 nx: nxc,
                 ny: nyc,
                 tolerance: self.settings.tolerance.max(COARSE_START_TOLERANCE),
+                // The sequencing runs under the Reynolds condition; a JFO solve switches on
+                // its own grid (see `solve`).
+                cavitation: Cavitation::Reynolds,
                 ..self.settings.clone()
             };
             let mut coarse = AreaSolver::new(&problem.contact, &settings)?;
@@ -810,6 +867,37 @@ impl AreaSolver {
         let pc: Vec<f64> = sol.pressure.iter().map(|p| p / self.g.p_h).collect();
         let p = resample_field(&pc, (nxc, nyc), (g.nx, g.ny), periodic);
         Ok(Some((p, sol.h0 / self.g.h_scale())))
+    }
+
+    /// JFO unknowns from a Reynolds-condition solution: `P` where it is pressurized, and in its
+    /// zones of `P = 0` the film fraction that conserves the Couette flux `theta rho H` along
+    /// x from the last pressurized node of the row (`phi = theta - 1`).
+    fn transported_fraction(&self, problem: &AreaProblem, out: &NewtonOut) -> Vec<f64> {
+        // Above the round-off the complementarity leaves at cavitated nodes (about 1e-40).
+        const PRESSURIZED: f64 = 1e-12;
+        let g = self.g;
+        let l = &problem.contact.lubricant;
+        let m = Model::new(problem, &self.settings, g);
+        let mut phi = out.p.clone();
+        for j in 0..g.ny {
+            let mut flux = f64::INFINITY;
+            for i in 0..g.nx {
+                let k = j * g.nx + i;
+                let (p, h) = (out.p[k].max(0.0), out.h[k].max(0.0));
+                let mass = l.density(p * g.p_h, m.temperature(k)) / l.rho0 * h;
+                if !g.is_unknown(i, j) || p > PRESSURIZED {
+                    flux = mass;
+                    phi[k] = p;
+                } else if mass > flux {
+                    phi[k] = flux / mass - 1.0;
+                } else {
+                    // The transported oil fills the gap: the film reforms.
+                    phi[k] = 0.0;
+                    flux = mass;
+                }
+            }
+        }
+        phi
     }
 
     /// Hertz pressure and an H0 that puts the central film at the Hamrock–Dowson (point) or
@@ -871,7 +959,11 @@ impl AreaSolver {
 
 /// State of one Newton iterate.
 struct Evaluation {
+    /// Pressure P per node (the unknown itself under the Reynolds condition).
+    p: Vec<f64>,
     h: Vec<f64>,
+    /// Film fraction theta per node (1 everywhere under the Reynolds condition).
+    theta: Vec<f64>,
     locals: Vec<Local>,
     /// Reynolds residual (scaled by dX) at unknown nodes, 0 elsewhere.
     r: Vec<f64>,
@@ -985,6 +1077,21 @@ impl<'a> Model<'a> {
         }
     }
 
+    /// True for the mass-conserving (JFO) cavitation model.
+    fn mass_conserving(&self) -> bool {
+        self.settings.cavitation == Cavitation::MassConserving
+    }
+
+    /// Pressure P and film fraction theta of the unknown `phi` at a node: the unknown itself
+    /// and 1 under the Reynolds condition; `max(phi, 0)` and `1 + min(phi, 0)` under JFO.
+    fn state(&self, phi: f64) -> (f64, f64) {
+        if self.mass_conserving() {
+            (phi.max(0.0), (1.0 + phi.min(0.0)).max(0.0))
+        } else {
+            (phi, 1.0)
+        }
+    }
+
     fn couette(&self, i: usize) -> (f64, f64, f64) {
         match self.settings.couette {
             CouetteScheme::SecondOrder if i >= 2 => (1.5, -2.0, 0.5),
@@ -1002,6 +1109,9 @@ struct Row {
     dh: [f64; 6],
     /// `-w_b / d`: 0 for a cavitation (P = 0) row.
     scale: f64,
+    /// The row's own node is pressurized (its unknown is P, so its column has an elastic
+    /// part); false for a cavitated node under JFO, whose unknown is its film fraction.
+    pressurized: bool,
 }
 
 const NONE: usize = usize::MAX;
@@ -1054,9 +1164,10 @@ fn resample_field(
 pub const COARSEST: usize = 33;
 
 impl AreaSolver {
-    fn evaluate(&mut self, m: &Model, p: &[f64], h0: f64) -> Evaluation {
+    fn evaluate(&mut self, m: &Model, phi: &[f64], h0: f64) -> Evaluation {
         let g = m.g;
-        let v = self.elastic(p);
+        let (p, theta): (Vec<f64>, Vec<f64>) = phi.iter().map(|&v| m.state(v)).unzip();
+        let v = self.elastic(&p);
         let mut h = vec![0.0; g.n()];
         for j in 0..g.ny {
             for i in 0..g.nx {
@@ -1080,19 +1191,26 @@ impl AreaSolver {
                 let eyp = 0.5 * (l[k].eps + l[kn].eps);
                 let eym = 0.5 * (l[k].eps + l[ks].eps);
                 let (c0, c1, c2) = m.couette(i);
-                let mut couette = c0 * l[k].rho * h[k] + c1 * l[k - 1].rho * h[k - 1];
+                let mass = |k: usize| theta[k] * l[k].rho * h[k];
+                let mut couette = c0 * mass(k) + c1 * mass(k - 1);
                 if c2 != 0.0 {
-                    couette += c2 * l[k - 2].rho * h[k - 2];
+                    couette += c2 * mass(k - 2);
                 }
                 if let Some((ks_, old)) = m.squeeze.as_ref() {
-                    couette += ks_ * (l[k].rho * h[k] - old[k]);
+                    couette += ks_ * (mass(k) - old[k]);
                 }
                 r[k] = (exp * (p[k + 1] - p[k]) - exm * (p[k] - p[k - 1])) / g.dx
                     + cy * (eyp * (p[kn] - p[k]) - eym * (p[k] - p[ks]))
                     - couette;
             }
         }
-        Evaluation { h, locals, r }
+        Evaluation {
+            p,
+            h,
+            theta,
+            locals,
+            r,
+        }
     }
 
     /// The positive row scaling `d` (see the line solver's `diagonal`).
@@ -1101,6 +1219,7 @@ impl AreaSolver {
         let k0 = self.window[self.window.len() / 2].abs();
         let cy = g.dx / (g.dy * g.dy);
         let l = &ev.locals;
+        let k_sq = m.squeeze.as_ref().map_or(0.0, |q| q.0);
         (0..g.n())
             .map(|k| {
                 let (i, j) = (k % g.nx, k / g.nx);
@@ -1110,7 +1229,12 @@ impl AreaSolver {
                 let (kn, ks) = (g.j_shift(j, 1) * g.nx + i, g.j_shift(j, -1) * g.nx + i);
                 let ex = 0.5 * (2.0 * l[k].eps + l[k + 1].eps + l[k - 1].eps);
                 let ey = 0.5 * (2.0 * l[k].eps + l[kn].eps + l[ks].eps);
-                let v = ex / g.dx + cy * ey + l[k].rho * k0 + (l[k].drho * ev.h[k]).abs();
+                let mut v = ex / g.dx + cy * ey + l[k].rho * k0 + (l[k].drho * ev.h[k]).abs();
+                if m.mass_conserving() {
+                    // The film-fraction column of a cavitated node (the same scale in both
+                    // states, so the scaled residual stays continuous across the switch).
+                    v += (m.couette(i).0 + k_sq) * l[k].rho * ev.h[k].max(0.0);
+                }
                 v.max(1e-300)
             })
             .collect()
@@ -1121,10 +1245,12 @@ impl AreaSolver {
         &self,
         m: &Model,
         ev: &Evaluation,
-        p: &[f64],
+        phi: &[f64],
         diag: &[f64],
         with_rows: bool,
     ) -> (Vec<f64>, Vec<Row>) {
+        let p = &ev.p;
+        let jfo = m.mass_conserving();
         let g = m.g;
         let n = g.n();
         let mut f = vec![0.0; n + 1];
@@ -1138,11 +1264,16 @@ impl AreaSolver {
             for i in 0..g.nx {
                 let k = j * g.nx + i;
                 if !g.is_unknown(i, j) {
-                    f[k] = p[k];
+                    f[k] = phi[k];
+                    if with_rows {
+                        rows[k].pressurized = true;
+                    }
                     continue;
                 }
                 let b = -ev.r[k] / diag[k];
-                let reynolds = p[k] > b;
+                // JFO: the Reynolds row everywhere (the film fraction carries the cavitated
+                // nodes); Reynolds condition: the complementarity min(P, -R/d).
+                let reynolds = jfo || p[k] > b;
                 f[k] = if reynolds { b } else { p[k] };
                 if !with_rows {
                     continue;
@@ -1169,25 +1300,42 @@ impl AreaSolver {
                     scale: if reynolds { -1.0 / diag[k] } else { 0.0 },
                     ..Default::default()
                 };
+                // Poiseuille parts.
                 row.dp[0] = exp / g.dx + 0.5 * l[k + 1].deps_dp * gxp / g.dx;
-                row.dp[1] = exm / g.dx
-                    - 0.5 * l[k - 1].deps_dp * gxm / g.dx
-                    - c1 * l[k - 1].drho * h[k - 1];
+                row.dp[1] = exm / g.dx - 0.5 * l[k - 1].deps_dp * gxm / g.dx;
                 row.dp[2] = -(exp + exm) / g.dx - cy * (eyp + eym)
-                    + 0.5 * l[k].deps_dp * ((gxp - gxm) / g.dx + cy * (gyp - gym))
-                    - (c0 + k_sq) * l[k].drho * h[k];
+                    + 0.5 * l[k].deps_dp * ((gxp - gxm) / g.dx + cy * (gyp - gym));
                 row.dp[3] = cy * (eyp + 0.5 * l[kn].deps_dp * gyp);
                 row.dp[4] = cy * (eym - 0.5 * l[ks].deps_dp * gym);
                 row.dh[0] = 0.5 * l[k + 1].deps_dh * gxp / g.dx;
-                row.dh[1] = -0.5 * l[k - 1].deps_dh * gxm / g.dx - c1 * l[k - 1].rho;
-                row.dh[2] = 0.5 * l[k].deps_dh * ((gxp - gxm) / g.dx + cy * (gyp - gym))
-                    - (c0 + k_sq) * l[k].rho;
+                row.dh[1] = -0.5 * l[k - 1].deps_dh * gxm / g.dx;
+                row.dh[2] = 0.5 * l[k].deps_dh * ((gxp - gxm) / g.dx + cy * (gyp - gym));
                 row.dh[3] = 0.5 * cy * l[kn].deps_dh * gyp;
                 row.dh[4] = -0.5 * cy * l[ks].deps_dh * gym;
-                if c2 != 0.0 {
-                    row.dp[5] = -c2 * l[k - 2].drho * h[k - 2];
-                    row.dh[5] = -c2 * l[k - 2].rho;
+                // Couette and squeeze parts, `-c theta rho H` at (i-1, i, i-2). A cavitated
+                // node's unknown is its film fraction (P = 0 there): its column is
+                // `-c rho H`, and it has no pressure (nor elastic) part.
+                for (o, c) in [(1usize, c1), (2, c0 + k_sq), (5, c2)] {
+                    if c == 0.0 {
+                        continue;
+                    }
+                    let q = row.nodes[o];
+                    let th = ev.theta[q];
+                    row.dh[o] -= c * th * l[q].rho;
+                    if jfo && phi[q] < 0.0 {
+                        row.dp[o] = -c * l[q].rho * h[q];
+                    } else {
+                        row.dp[o] -= c * th * l[q].drho * h[q];
+                    }
                 }
+                if jfo {
+                    for o in [0usize, 3, 4] {
+                        if phi[row.nodes[o]] < 0.0 {
+                            row.dp[o] = 0.0;
+                        }
+                    }
+                }
+                row.pressurized = !(jfo && phi[k] < 0.0);
                 if ks == kn {
                     // ny == 2 periodic: both neighbours are one node (not used: ny >= 4).
                     row.nodes[4] = NONE;
@@ -1206,7 +1354,14 @@ impl AreaSolver {
     fn jacobian_apply(&mut self, rows: &[Row], v: &[f64], w: &mut [f64]) {
         let g = self.g;
         let n = g.n();
-        let kv = self.elastic(&v[..n]);
+        // Only pressure unknowns deform the surfaces (and carry load); a cavitated node's
+        // unknown under JFO is its film fraction.
+        let vp: Vec<f64> = v[..n]
+            .iter()
+            .zip(rows)
+            .map(|(&x, r)| if r.pressurized { x } else { 0.0 })
+            .collect();
+        let kv = self.elastic(&vp);
         let vh0 = v[n];
         for k in 0..n {
             let row = &rows[k];
@@ -1224,7 +1379,7 @@ impl AreaSolver {
             }
             w[k] = row.scale * s;
         }
-        w[n] = v[..n].iter().sum::<f64>() * g.dx * g.dy / g.load_target;
+        w[n] = vp.iter().sum::<f64>() * g.dx * g.dy / g.load_target;
     }
 
     /// Factorizes the locally truncated Jacobian (P block only) into `self.lu`.
@@ -1268,7 +1423,8 @@ impl AreaSolver {
                         }
                         let kk = jj * g.nx + ii as usize;
                         let kern = self.window[((dj + w) as usize) * side + (di + w) as usize];
-                        acc.push((kk, if cav { 0.0 } else { row.dh[o] * kern }));
+                        let elastic = !cav && rows[kk].pressurized;
+                        acc.push((kk, if elastic { row.dh[o] * kern } else { 0.0 }));
                     }
                 }
             }
@@ -1393,17 +1549,24 @@ impl AreaSolver {
         problem: &AreaProblem,
         start: (Vec<f64>, f64),
         cold: bool,
+        cavitation: Cavitation,
     ) -> Result<NewtonOut> {
-        let settings = self.settings.clone();
+        let settings = AreaSolverSettings {
+            cavitation,
+            ..self.settings.clone()
+        };
         let g = self.g;
         let m = Model::new(problem, &settings, g);
         let n = g.n();
         let (mut p, mut h0) = start;
+        // The unknown's floor: P >= 0 (Reynolds condition), theta = 1 + phi >= 0 (JFO).
+        let floor = if m.mass_conserving() { -1.0 } else { 0.0 };
+        let mut watchdog = if m.mass_conserving() { JFO_WATCHDOG } else { 0 };
         for (k, v) in p.iter_mut().enumerate() {
             if !g.is_unknown(k % g.nx, k / g.nx) {
                 *v = 0.0;
             }
-            *v = v.max(0.0);
+            *v = v.max(floor);
         }
         let mut ev = self.evaluate(&m, &p, h0);
         let mut diag = self.diagonal(&m, &ev);
@@ -1475,31 +1638,68 @@ impl AreaSolver {
             }
             let smax = step[..n].iter().fold(0.0f64, |a, v| a.max(v.abs()));
             let mut t = if smax > 5.0 { 5.0 / smax } else { 1.0 };
-            let mut accepted = false;
+            // The accepted trial point (unknowns, H0, its evaluation).
+            let mut chosen: Option<(Vec<f64>, f64, Evaluation)> = None;
+            // JFO's first (longest) trial, kept for the watchdog below, with its merit.
+            let mut first_trial: Option<(Vec<f64>, f64, Evaluation, f64)> = None;
             for _ in 0..30 {
                 let mut pt = p.clone();
                 for k in 0..n {
                     pt[k] = p[k] + t * step[k];
+                }
+                if floor < 0.0 {
+                    // JFO: a node changes state without carrying its step over the kink (a
+                    // pressurized node whose P would go negative ruptures with theta = 1, a
+                    // ruptured one whose theta would pass 1 fills with P = 0), as in a
+                    // primal-dual active-set step; theta stays >= 0.
+                    for k in 0..n {
+                        let v = pt[k];
+                        pt[k] = if p[k] >= 0.0 {
+                            if v < 0.0 { -JFO_RUPTURE } else { v }
+                        } else if v > 0.0 {
+                            0.0
+                        } else {
+                            v.max(floor)
+                        };
+                    }
                 }
                 let h0t = h0 + t * step[n];
                 let evt = self.evaluate(&m, &pt, h0t);
                 let (ft, _) = self.rows(&m, &evt, &pt, &diag, false);
                 let fm_t = merit(&ft);
                 if fm_t.is_finite() && (fm_t < (1.0 - 1e-4 * t) * fmerit || norm(&ft) < 1e-13) {
-                    update = (0..n).fold(0.0f64, |a, k| a.max((pt[k] - p[k]).abs()));
-                    p = pt;
-                    h0 = h0t;
-                    ev = evt;
-                    diag = self.diagonal(&m, &ev);
-                    let (fnew, rnew) = self.rows(&m, &ev, &p, &diag, true);
-                    f = fnew;
-                    rows = rnew;
-                    fnorm = norm(&f);
-                    fmerit = merit(&f);
-                    accepted = true;
+                    chosen = Some((pt, h0t, evt));
                     break;
                 }
+                if floor < 0.0 && first_trial.is_none() && fm_t.is_finite() {
+                    first_trial = Some((pt, h0t, evt, fm_t));
+                }
                 t *= 0.5;
+            }
+            if chosen.is_none() && watchdog > 0 {
+                // JFO: where the iterate sits on the kink of a node's state (phi = 0), the
+                // Jacobian takes one branch and the step may need the other, so the step need
+                // not descend. A few non-monotone full steps (a watchdog, bounded growth of
+                // the merit) let the active set change instead of stalling.
+                if let Some((pt, h0t, evt, fm_t)) = first_trial.take()
+                    && fm_t < JFO_WATCHDOG_GROWTH * fmerit
+                {
+                    watchdog -= 1;
+                    chosen = Some((pt, h0t, evt));
+                }
+            }
+            let accepted = chosen.is_some();
+            if let Some((pt, h0t, evt)) = chosen {
+                update = (0..n).fold(0.0f64, |a, k| a.max((pt[k] - p[k]).abs()));
+                p = pt;
+                h0 = h0t;
+                ev = evt;
+                diag = self.diagonal(&m, &ev);
+                let (fnew, rnew) = self.rows(&m, &ev, &p, &diag, true);
+                f = fnew;
+                rows = rnew;
+                fnorm = norm(&f);
+                fmerit = merit(&f);
             }
             if !accepted {
                 status = if fnorm < 1e-10 {
@@ -1561,6 +1761,8 @@ impl AreaSolver {
         // The complementarity solution has P >= 0 up to the round-off of inexact (GMRES)
         // steps at cavitated nodes (|P| ~ 1e-40): clip that noise.
         let pressure: Vec<f64> = out.p.iter().map(|v| v.max(0.0) * g.p_h).collect();
+        let p_bar: Vec<f64> = out.p.iter().map(|v| v.max(0.0)).collect();
+        let film_fraction: Vec<f64> = out.p.iter().map(|&v| m.state(v).1).collect();
         let film: Vec<f64> = out.h.iter().map(|v| v * hs).collect();
         let u_s = c.sliding_speed();
         let sign = if u_s == 0.0 { 0.0 } else { u_s.signum() };
@@ -1591,14 +1793,18 @@ impl AreaSolver {
                     }
                     Rheology::ReeEyring => l.shear_stress(eta, u_s, film[k], pressure[k]),
                 } * sign
-                    * (1.0 - chi);
+                    * (1.0 - chi)
+                    // A ruptured (JFO) film shears over its fraction theta of the gap.
+                    * film_fraction[k];
                 shear_stress[k] = tau;
                 film_shear += tau * da;
                 if u_s != 0.0 {
                     damping += tau / u_s * da;
                 } else {
                     damping +=
-                        (1.0 - chi) * m.eta_bar(k, out.p[k], out.h[k]) * l.eta0 / film[k] * da;
+                        (1.0 - chi) * film_fraction[k] * m.eta_bar(k, p_bar[k], out.h[k]) * l.eta0
+                            / film[k]
+                            * da;
                 }
             }
             let i = k % g.nx;
@@ -1631,10 +1837,10 @@ impl AreaSolver {
             .unwrap_or((0, &0.0));
         let friction_force = (film_shear + boundary * sign) * per;
         let viscosity: Vec<f64> = (0..n)
-            .map(|k| m.eta_bar(k, out.p[k].max(0.0), out.h[k]) * l.eta0)
+            .map(|k| m.eta_bar(k, p_bar[k], out.h[k]) * l.eta0)
             .collect();
         let mass_per_area: Vec<f64> = (0..n)
-            .map(|k| l.density(pressure[k], m.temperature(k)) * film[k])
+            .map(|k| film_fraction[k] * l.density(pressure[k], m.temperature(k)) * film[k])
             .collect();
         AreaSolution {
             x: self.x(),
@@ -1669,6 +1875,8 @@ impl AreaSolver {
             pressure,
             film,
             mass_per_area,
+            film_fraction,
+            cavitation: settings.cavitation,
             viscosity,
             shear_stress,
             contact_weight: weight,
@@ -1768,31 +1976,39 @@ mod tests {
 
     /// The matrix-free Jacobian (exact kernel) equals a central finite difference of the
     /// Reynolds rows, for a textured point contact and a textured strip with sliding and
-    /// Ree–Eyring, including the H0 column and the load row.
+    /// Ree–Eyring, including the H0 column and the load row; under both cavitation models
+    /// (JFO with a ruptured outlet, theta 0.6..0.8, so both kinds of column are checked).
     #[test]
     fn jacobian_product_matches_finite_differences() {
-        for (geometry, load, ny) in [
-            (
-                AreaGeometry::Point {
-                    radius_x: 0.01,
-                    radius_y: 0.02,
-                },
-                50.0,
-                17,
-            ),
-            (
-                AreaGeometry::Strip {
-                    radius: 0.0114,
-                    width: 60e-6,
-                },
-                1.95e5,
-                6,
-            ),
-        ] {
+        for (cavitation, geometry, load, ny) in [Cavitation::Reynolds, Cavitation::MassConserving]
+            .into_iter()
+            .flat_map(|cav| {
+                [
+                    (
+                        AreaGeometry::Point {
+                            radius_x: 0.01,
+                            radius_y: 0.02,
+                        },
+                        50.0,
+                        17,
+                    ),
+                    (
+                        AreaGeometry::Strip {
+                            radius: 0.0114,
+                            width: 60e-6,
+                        },
+                        1.95e5,
+                        6,
+                    ),
+                ]
+                .map(|(geo, load, ny)| (cav, geo, load, ny))
+            })
+        {
             let c = contact(geometry, load);
             let settings = AreaSolverSettings {
                 nx: 21,
                 ny,
+                cavitation,
                 ..Default::default()
             };
             let mut solver = AreaSolver::new(&c, &settings).unwrap();
@@ -1809,6 +2025,9 @@ mod tests {
             for (k, v) in p.iter_mut().enumerate() {
                 if g.is_unknown(k % g.nx, k / g.nx) {
                     *v = (*v + 0.05) * (1.0 + 0.1 * (k as f64).sin());
+                    if cavitation == Cavitation::MassConserving && k % g.nx > 14 {
+                        *v = -0.3 + 0.1 * (k as f64).sin();
+                    }
                 }
             }
             let m = Model::new(&problem, &settings, g);

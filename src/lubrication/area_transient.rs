@@ -269,7 +269,8 @@ pub fn amplitude_ramp(
 /// Relative mass-balance error of one implicit-Euler step, recomputed in SI units from the
 /// solution fields with the solver's flux discretization: over the box of columns
 /// `1..=k` (k the last column before the first cavitated node of any row, so the box is
-/// fully pressurized; cavitated = below 1e-9 of the peak pressure) and all interior rows, the storage `Σ (rho h - rho h_prev)/dt dA` plus
+/// fully pressurized; cavitated = below 1e-9 of the peak pressure; under JFO cavitation the
+/// whole interior, `theta rho h` carrying the ruptured film) and all interior rows, the storage `Σ (rho h - rho h_prev)/dt dA` plus
 /// the net outflow through the box faces (x faces: Poiseuille + upwind Couette; y faces:
 /// Poiseuille side leakage, zero net for a periodic strip) divided by the inflow. NaN when no
 /// such box exists.
@@ -303,6 +304,11 @@ pub fn area_mass_balance(
     // Reynolds): "pressurized" is above 1e-9 of the peak pressure.
     let floor = 1e-9 * p.iter().fold(0.0f64, |a, &v| a.max(v));
     let mut k = 0;
+    if cur.cavitation == super::area::Cavitation::MassConserving {
+        // JFO: every interior node is a Reynolds row (theta carries the ruptured film), so
+        // the box is the whole interior.
+        k = nx - 2;
+    }
     'cols: while k + 2 < nx {
         for j in j0..=j1 {
             if p[j * nx + k + 1] <= floor {

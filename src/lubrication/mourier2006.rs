@@ -16,7 +16,9 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
-use super::area::{AreaContact, AreaGeometry, AreaSolution, AreaSolver, AreaSolverSettings};
+use super::area::{
+    AreaContact, AreaGeometry, AreaSolution, AreaSolver, AreaSolverSettings, Cavitation,
+};
 use super::area_transient::{AreaWindow, solve_area_window};
 use super::line::{CouetteScheme, Rheology};
 use super::rheology::Lubricant;
@@ -255,6 +257,8 @@ pub struct RunSettings {
     pub cut: bool,
     /// Couette scheme (default second order).
     pub couette: CouetteScheme,
+    /// Cavitation model (default the Reynolds condition; the reproduction used JFO).
+    pub cavitation: Cavitation,
 }
 
 impl Default for RunSettings {
@@ -263,6 +267,7 @@ impl Default for RunSettings {
             nodes: 129,
             cut: false,
             couette: CouetteScheme::SecondOrder,
+            cavitation: Cavitation::Reynolds,
         }
     }
 }
@@ -287,6 +292,7 @@ pub fn run_group(
         y_half: 3.0,
         rheology: Rheology::Newtonian,
         couette: settings.couette,
+        cavitation: settings.cavitation,
         ..Default::default()
     };
     let mut solver = AreaSolver::new(&c, &s)?;

@@ -4,6 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::per_gear::PerGear;
+use crate::lubrication::area::Cavitation;
 
 /// `[gear]`: the spur pair's basic design data (Table 1 of the paper).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -283,6 +284,11 @@ pub struct SolverSection {
     pub isothermal: bool,
     /// Ree–Eyring shear thinning off (Newtonian film shear). Default false.
     pub newtonian: bool,
+    /// Cavitation model of the strip and point models: `"reynolds"` (`p >= 0`, the default)
+    /// or `"mass-conserving"` (JFO: a film fraction carries the ruptured film, so deep
+    /// textures that rupture and refill the film inside the contact conserve oil). The line
+    /// model has the Reynolds condition only.
+    pub cavitation: Cavitation,
 }
 
 impl Default for SolverSection {
@@ -306,6 +312,7 @@ impl Default for SolverSection {
             mesh_damping_ratio: None,
             isothermal: false,
             newtonian: false,
+            cavitation: Cavitation::Reynolds,
         }
     }
 }

@@ -6,6 +6,7 @@ use super::sections::*;
 use super::texture_section::TextureSection;
 use super::{CENTER_DISTANCE_TOLERANCE, Problem, missing};
 use crate::error::{CimtError, Result};
+use crate::lubrication::area::Cavitation;
 use crate::texture::TextureSpec;
 
 /// Relative tolerance of the consistency of a redundant pair (z and alpha, S0 and beta).
@@ -49,6 +50,16 @@ pub(super) fn validate(p: &Problem) -> Result<()> {
     lubricant(&p.lubricant)?;
     texture(&p.texture)?;
     solver(&p.solver)?;
+    let point = p.contact.as_ref().map(|c| c.kind) == Some(ContactKind::Point);
+    if p.solver.cavitation == Cavitation::MassConserving && p.solver.model == Model::Line && !point
+    {
+        return Err(CimtError::invalid(
+            "solver.cavitation",
+            "mass-conserving",
+            "is solved by the strip and point models only: set solver.model = \"strip\" (or \
+             cavitation = \"reynolds\" for the line model)",
+        ));
+    }
     if let Some(c) = &p.contact {
         check("contact.radius", c.radius)?;
         check("contact.load", c.load)?;
