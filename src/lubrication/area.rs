@@ -8,7 +8,9 @@
 //! `d/dX(eps dP/dX) + d/dY(eps dP/dY) - d(rho_bar H)/dX - d(rho_bar H)/dT = 0`,
 //! `eps = rho_bar H^3/(eta_bar lambda)`, `lambda = 12 eta0 u_e R^2/(b^3 p_H)`,
 //! `H = H0 + geometry + V + delta R/b^2`, `p >= 0` (complementarity, as in the line solver),
-//! and the load balance (Eq. 19) `Σ P dX dY = W`. The geometry is `X^2/2 + (R/R_y) Y^2/2`
+//! and the load balance (Eq. 19) `Σ P dX dY = W`. With mass-conserving cavitation
+//! ([`Cavitation::MassConserving`], JFO) the Couette and squeeze terms carry
+//! `theta rho_bar H`, with the film fraction `theta` in [0, 1] and `P (1 - theta) = 0`. The geometry is `X^2/2 + (R/R_y) Y^2/2`
 //! for a point contact and `X^2/2` for the strip. Unified (Hu & Zhu 2000): where the film
 //! vanishes the Poiseuille terms drop out.
 //!
@@ -218,7 +220,11 @@ pub enum Cavitation {
     /// Jakobsson–Floberg–Olsson (Elrod–Adams): a film fraction `theta` in [0, 1] carries the
     /// Couette and squeeze mass, `P (1 - theta) = 0`, and the Reynolds equation holds
     /// everywhere, so mass is conserved through rupture and reformation. Solved in the
-    /// universal variable `phi` (`P = max(phi, 0)`, `theta = 1 + min(phi, 0)`).
+    /// universal variable `phi` (`P = max(phi, 0)`, `theta = 1 + min(phi, 0)`), from the
+    /// Reynolds-condition solution with its ruptured zones filled by Couette transport. The
+    /// film fraction is transported by the Couette scheme: the first-order one is monotone;
+    /// with the second-order one (not monotone) Newton stalled on Mourier's 7 µm dimple at
+    /// 129^2, where the first-order scheme marched through.
     MassConserving,
 }
 
