@@ -565,13 +565,17 @@ fn mourier_shallow_dimple_matches_the_published_simulation() {
     }
 }
 
-/// A sine texture (0.2 µm, 200 µm) moving with flank 1 through a strip with sliding: every
-/// implicit-Euler step conserves mass to 1e-9 relative (recomputed in SI from the fields over
-/// the pressurized inlet box; measured about 1e-13), for both upwind schemes.
-#[test]
-fn moving_texture_on_a_strip_conserves_mass_every_step() {
-    use cimt::lubrication::area_transient::{AreaWindow, MovingMap, MovingMaps, solve_area_window};
-    use cimt::lubrication::line::CouetteScheme;
+/// The paper's pitch-point strip (w' = 1.95e5 N/m, R = 11.4 mm, 2.5/1.86 m/s, 40 µm wide,
+/// 4 rows) with a sine of `amplitude` (m) and 200 µm wavelength on the faster flank, moving at
+/// its speed: the contact, the moving map and the Hertz half-width b (m).
+fn moving_sine_strip(
+    amplitude: f64,
+) -> (
+    AreaContact,
+    cimt::lubrication::area_transient::MovingMaps,
+    f64,
+) {
+    use cimt::lubrication::area_transient::{MovingMap, MovingMaps};
     let lc = LineContact {
         load_per_length: 1.95e5,
         radius: 11.4e-3,
@@ -581,10 +585,9 @@ fn moving_texture_on_a_strip_conserves_mass_every_step() {
         lubricant: Lubricant::default(),
         temperature: 313.15,
     };
-    let c = AreaContact::strip(&lc, 40e-6);
     let (n, wl) = (400usize, 200e-6);
     let heights: Vec<f64> = (0..n * 4)
-        .map(|k| 0.2e-6 * (2.0 * std::f64::consts::PI * (k % n) as f64 / n as f64).sin())
+        .map(|k| amplitude * (2.0 * std::f64::consts::PI * (k % n) as f64 / n as f64).sin())
         .collect();
     let maps = MovingMaps(vec![MovingMap {
         heights,
@@ -594,7 +597,21 @@ fn moving_texture_on_a_strip_conserves_mass_every_step() {
         dy: 10e-6,
         speed: lc.u1,
     }]);
-    let b = lc.hertz().unwrap().half_width;
+    (
+        AreaContact::strip(&lc, 40e-6),
+        maps,
+        lc.hertz().unwrap().half_width,
+    )
+}
+
+/// A sine texture (0.2 µm, 200 µm) moving with flank 1 through a strip with sliding: every
+/// implicit-Euler step conserves mass to 1e-9 relative (recomputed in SI from the fields over
+/// the pressurized inlet box; measured about 1e-13), for both upwind schemes.
+#[test]
+fn moving_texture_on_a_strip_conserves_mass_every_step() {
+    use cimt::lubrication::area_transient::{AreaWindow, solve_area_window};
+    use cimt::lubrication::line::CouetteScheme;
+    let (c, maps, b) = moving_sine_strip(0.2e-6);
     for couette in [CouetteScheme::FirstOrder, CouetteScheme::SecondOrder] {
         let s = AreaSolverSettings {
             nx: 129,
@@ -676,33 +693,9 @@ fn mass_conserving_cavitation_equals_the_reynolds_condition_on_a_smooth_contact(
 /// P = 0).
 #[test]
 fn mass_conserving_cavitation_conserves_mass_through_rupture_and_reformation() {
-    use cimt::lubrication::area_transient::{
-        AreaWindow, MovingMap, MovingMaps, area_mass_balance, solve_area_window,
-    };
+    use cimt::lubrication::area_transient::{AreaWindow, area_mass_balance, solve_area_window};
     use cimt::lubrication::line::CouetteScheme;
-    let lc = LineContact {
-        load_per_length: 1.95e5,
-        radius: 11.4e-3,
-        e_reduced: 229e9,
-        u1: 2.5,
-        u2: 1.86,
-        lubricant: Lubricant::default(),
-        temperature: 313.15,
-    };
-    let c = AreaContact::strip(&lc, 40e-6);
-    let (n, wl) = (400usize, 200e-6);
-    let heights: Vec<f64> = (0..n * 4)
-        .map(|k| 2e-6 * (2.0 * std::f64::consts::PI * (k % n) as f64 / n as f64).sin())
-        .collect();
-    let maps = MovingMaps(vec![MovingMap {
-        heights,
-        nx: n,
-        ny: 4,
-        dx: wl / n as f64,
-        dy: 10e-6,
-        speed: lc.u1,
-    }]);
-    let b = lc.hertz().unwrap().half_width;
+    let (c, maps, b) = moving_sine_strip(2e-6);
     let dt = 6.0 * b / 128.0 / c.entrainment_speed();
     let w = AreaWindow {
         dt,

@@ -1361,12 +1361,19 @@ impl AreaSolver {
         let g = self.g;
         let n = g.n();
         // Only pressure unknowns deform the surfaces (and carry load); a cavitated node's
-        // unknown under JFO is its film fraction.
-        let vp: Vec<f64> = v[..n]
-            .iter()
-            .zip(rows)
-            .map(|(&x, r)| if r.pressurized { x } else { 0.0 })
-            .collect();
+        // unknown under JFO is its film fraction. Under the Reynolds condition every node is
+        // a pressure unknown and `v` is used as it is.
+        let vp: std::borrow::Cow<[f64]> = if rows.iter().all(|r| r.pressurized) {
+            std::borrow::Cow::Borrowed(&v[..n])
+        } else {
+            std::borrow::Cow::Owned(
+                v[..n]
+                    .iter()
+                    .zip(rows)
+                    .map(|(&x, r)| if r.pressurized { x } else { 0.0 })
+                    .collect(),
+            )
+        };
         let kv = self.elastic(&vp);
         let vh0 = v[n];
         for k in 0..n {
