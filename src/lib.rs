@@ -21,6 +21,7 @@ pub mod io;
 pub mod lubrication;
 pub mod optimize;
 pub mod problem;
+pub mod run;
 pub mod texture;
 
 pub use error::{CimtError, Result};

@@ -331,11 +331,11 @@ isothermal = true
 }
 
 /// The composite texture of `flanks = "both"`: with a small sine (Rq 50 nm) the CLI result
-/// (reached by amplitude continuation) equals a direct library solve with
-/// `delta = -(z_pinion + z_gear)` built here from the texture generator.
+/// (reached by amplitude continuation) equals a direct library solve with the composite the
+/// coupled loop's line model samples at the same nodes, and that composite is
+/// `delta = -(z_pinion + z_gear)`: the sum of the one-flank composites.
 #[test]
 fn composite_texture_of_both_flanks_matches_a_direct_solve() {
-    use cimt::texture::TextureSpec;
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("small.toml");
     let text = std::fs::read_to_string(problem("paper-case.toml")).unwrap();
@@ -386,14 +386,32 @@ fn composite_texture_of_both_flanks_matches_a_direct_solve() {
         ..Default::default()
     };
     let b = contact.hertz().unwrap().half_width;
-    let dx = settings.dx() * b;
-    let spec = TextureSpec::Sine {
-        rq: 5e-8,
-        wavelength: 20e-6,
+    let x: Vec<f64> = (0..256)
+        .map(|i| (settings.x_start + i as f64 * settings.dx()) * b)
+        .collect();
+    let composite = |flanks: &str| {
+        let t = std::fs::read_to_string(&file).unwrap();
+        let other = dir.path().join(format!("{flanks}.toml"));
+        std::fs::write(
+            &other,
+            t.replace("flanks = \"both\"", &format!("flanks = \"{flanks}\"")),
+        )
+        .unwrap();
+        let p = cimt::problem::Problem::load(&other).unwrap();
+        let mut o = cimt::coupled::LineTehlOptions::of(&p);
+        o.nodes = 256;
+        o.isothermal = true;
+        cimt::coupled::LineTehl::new(&p, o)
+            .unwrap()
+            .composite_texture(&x)
     };
-    let z1 = spec.generate(256, 1, dx, dx, 1).unwrap().heights;
-    let z2 = spec.generate(256, 1, dx, dx, 2).unwrap().heights;
-    let texture: Vec<f64> = z1.iter().zip(&z2).map(|(a, b)| -(a + b)).collect();
+    let texture = composite("both");
+    let (zp, zg) = (composite("pinion"), composite("gear"));
+    let amplitude = texture.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    assert!(amplitude > 1e-7, "composite amplitude {amplitude:e}");
+    for ((d, a), g) in texture.iter().zip(&zp).zip(&zg) {
+        assert!((d - (a + g)).abs() < 1e-20, "{d:e} vs {a:e} + {g:e}");
+    }
     let sol = line::solve_dense(
         &LineProblem {
             texture,

@@ -188,6 +188,8 @@ fn gear_strip_matches_the_coupled_strip_model() {
             isothermal: true,
             newtonian: false,
             seed: 1,
+            max_iterations: None,
+            pressure_tolerance: None,
         },
     )
     .unwrap();

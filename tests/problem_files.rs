@@ -472,7 +472,11 @@ fn no_numeric_field_escapes_the_range_table() {
         let s0 = 0.042 * (313.15 - 138.0) / (0.1f64.ln() + 9.67);
         l.insert("roelands_s0".into(), Value::Float(s0));
         l.insert("limiting_shear_stress".into(), Value::Float(5e7));
-        section(&mut t, "solver").insert("mesh_damping_ratio".into(), Value::Float(0.05));
+        let solver = section(&mut t, "solver");
+        solver.insert("mesh_damping_ratio".into(), Value::Float(0.05));
+        solver.insert("pressure_tolerance".into(), Value::Float(1e-9));
+        solver.insert("load_tolerance".into(), Value::Float(1e-4));
+        solver.insert("ehl_max_iterations".into(), Value::Integer(80));
         docs.push(t);
     }
     // Chevrons too (same fields as grooves).

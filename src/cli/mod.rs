@@ -108,6 +108,18 @@ pub fn exit_status(err: &anyhow::Error) -> i32 {
     1
 }
 
+/// Loads and validates a problem file; a path that is not an existing file is bad input.
+pub fn load_problem(path: &std::path::Path) -> anyhow::Result<cimt::problem::Problem> {
+    if !path.is_file() {
+        return Err(UsageError(format!(
+            "cannot read the problem file {}: not an existing file",
+            path.display()
+        ))
+        .into());
+    }
+    Ok(cimt::problem::Problem::load(path)?)
+}
+
 /// Rewrites a library parameter error so that it names the command-line flag instead of the
 /// file key (`wavelength` -> `--wavelength`), for commands whose parameters come from flags.
 pub fn as_flag_error(err: CimtError) -> anyhow::Error {

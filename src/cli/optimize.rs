@@ -24,7 +24,6 @@ use cimt::optimize::runner::ResultColumns;
 use cimt::optimize::score::Scoring;
 use cimt::optimize::{Evaluator, OptimizeResult, Plan, Record, optimize};
 use cimt::problem::Problem;
-use cimt::texture::{Surface, TextureSpec};
 
 use super::{RunFailed, UsageError};
 
@@ -469,17 +468,6 @@ fn texture_base(plan: &Plan) -> Option<PathBuf> {
     plan.problem_file().or_else(|| plan.texture_base())
 }
 
-/// Grid of the exported texture map: profile patterns (random, sine, semi-ellipse) 1024 x 1
-/// points at wavelength / 64; areal patterns 512 x 512 points at 1 µm.
-pub fn export_grid(spec: &TextureSpec) -> (usize, usize, f64) {
-    match spec {
-        TextureSpec::Random { wavelength, .. }
-        | TextureSpec::Sine { wavelength, .. }
-        | TextureSpec::SemiEllipse { wavelength, .. } => (1024, 1, wavelength / 64.0),
-        _ => (512, 512, 1e-6),
-    }
-}
-
 /// Applies `design` to the base problem, generates its texture and writes it as
 /// `best_texture.{npy,csv,png,x3p}` with sidecars; returns the file names written (none for a
 /// smooth best design).
@@ -494,19 +482,11 @@ pub fn export_best_texture(
     let problem = space
         .problem(&base, design)
         .with_context(|| format!("the best design applied to {}", base_path.display()))?;
-    let spec = problem.texture.spec;
-    if matches!(spec, TextureSpec::Smooth) {
-        return Ok(vec![]);
-    }
-    let (nx, ny, dx) = export_grid(&spec);
     let seed = plan.optimizer.seed;
-    let surface: Surface = spec.generate(nx, ny, dx, dx, seed)?;
-    let stats = cimt::texture::areal_stats(&surface);
-    let mut sidecar = cimt::io::Sidecar::for_surface(&surface, "");
-    sidecar.generator = spec.name().to_string();
-    sidecar.parameters = serde_json::to_value(&spec)?;
-    sidecar.seed = Some(seed);
-    sidecar.statistics = serde_json::to_value(stats)?;
+    let Some((surface, sidecar)) = cimt::run::export::export_texture(&problem.texture.spec, seed)?
+    else {
+        return Ok(vec![]);
+    };
     let mut written = Vec::new();
     for ext in ["npy", "csv", "png", "x3p"] {
         let name = format!("best_texture.{ext}");

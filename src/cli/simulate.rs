@@ -8,13 +8,10 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 
-use cimt::coupled::{
-    CoupledMetrics, CoupledProgress, CoupledResult, LineTehlOptions, PositionOutput, ProblemTehl,
-    coupled_settings, simulate_coupled,
-};
-use cimt::gear::{FrictionModel, GearDynamics, GearPair};
+use cimt::coupled::{CoupledProgress, CoupledResult, PositionOutput};
 use cimt::io::plot::LinePlot;
 use cimt::problem::Problem;
+use cimt::run::simulate::{SimulateOptions, run_simulate};
 
 use super::{RunFailed, UsageError};
 
@@ -78,101 +75,30 @@ pub struct SimulateArgs {
     pub json: bool,
 }
 
-/// Values at the points A–E.
-#[derive(Debug, Clone, Copy, Serialize)]
-#[allow(non_snake_case)]
-struct AtPoints {
-    A: f64,
-    B: f64,
-    C: f64,
-    D: f64,
-    E: f64,
-}
-
-/// Stage timing in summary.json.
-#[derive(Debug, Clone, Serialize)]
-struct Timing {
-    dynamics: f64,
-    tehl: f64,
-    tehl_cpu: f64,
-    total: f64,
-}
-
-/// Settings echoed in summary.json.
-#[derive(Debug, Clone, Serialize)]
-struct RunSettings {
-    model: &'static str,
-    nodes: usize,
-    /// Strip model: nodes across the strip (1 for the line model).
-    nodes_y: usize,
-    positions: usize,
-    coupling_tolerance: f64,
-    max_iterations: usize,
-    thermal: bool,
-    rheology: &'static str,
-    texture: &'static str,
-    texture_motion: &'static str,
-    threads: usize,
-}
-
-/// `summary.json` of `cimt simulate`.
-#[derive(Debug, Serialize)]
-struct Summary {
-    converged: bool,
-    coupling_iterations: usize,
-    residual_history: Vec<f64>,
-    residual_converged: bool,
-    periodic: bool,
-    /// Mean |mu| over the positions (uniform in s: the time mean along a pair's path).
-    mean_friction: f64,
-    /// Mean |friction force| of a pair over the positions, N.
-    mean_friction_force: f64,
-    oloa_rms: f64,
-    loa_rms: f64,
-    dmf_max: f64,
-    dmf_mean: f64,
-    static_force: f64,
-    damping_at: AtPoints,
-    friction_at: AtPoints,
-    contact_load_ratio_mean: f64,
-    h_min_min: f64,
-    flash_temperature_max: f64,
-    max_contact_temperature: f64,
-    scuffing_safety_min: Option<f64>,
-    damping_limit: f64,
-    damping_limited_at: Vec<f64>,
-    unconverged_at: Vec<f64>,
-    kept_previous_at: Vec<f64>,
-    settings: RunSettings,
-    stage_seconds: Timing,
-    seconds: f64,
-    warnings: Vec<String>,
-}
-
-impl AtPoints {
-    fn of(v: [f64; 5]) -> Self {
-        let [a, b, c, d, e] = v;
-        AtPoints {
-            A: a,
-            B: b,
-            C: c,
-            D: d,
-            E: e,
+impl SimulateArgs {
+    /// The library's options of these arguments.
+    fn options(&self) -> SimulateOptions {
+        SimulateOptions {
+            nx: self.nx,
+            positions: self.positions,
+            max_iterations: self.max_iterations,
+            smooth: self.smooth,
+            isothermal: self.isothermal,
+            newtonian: self.newtonian,
+            seed: self.seed,
+            threads: self.threads,
         }
     }
 }
 
 /// Runs `cimt simulate`.
 pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
-    let started = std::time::Instant::now();
-    if !args.problem.is_file() {
-        return Err(UsageError(format!(
-            "cannot read the problem file {}: not an existing file",
-            args.problem.display()
-        ))
-        .into());
-    }
-    let problem = Problem::load(&args.problem)?;
+    let problem = super::load_problem(&args.problem)?;
+    let options = args.options();
+    let positions = options.positions.unwrap_or(problem.solver.ehl_positions);
+    let max_iterations = options
+        .max_iterations
+        .unwrap_or(problem.solver.max_iterations);
     if problem.is_contact_problem() {
         return Err(UsageError(
             "cimt simulate needs a gear problem; this file has a [contact] section (use cimt ehl)"
@@ -180,44 +106,16 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         )
         .into());
     }
-    let nodes = args.nx.unwrap_or(problem.solver.nx);
-    if nodes < 16 {
-        return Err(UsageError(format!("invalid --nx = {nodes}: must be >= 16")).into());
-    }
-    let positions = args.positions.unwrap_or(problem.solver.ehl_positions);
-    if positions < 2 {
-        return Err(UsageError(format!("invalid --positions = {positions}: must be >= 2")).into());
-    }
-    let max_iterations = args.max_iterations.unwrap_or(problem.solver.max_iterations);
-    if max_iterations == 0 {
-        return Err(UsageError("invalid --max-iterations = 0: must be >= 1".into()).into());
-    }
-    if args.threads == Some(0) {
-        return Err(UsageError("invalid --threads = 0: must be >= 1".into()).into());
-    }
     std::fs::create_dir_all(&args.output).map_err(|e| {
         UsageError(format!(
             "cannot create -o/--output {}: {e}",
             args.output.display()
         ))
     })?;
-    let options = LineTehlOptions {
-        nodes,
-        smooth: args.smooth,
-        isothermal: args.isothermal || problem.solver.isothermal,
-        newtonian: args.newtonian || problem.solver.newtonian,
-        seed: args.seed,
-    };
-    let tehl = ProblemTehl::new(&problem, options)?;
-    let pair = GearPair::new(problem.gear_pair_spec()?)?;
-    let model = GearDynamics::new(pair.clone(), problem.dynamics_spec(FrictionModel::None)?)?;
-    let mut settings = coupled_settings(&problem);
-    settings.positions = positions;
-    settings.max_iterations = max_iterations;
     let bar = if args.quiet {
         ProgressBar::hidden()
     } else {
-        let b = ProgressBar::new((positions * max_iterations) as u64);
+        let b = ProgressBar::new(positions.saturating_mul(max_iterations) as u64);
         b.set_style(
             ProgressStyle::with_template(
                 "{elapsed_precise} [{bar:30}] {pos}/{len} position solves  {msg}",
@@ -237,32 +135,27 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
             residual,
         } => bar.set_message(format!("iteration {iteration}: residual {residual:.2e}")),
     };
-    let threads = args.threads.unwrap_or_else(rayon::current_num_threads);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .context("building the thread pool")?;
-    let result = pool.install(|| simulate_coupled(&model, &tehl, &settings, &report))?;
+    let run = run_simulate(&problem, &options, &report).map_err(super::as_flag_error)?;
     bar.finish_and_clear();
-
-    let summary = summarize(&problem, &pair, &result, &tehl, threads, started);
+    let summary = &run.summary;
     for w in &summary.warnings {
         eprintln!("warning: {w}");
     }
     let dir = &args.output;
-    cimt::io::write_json_atomic(&dir.join("summary.json"), &summary)?;
+    let result = &run.result;
+    cimt::io::write_json_atomic(&dir.join("summary.json"), summary)?;
     write_positions(&dir.join("positions.csv"), &result.positions)?;
-    let cm = pair_damping(&result);
+    let cm = &run.pair_damping;
     super::dynamics::write_timeseries(
         &dir.join("timeseries.csv"),
         &result.dynamics,
         &[("C_m_1", &cm[0]), ("C_m_2", &cm[1])],
     )?;
     super::dynamics::write_plots(dir, &result.dynamics)?;
-    write_plots(dir, &result, &cm)?;
+    write_plots(dir, result, cm)?;
     write_manifest(dir, &args.problem, &problem)?;
     if args.json {
-        println!("{}", serde_json::to_string(&summary)?);
+        println!("{}", serde_json::to_string(summary)?);
     } else {
         eprintln!(
             "{} after {} coupling iterations (residual {:.2e}): mean mu {:.4}, OLOA rms {:.4e} m, \
@@ -285,138 +178,10 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
             dir.display()
         );
     }
-    if !summary.converged {
-        let why = if !result.residual_converged {
-            format!(
-                "the coupling residual stayed above {:.1e} after {} iterations (last {:.2e})",
-                settings.tolerance,
-                result.iterations,
-                result.residual_history.last().copied().unwrap_or(f64::NAN)
-            )
-        } else if !result.dynamics.converged {
-            "the last dynamics run did not become periodic".to_string()
-        } else {
-            format!(
-                "the contact solve did not converge at {} position(s): s = {:?} m",
-                result.unconverged_at.len(),
-                result.unconverged_at
-            )
-        };
-        return Err(RunFailed(format!("not converged: {why}")).into());
+    match run.failure {
+        Some(msg) => Err(RunFailed(msg).into()),
+        None => Ok(()),
     }
-    Ok(())
-}
-
-fn summarize(
-    problem: &Problem,
-    pair: &GearPair,
-    r: &CoupledResult,
-    tehl: &ProblemTehl,
-    threads: usize,
-    started: std::time::Instant,
-) -> Summary {
-    let pos = &r.positions;
-    let m = CoupledMetrics::of(
-        r,
-        pair,
-        problem.lubricant.temperature,
-        problem.lubricant.scuffing_temperature,
-    );
-    let mut warnings = Vec::new();
-    let negative = pos
-        .iter()
-        .filter(|p| p.force > 0.0 && p.h_min < 0.0)
-        .count();
-    if negative > 0 {
-        warnings.push(format!(
-            "negative minimum film at {negative} of {} positions (mixed regime not resolved by \
-             the line model at this grid: the surfaces interpenetrate there; friction and load \
-             ratio are not trustworthy there)",
-            pos.len()
-        ));
-    }
-    if !r.damping_limited_at.is_empty() {
-        warnings.push(format!(
-            "C_m limited to {:.3e} N s/m (RK4 stability) at s = {:?} m",
-            r.damping_limit, r.damping_limited_at
-        ));
-    }
-    if !r.kept_previous_at.is_empty() {
-        warnings.push(format!(
-            "contact solve failed in the last pass at s = {:?} m; the previous pass's converged \
-             result (a load within the coupling residual) was used there",
-            r.kept_previous_at
-        ));
-    }
-    if !r.unconverged_at.is_empty() {
-        warnings.push(format!(
-            "contact solve not converged at s = {:?} m",
-            r.unconverged_at
-        ));
-    }
-    let settings = RunSettings {
-        model: tehl.name(),
-        nodes: tehl.nodes().0,
-        nodes_y: tehl.nodes().1,
-        positions: pos.len(),
-        coupling_tolerance: problem.solver.coupling_tolerance,
-        max_iterations: r.iterations.max(problem.solver.max_iterations),
-        thermal: pos.iter().any(|p| p.thermal_iterations > 0),
-        rheology: match tehl.rheology() {
-            cimt::lubrication::Rheology::Newtonian => "newtonian",
-            cimt::lubrication::Rheology::ReeEyring => "ree_eyring",
-        },
-        texture: if tehl.textured() { "on" } else { "smooth" },
-        texture_motion: "stationary",
-        threads,
-    };
-    Summary {
-        converged: r.converged,
-        coupling_iterations: r.iterations,
-        residual_history: r.residual_history.clone(),
-        residual_converged: r.residual_converged,
-        periodic: r.dynamics.converged,
-        mean_friction: m.mean_friction,
-        mean_friction_force: m.mean_friction_force,
-        oloa_rms: m.oloa_rms,
-        loa_rms: m.loa_rms,
-        dmf_max: m.dmf_max,
-        dmf_mean: m.dmf_mean,
-        static_force: m.static_force,
-        damping_at: AtPoints::of(m.damping_at),
-        friction_at: AtPoints::of(m.friction_at),
-        contact_load_ratio_mean: m.contact_load_ratio_mean,
-        h_min_min: m.h_min_min,
-        flash_temperature_max: m.flash_temperature_max,
-        max_contact_temperature: m.max_contact_temperature,
-        scuffing_safety_min: m.scuffing_safety_min,
-        damping_limit: r.damping_limit,
-        damping_limited_at: r.damping_limited_at.clone(),
-        unconverged_at: r.unconverged_at.clone(),
-        kept_previous_at: r.kept_previous_at.clone(),
-        settings,
-        stage_seconds: Timing {
-            dynamics: r.stage_seconds.dynamics,
-            tehl: r.stage_seconds.contact,
-            tehl_cpu: r.stage_seconds.contact_cpu,
-            total: started.elapsed().as_secs_f64(),
-        },
-        seconds: started.elapsed().as_secs_f64(),
-        warnings,
-    }
-}
-
-/// `C_m` of the two tooth-pair slots at every time sample (the limited table value where the
-/// pair carries load, 0 where it does not), N s/m.
-fn pair_damping(r: &CoupledResult) -> [Vec<f64>; 2] {
-    let t = &r.dynamics.series;
-    [0, 1].map(|j| {
-        t.s[j]
-            .iter()
-            .zip(&t.force[j])
-            .map(|(&s, &f)| if f > 0.0 { r.table.eval(s).0 } else { 0.0 })
-            .collect()
-    })
 }
 
 fn write_positions(path: &Path, pos: &[PositionOutput]) -> anyhow::Result<()> {

@@ -105,7 +105,7 @@ impl PositionOutput {
 /// The figures of one TEHL solve per unit face width (line model, strip model), from which
 /// [`PositionOutput::of_solve`] builds the loop's output.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct SolveFigures {
+pub struct SolveFigures {
     /// Friction force per width, N/m.
     pub friction: f64,
     /// Friction coefficient.

@@ -10,20 +10,8 @@ use crate::lubrication::{CouetteScheme, FftLineDeformation, Lubricant, Rheology}
 use crate::problem::Problem;
 use crate::texture::TextureSpec;
 
-use super::contact_model::{ContactModel, PositionInput, PositionOutput, SolveFigures};
-
-/// Mixing of the temperature update of the thermal coupling of a gear contact (also `cimt
-/// ehl`'s): the damped step of the Anderson-accelerated fixed point
-/// ([`crate::lubrication::thermal::couple_temperature`]). Chosen under the former damped-only
-/// scheme, where the library default 0.7 oscillated at the sliding-dominated ends A and E of
-/// the paper case; with the acceleration the paper case converges at every position in at
-/// most 11 iterations on its last pass (was 14).
-pub const THERMAL_RELAXATION: f64 = 0.3;
-/// Convergence of the thermal coupling per position, K (tighter than the library's 0.2 K:
-/// the coupled loop compares mesh forces to 1e-5).
-pub const THERMAL_TOLERANCE: f64 = 0.05;
-/// Maximum thermal coupling iterations per position solve.
-pub const THERMAL_MAX_ITERATIONS: usize = 60;
+use super::contact_model::{ContactModel, PositionInput, PositionOutput};
+use super::tehl::{TehlSolve, TehlState, thermal_settings};
 
 /// Switches of the line TEHL model (the `cimt ehl` switches).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -38,6 +26,12 @@ pub struct LineTehlOptions {
     pub newtonian: bool,
     /// Seed of random textures (pinion; the gear flank uses seed + 1).
     pub seed: u64,
+    /// Newton iteration limit per grid level of each EHL solve (None: the solver's default,
+    /// 80 for the line model, 60 for the strip model; `[solver] ehl_max_iterations`).
+    pub max_iterations: Option<usize>,
+    /// Newton tolerance on the dimensionless pressure update p / p_H (None: the solver's
+    /// default, 1e-9 line, 1e-8 strip; `[solver] pressure_tolerance`).
+    pub pressure_tolerance: Option<f64>,
 }
 
 impl LineTehlOptions {
@@ -50,6 +44,8 @@ impl LineTehlOptions {
             isothermal: problem.solver.isothermal,
             newtonian: problem.solver.newtonian,
             seed: 1,
+            max_iterations: problem.solver.ehl_max_iterations,
+            pressure_tolerance: problem.solver.pressure_tolerance,
         }
     }
 }
@@ -109,16 +105,8 @@ impl FlankProfile {
     }
 }
 
-/// The warm state of one position: the last EHL solution and the film temperature rise.
-#[derive(Debug, Clone)]
-pub struct LineTehlState {
-    line: LineSolution,
-    temperature_rise: Vec<f64>,
-    /// Hertz half-width of the solve that made this state, m: later solves from it keep its
-    /// physical grid (nodes at the same flank coordinates, so the sampled texture is the
-    /// same whatever the load).
-    half_width: f64,
-}
+/// The warm state of one position of the line model.
+pub type LineTehlState = TehlState<LineSolution>;
 
 /// The line model (x only; the texture is a profile across the face width, each flank's
 /// profile generated on the solver grid and superposed into one stationary composite) of a
@@ -141,8 +129,11 @@ impl LineTehl {
     /// Builds the model of `problem` (a gear problem) with `options`.
     pub fn new(problem: &Problem, options: LineTehlOptions) -> Result<Self> {
         let textured = !options.smooth && problem.texture.spec != TextureSpec::Smooth;
+        let defaults = LineSolverSettings::default();
         let settings = LineSolverSettings {
             nodes: options.nodes,
+            max_iterations: options.max_iterations.unwrap_or(defaults.max_iterations),
+            tolerance: options.pressure_tolerance.unwrap_or(defaults.tolerance),
             x_start: -problem.solver.domain_inlet,
             x_end: problem.solver.domain_outlet,
             rheology: if options.newtonian {
@@ -155,7 +146,7 @@ impl LineTehl {
             } else {
                 CouetteScheme::SecondOrder
             },
-            ..LineSolverSettings::default()
+            ..defaults
         };
         settings.validate()?;
         let e_reduced = problem.reduced_modulus()?;
@@ -207,22 +198,39 @@ impl LineTehl {
         self.textured
     }
 
-    fn thermal(&self) -> ThermalSettings {
-        ThermalSettings {
-            solid1: self.solids[0],
-            solid2: self.solids[1],
-            max_iterations: THERMAL_MAX_ITERATIONS,
-            relaxation: THERMAL_RELAXATION,
-            tolerance: THERMAL_TOLERANCE,
-            ..ThermalSettings::default()
+    /// The options the model was built with.
+    pub fn options(&self) -> &LineTehlOptions {
+        &self.options
+    }
+
+    /// The flash-temperature coupling settings of every position ([`thermal_settings`]).
+    pub fn thermal(&self) -> ThermalSettings {
+        thermal_settings(self.solids)
+    }
+
+    /// The composite texture `delta` (m) at the flank coordinates `x` (m); empty when smooth.
+    pub fn composite_texture(&self, x: &[f64]) -> Vec<f64> {
+        match &self.profile {
+            Some(f) => f.composite(x),
+            None => Vec::new(),
         }
+    }
+
+    /// Solves the position `input`, warm-started from `warm` (the previous pass at the same
+    /// position) when given, and retried cold when a warm start fails.
+    pub fn solve_position(
+        &self,
+        input: &PositionInput,
+        warm: Option<&LineTehlState>,
+    ) -> Result<TehlSolve<LineSolution>> {
+        TehlSolve::with_cold_retry(warm, |w| self.solve_once(input, w))
     }
 
     fn solve_once(
         &self,
         input: &PositionInput,
         warm: Option<&LineTehlState>,
-    ) -> Result<(LineSolution, Vec<f64>, f64, usize, bool, f64)> {
+    ) -> Result<TehlSolve<LineSolution>> {
         let contact = LineContact {
             load_per_length: input.force / input.face_width,
             radius: input.radius,
@@ -244,37 +252,46 @@ impl LineTehl {
             x_end: self.settings.x_end * b_grid / b,
             ..self.settings.clone()
         };
-        let texture = match &self.profile {
-            Some(f) => {
-                let x: Vec<f64> = (0..n)
-                    .map(|i| (settings.x_start + i as f64 * settings.dx()) * b)
-                    .collect();
-                f.composite(&x)
-            }
-            None => Vec::new(),
-        };
+        let x: Vec<f64> = (0..n)
+            .map(|i| (settings.x_start + i as f64 * settings.dx()) * b)
+            .collect();
+        let texture = self.composite_texture(&x);
         let mut lp = LineProblem {
             texture,
             ..LineProblem::smooth(contact.clone())
         };
         let mut def = FftLineDeformation::hertzian(n, settings.dx())?;
+        let mut ramp_steps = None;
         let start = match warm {
             Some(w) => {
                 if !self.options.isothermal {
                     lp.temperature_rise = w.temperature_rise.clone();
                 }
-                Some(w.line.clone())
+                Some(w.solution.clone())
             }
             None if self.textured => {
-                let (sol, _) = amplitude_ramp(&lp, &settings, &mut def)?;
+                let (sol, steps) = amplitude_ramp(&lp, &settings, &mut def)?;
+                ramp_steps = Some(steps);
                 sol.converged().then_some(sol)
             }
             None => None,
         };
         if self.options.isothermal {
             let sol = line::solve(&lp, &settings, &mut def, start.as_ref())?;
-            let ok = sol.converged();
-            return Ok((sol, vec![0.0; n], 0.0, 0, ok, b_grid));
+            let converged = sol.converged();
+            return Ok(TehlSolve {
+                solution: sol,
+                film_temperature_rise: vec![0.0; n],
+                surface_temperature_rise: Vec::new(),
+                flash_temperature_max: 0.0,
+                max_contact_temperature: None,
+                thermal_iterations: 0,
+                thermal_last_change: None,
+                ramp_steps,
+                converged,
+                half_width: b_grid,
+                warm: warm.is_some(),
+            });
         }
         let t = solve_thermal_line_with(&lp, &settings, &self.thermal(), &mut def, start.as_ref())?;
         let flash = t
@@ -282,14 +299,19 @@ impl LineTehl {
             .iter()
             .cloned()
             .fold(0.0, f64::max);
-        Ok((
-            t.line,
-            t.film_temperature_rise,
-            flash,
-            t.iterations,
-            t.converged,
-            b_grid,
-        ))
+        Ok(TehlSolve {
+            solution: t.line,
+            film_temperature_rise: t.film_temperature_rise,
+            surface_temperature_rise: t.surface_temperature_rise,
+            flash_temperature_max: flash,
+            max_contact_temperature: Some(t.max_contact_temperature),
+            thermal_iterations: t.iterations,
+            thermal_last_change: Some(t.last_change),
+            ramp_steps,
+            converged: t.converged,
+            half_width: b_grid,
+            warm: warm.is_some(),
+        })
     }
 }
 
@@ -302,48 +324,14 @@ impl ContactModel for LineTehl {
         warm: Option<&LineTehlState>,
     ) -> Result<(PositionOutput, Option<LineTehlState>)> {
         let started = Instant::now();
-        let mut attempt = self.solve_once(input, warm)?;
-        if !attempt.4 && warm.is_some() {
-            // A warm start from another load can fail where a cold start does not.
-            let cold = self.solve_once(input, None)?;
-            if cold.4 {
-                attempt = cold;
-            }
-        }
-        let (sol, rise, flash, thermal_iterations, converged, half_width) = attempt;
-        let out = PositionOutput::of_solve(
+        let solve = self.solve_position(input, warm)?;
+        let out = solve.output(
             input,
-            &SolveFigures {
-                friction: sol.friction_force,
-                mu: sol.friction_coefficient,
-                c_m: sol.damping,
-                f_s: sol.sliding_friction,
-                f_r: sol.rolling_friction,
-                h_central: sol.central_film,
-                h_min: sol.min_film,
-                p_max: sol.peak_pressure,
-                contact_load_ratio: sol.contact_load_ratio,
-                iterations: sol.iterations,
-                status: sol.status,
-                residual: sol.residual,
-            },
-            converged,
             self.options.isothermal,
-            flash,
             self.temperature,
-            thermal_iterations,
             started.elapsed().as_secs_f64(),
         );
-        let state = if converged {
-            Some(LineTehlState {
-                line: sol,
-                temperature_rise: rise,
-                half_width,
-            })
-        } else {
-            None
-        };
-        Ok((out, state))
+        Ok((out, solve.state()))
     }
 
     fn bulk_temperature(&self) -> f64 {

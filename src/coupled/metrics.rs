@@ -5,6 +5,7 @@ use serde::Serialize;
 
 use crate::error::{CimtError, Result};
 use crate::gear::{FrictionModel, GearDynamics, GearPair};
+use crate::lubrication::iso_scuffing::scuffing_safety;
 use crate::problem::Problem;
 
 use super::contact_model::PositionOutput;
@@ -110,9 +111,11 @@ impl CoupledMetrics {
                 .map(|p| p.flash_temperature_max)
                 .fold(0.0, f64::max),
             max_contact_temperature: t_max,
-            scuffing_safety_min: Some(
-                (scuffing_temperature - bulk_temperature) / (t_max - bulk_temperature),
-            )
+            scuffing_safety_min: Some(scuffing_safety(
+                scuffing_temperature,
+                bulk_temperature,
+                t_max,
+            ))
             .filter(|v| v.is_finite()),
             damping_at: at_points(pair, pos, |p| p.c_m),
             friction_at: at_points(pair, pos, |p| p.mu),

@@ -25,11 +25,10 @@ mod problem_tehl;
 mod simulation;
 mod strip_tehl;
 pub mod sweep;
+mod tehl;
 
-pub use contact_model::{ContactModel, FixedFriction, PositionInput, PositionOutput};
-pub use line_tehl::{
-    LineTehl, LineTehlOptions, THERMAL_MAX_ITERATIONS, THERMAL_RELAXATION, THERMAL_TOLERANCE,
-};
+pub use contact_model::{ContactModel, FixedFriction, PositionInput, PositionOutput, SolveFigures};
+pub use line_tehl::{LineTehl, LineTehlOptions, LineTehlState};
 pub use metrics::{CoupledMetrics, coupled_settings, simulate_problem};
 pub use problem_tehl::{ProblemTehl, ProblemTehlState};
 pub use simulation::{
@@ -37,3 +36,7 @@ pub use simulation::{
     simulate_coupled,
 };
 pub use strip_tehl::{StripTehl, StripTehlState, strip_period};
+pub use tehl::{
+    THERMAL_MAX_ITERATIONS, THERMAL_RELAXATION, THERMAL_TOLERANCE, TehlSolution, TehlSolve,
+    TehlState, thermal_settings,
+};

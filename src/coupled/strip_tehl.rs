@@ -16,10 +16,9 @@ use crate::lubrication::{CouetteScheme, Lubricant, Rheology};
 use crate::problem::Problem;
 use crate::texture::TextureSpec;
 
-use super::contact_model::{ContactModel, PositionInput, PositionOutput, SolveFigures};
-use super::line_tehl::{
-    LineTehlOptions, THERMAL_MAX_ITERATIONS, THERMAL_RELAXATION, THERMAL_TOLERANCE,
-};
+use super::contact_model::{ContactModel, PositionInput, PositionOutput};
+use super::line_tehl::LineTehlOptions;
+use super::tehl::{TehlSolve, TehlState, thermal_settings};
 
 /// Samples per texture period along x of the flank maps (linear interpolation).
 const SAMPLES_PER_PERIOD: f64 = 64.0;
@@ -113,14 +112,8 @@ pub fn strip_period(spec: &TextureSpec) -> Option<f64> {
     }
 }
 
-/// The warm state of one position.
-#[derive(Debug, Clone)]
-pub struct StripTehlState {
-    area: AreaSolution,
-    temperature_rise: Vec<f64>,
-    /// Hertz half-width of the solve that made this state (its physical grid is kept), m.
-    half_width: f64,
-}
+/// The warm state of one position of the strip model.
+pub type StripTehlState = TehlState<AreaSolution>;
 
 /// The strip model of a gear problem (see the module docs): `[solver] nx` by `ny` nodes, the
 /// strip `strip_periods` y periods wide, the flanks' maps superposed into one stationary
@@ -144,8 +137,11 @@ impl StripTehl {
     pub fn new(problem: &Problem, options: LineTehlOptions) -> Result<Self> {
         let textured = !options.smooth && problem.texture.spec != TextureSpec::Smooth;
         let ny = problem.solver.ny;
+        let defaults = AreaSolverSettings::default();
         let settings = AreaSolverSettings {
             nx: options.nodes,
+            max_iterations: options.max_iterations.unwrap_or(defaults.max_iterations),
+            tolerance: options.pressure_tolerance.unwrap_or(defaults.tolerance),
             ny,
             x_start: -problem.solver.domain_inlet,
             x_end: problem.solver.domain_outlet,
@@ -160,7 +156,7 @@ impl StripTehl {
                 CouetteScheme::SecondOrder
             },
             cavitation: problem.solver.cavitation,
-            ..AreaSolverSettings::default()
+            ..defaults
         };
         let period = if textured {
             strip_period(&problem.texture.spec).ok_or_else(|| {
@@ -243,24 +239,31 @@ impl StripTehl {
         }
     }
 
-    /// The flash-temperature coupling settings of every position: the problem's solids,
-    /// [`THERMAL_MAX_ITERATIONS`], [`THERMAL_RELAXATION`], [`THERMAL_TOLERANCE`].
+    /// The flash-temperature coupling settings of every position ([`thermal_settings`]).
     pub fn thermal(&self) -> ThermalSettings {
-        ThermalSettings {
-            solid1: self.solids[0],
-            solid2: self.solids[1],
-            max_iterations: THERMAL_MAX_ITERATIONS,
-            relaxation: THERMAL_RELAXATION,
-            tolerance: THERMAL_TOLERANCE,
-            ..ThermalSettings::default()
-        }
+        thermal_settings(self.solids)
+    }
+
+    /// The options the model was built with.
+    pub fn options(&self) -> &LineTehlOptions {
+        &self.options
+    }
+
+    /// Solves the position `input`, warm-started from `warm` (the previous pass at the same
+    /// position) when given, and retried cold when a warm start fails.
+    pub fn solve_position(
+        &self,
+        input: &PositionInput,
+        warm: Option<&StripTehlState>,
+    ) -> Result<TehlSolve<AreaSolution>> {
+        TehlSolve::with_cold_retry(warm, |w| self.solve_once(input, w))
     }
 
     fn solve_once(
         &self,
         input: &PositionInput,
         warm: Option<&StripTehlState>,
-    ) -> Result<(AreaSolution, Vec<f64>, f64, usize, bool, f64)> {
+    ) -> Result<TehlSolve<AreaSolution>> {
         let line = crate::lubrication::LineContact {
             load_per_length: input.force / input.face_width,
             radius: input.radius,
@@ -285,15 +288,17 @@ impl StripTehl {
             texture,
             ..AreaProblem::smooth(contact)
         };
+        let mut ramp_steps = None;
         let start = match warm {
             Some(w) => {
                 if !self.options.isothermal {
                     problem.temperature_rise = w.temperature_rise.clone();
                 }
-                Some(w.area.clone())
+                Some(w.solution.clone())
             }
             None if self.textured => {
-                let (sol, _) = amplitude_ramp(&mut solver, &problem)?;
+                let (sol, steps) = amplitude_ramp(&mut solver, &problem)?;
+                ramp_steps = Some(steps);
                 sol.converged().then_some(sol)
             }
             None => None,
@@ -301,8 +306,20 @@ impl StripTehl {
         let n = settings.nx * settings.ny;
         if self.options.isothermal {
             let sol = solver.solve(&problem, start.as_ref())?;
-            let ok = sol.converged();
-            return Ok((sol, vec![0.0; n], 0.0, 0, ok, b_grid));
+            let converged = sol.converged();
+            return Ok(TehlSolve {
+                solution: sol,
+                film_temperature_rise: vec![0.0; n],
+                surface_temperature_rise: Vec::new(),
+                flash_temperature_max: 0.0,
+                max_contact_temperature: None,
+                thermal_iterations: 0,
+                thermal_last_change: None,
+                ramp_steps,
+                converged,
+                half_width: b_grid,
+                warm: warm.is_some(),
+            });
         }
         let t = solve_thermal_area(&mut solver, &problem, &self.thermal(), start.as_ref())?;
         let flash = t
@@ -310,14 +327,19 @@ impl StripTehl {
             .iter()
             .cloned()
             .fold(0.0, f64::max);
-        Ok((
-            t.area,
-            t.film_temperature_rise,
-            flash,
-            t.iterations,
-            t.converged,
-            b_grid,
-        ))
+        Ok(TehlSolve {
+            solution: t.area,
+            film_temperature_rise: t.film_temperature_rise,
+            surface_temperature_rise: t.surface_temperature_rise,
+            flash_temperature_max: flash,
+            max_contact_temperature: Some(t.max_contact_temperature),
+            thermal_iterations: t.iterations,
+            thermal_last_change: Some(t.last_change),
+            ramp_steps,
+            converged: t.converged,
+            half_width: b_grid,
+            warm: warm.is_some(),
+        })
     }
 }
 
@@ -330,43 +352,14 @@ impl ContactModel for StripTehl {
         warm: Option<&StripTehlState>,
     ) -> Result<(PositionOutput, Option<StripTehlState>)> {
         let started = Instant::now();
-        let mut attempt = self.solve_once(input, warm)?;
-        if !attempt.4 && warm.is_some() {
-            let cold = self.solve_once(input, None)?;
-            if cold.4 {
-                attempt = cold;
-            }
-        }
-        let (sol, rise, flash, thermal_iterations, converged, half_width) = attempt;
-        let out = PositionOutput::of_solve(
+        let solve = self.solve_position(input, warm)?;
+        let out = solve.output(
             input,
-            &SolveFigures {
-                friction: sol.friction_force,
-                mu: sol.friction_coefficient,
-                c_m: sol.damping,
-                f_s: sol.sliding_friction,
-                f_r: sol.rolling_friction,
-                h_central: sol.central_film,
-                h_min: sol.min_film,
-                p_max: sol.peak_pressure,
-                contact_load_ratio: sol.contact_load_ratio,
-                iterations: sol.iterations,
-                status: sol.status,
-                residual: sol.residual,
-            },
-            converged,
             self.options.isothermal,
-            flash,
             self.temperature,
-            thermal_iterations,
             started.elapsed().as_secs_f64(),
         );
-        let state = converged.then_some(StripTehlState {
-            area: sol,
-            temperature_rise: rise,
-            half_width,
-        });
-        Ok((out, state))
+        Ok((out, solve.state()))
     }
 
     fn bulk_temperature(&self) -> f64 {

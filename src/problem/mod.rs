@@ -179,6 +179,18 @@ impl Problem {
         validate::warnings(self)
     }
 
+    /// Warnings about deprecated keys the file sets: they are accepted and have no effect.
+    pub fn deprecations(&self) -> Vec<String> {
+        let mut w = Vec::new();
+        if self.solver.load_tolerance.is_some() {
+            w.push(
+                "[solver] load_tolerance is deprecated and has no effect: the load balance is                  an equation of every EHL solver's Newton system, met to pressure_tolerance"
+                    .to_string(),
+            );
+        }
+        w
+    }
+
     /// True when the problem has a `[contact]` section (a single contact, no gear mesh).
     pub fn is_contact_problem(&self) -> bool {
         self.contact.is_some()

@@ -195,9 +195,12 @@ pub const FIELD_RANGES: &[FieldRange] = &[
     closed("solver.domain_inlet", 0.5, 50.0, "Hertz half-widths"),
     closed("solver.domain_outlet", 0.5, 50.0, "Hertz half-widths"),
     count("solver.strip_periods", 1.0, 64.0),
-    left_open("solver.pressure_tolerance", 0.0, 1.0e-2, "1"),
+    // The Newton tolerance on p / p_H: below 1e-13 round-off stops Newton before it does.
+    closed("solver.pressure_tolerance", 1.0e-13, 1.0e-2, "1"),
     left_open("solver.load_tolerance", 0.0, 1.0e-2, "1"),
-    count("solver.ehl_max_iterations", 1.0, 1.0e6),
+    // Newton steps per grid level: a converging solve takes 5-30; 10,000 steps of the largest
+    // grid would not finish in a day.
+    count("solver.ehl_max_iterations", 1.0, 1.0e4),
     left_open("solver.coupling_tolerance", 0.0, 0.1, "1"),
     count("solver.max_iterations", 1.0, 1000.0),
     count("solver.steps_per_mesh_period", 16.0, 1.0e5),

@@ -253,12 +253,20 @@ pub struct SolverSection {
     pub domain_outlet: f64,
     /// Strip model: texture wavelengths across the periodic y width. Default 4.
     pub strip_periods: usize,
-    /// TEHL pressure convergence: relative change of the pressure field per sweep. Default 1e-6.
-    pub pressure_tolerance: f64,
-    /// TEHL load balance: |integral p - load| / load. Default 1e-4.
-    pub load_tolerance: f64,
-    /// TEHL iteration limit per contact. Default 2000.
-    pub ehl_max_iterations: usize,
+    /// Newton tolerance of every EHL solve on the dimensionless pressure update p / p_H
+    /// (max over the nodes). Absent: the solver's own, 1e-9 for the line model and 1e-8 for
+    /// the strip and point models (whose Newton stops on an error estimate).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pressure_tolerance: Option<f64>,
+    /// Deprecated and ignored: the load balance is one equation of the Newton system of
+    /// every EHL solver, met to the pressure tolerance. Still accepted so that older problem
+    /// files load; a warning says it has no effect.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub load_tolerance: Option<f64>,
+    /// Newton iteration limit per grid level of every EHL solve. Absent: 80 for the line
+    /// model, 60 for the strip and point models (`cimt ehl --max-iterations` overrides it).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ehl_max_iterations: Option<usize>,
     /// Coupling loop tolerance: sum |F^k - F^(k-1)| / sum F^k over a mesh period
     /// (MODEL.md §5). Default 1e-5.
     pub coupling_tolerance: f64,
@@ -300,9 +308,9 @@ impl Default for SolverSection {
             domain_inlet: 4.0,
             domain_outlet: 2.0,
             strip_periods: 4,
-            pressure_tolerance: 1e-6,
-            load_tolerance: 1e-4,
-            ehl_max_iterations: 2000,
+            pressure_tolerance: None,
+            load_tolerance: None,
+            ehl_max_iterations: None,
             coupling_tolerance: 1e-5,
             max_iterations: 30,
             steps_per_mesh_period: 4000,

@@ -485,9 +485,15 @@ fn solver(s: &SolverSection) -> Result<()> {
     check("solver.domain_inlet", s.domain_inlet)?;
     check("solver.domain_outlet", s.domain_outlet)?;
     check("solver.strip_periods", n(s.strip_periods))?;
-    check("solver.pressure_tolerance", s.pressure_tolerance)?;
-    check("solver.load_tolerance", s.load_tolerance)?;
-    check("solver.ehl_max_iterations", n(s.ehl_max_iterations))?;
+    if let Some(v) = s.pressure_tolerance {
+        check("solver.pressure_tolerance", v)?;
+    }
+    if let Some(v) = s.load_tolerance {
+        check("solver.load_tolerance", v)?;
+    }
+    if let Some(v) = s.ehl_max_iterations {
+        check("solver.ehl_max_iterations", n(v))?;
+    }
     check("solver.coupling_tolerance", s.coupling_tolerance)?;
     check("solver.max_iterations", n(s.max_iterations))?;
     check("solver.steps_per_mesh_period", n(s.steps_per_mesh_period))?;

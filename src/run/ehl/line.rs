@@ -1,0 +1,510 @@
+//! `cimt ehl` with the line model: a gear position through the coupled loop's own
+//! [`LineTehl`] (cold, at the static load), a line `[contact]` on its own grid, or the
+//! moving-texture window of `--transient`.
+
+use std::time::Instant;
+
+use serde::Serialize;
+
+use crate::coupled::{LineTehl, LineTehlOptions, TehlSolve, thermal_settings};
+use crate::error::{CimtError, Result};
+use crate::lubrication::area::Cavitation;
+use crate::lubrication::line::{self, LineProblem, LineSolution, LineSolverSettings};
+use crate::lubrication::thermal::solve_thermal_line_with;
+use crate::lubrication::transient::{
+    self, MovingTexture, Spread, WindowResult, WindowSettings, amplitude_ramp,
+};
+use crate::lubrication::{CouetteScheme, FftLineDeformation, LimitingShear, Rheology};
+use crate::problem::Problem;
+
+use super::super::iso::{IsoNumbers, iso_numbers};
+use super::super::position::{Conditions, LoadSource, conditions};
+use super::window::{duration, flank_windows};
+use super::{EhlFields, EhlOptions, EhlReport, EhlRun, failure_message, finite, result_warnings};
+
+/// The JSON result of `cimt ehl` with the line model. Forces are for the whole tooth pair at a
+/// gear position (per-width results times the face width), per unit length for a
+/// `[contact]`.
+#[derive(Debug, Clone, Serialize)]
+pub struct LineReport {
+    /// The run converged (EHL, texture continuation, thermal coupling, every window step).
+    pub converged: bool,
+    /// Newton iterations of the last EHL solve.
+    pub iterations: usize,
+    /// Central film thickness (x = 0), m.
+    pub h_central: f64,
+    /// Minimum film thickness, m.
+    pub h_min: f64,
+    /// Peak pressure, Pa.
+    pub p_max: f64,
+    /// Load per unit face width w', N/m.
+    pub load: f64,
+    /// How the load was obtained.
+    pub load_source: LoadSource,
+    /// Friction force of the tooth pair (or per unit length), N (N/m), signed with u1 - u2.
+    pub friction: f64,
+    /// Friction coefficient.
+    pub mu: f64,
+    /// Viscous damping C_m, N s/m (per unit length: N s/m^2).
+    #[serde(rename = "C_m")]
+    pub c_m: f64,
+    /// Sliding friction F_s, N (N/m).
+    #[serde(rename = "F_s")]
+    pub f_s: f64,
+    /// Rolling friction F_r, N (N/m).
+    #[serde(rename = "F_r")]
+    pub f_r: f64,
+    /// Fraction of the load carried by asperity contact.
+    pub contact_load_ratio: f64,
+    /// Converged steps of the texture-amplitude continuation (null when smooth).
+    pub texture_ramp_steps: Option<usize>,
+    /// Thermal coupling iterations (null when isothermal).
+    pub thermal_iterations: Option<usize>,
+    /// Fixed-point residual of the thermal coupling, K: the max difference between the
+    /// temperature rise the last solve used and the rise its frictional heat implies (null:
+    /// isothermal).
+    pub thermal_last_change: Option<f64>,
+    /// Maximum surface flash temperature rise, K (null when isothermal).
+    pub flash_temperature_max: Option<f64>,
+    /// Maximum contact temperature, K (null when isothermal).
+    pub max_contact_temperature: Option<f64>,
+    /// (T_scuffing - T_inlet) / (T_max contact - T_inlet) (null when isothermal, or when there
+    /// is no temperature rise: pure rolling, infinite safety).
+    pub scuffing_safety: Option<f64>,
+    /// ISO/TS 6336-20 flash temperature (Blok, the standard's mu_m, load sharing X_Gamma) at
+    /// the same position, K (null for a `[contact]` problem).
+    pub iso_flash_temperature: Option<f64>,
+    /// ISO/TS 6336-20 maximum contact temperature theta_B,max = theta_M + theta_fl,max along
+    /// the path, K (null for a `[contact]` problem).
+    pub iso_contact_temperature_max: Option<f64>,
+    /// ISO/TS 6336-20 scuffing safety S_B = (theta_S - theta_oil) / (theta_B,max - theta_oil)
+    /// (null for a `[contact]` problem).
+    pub iso_scuffing_safety: Option<f64>,
+    /// Wall-clock time of the run, s.
+    pub seconds: f64,
+    /// LOA position, m from the pitch point (null for a `[contact]`).
+    pub s: Option<f64>,
+    /// Reduced radius of curvature, m.
+    pub radius: f64,
+    /// Pinion (body 1) surface speed, m/s.
+    pub u1: f64,
+    /// Gear (body 2) surface speed, m/s.
+    pub u2: f64,
+    /// Plane-strain combined modulus E', Pa.
+    pub e_reduced: f64,
+    /// Hertz half-width, m.
+    pub hertz_half_width: f64,
+    /// Hertz maximum pressure, Pa.
+    pub hertz_pressure: f64,
+    /// Grid nodes along x.
+    pub nodes: usize,
+    /// `"line"`.
+    pub model: &'static str,
+    /// `"ree_eyring"` or `"newtonian"`.
+    pub rheology: &'static str,
+    /// The limiting shear stress model.
+    pub limiting_shear: LimitingShear,
+    /// The thermal coupling was on.
+    pub thermal: bool,
+    /// `"on"` or `"smooth"`.
+    pub texture: &'static str,
+    /// `"moving"` (`--transient`) or `"stationary"`.
+    pub texture_motion: &'static str,
+    /// The time window of `--transient` (absent otherwise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub window: Option<WindowOut>,
+    /// Plain-language warnings about results that should not be trusted.
+    pub warnings: Vec<String>,
+}
+
+/// The main outputs of a solve or of a window statistic (units as in [`LineReport`]).
+#[derive(Debug, Clone, Serialize)]
+pub struct WindowStat {
+    /// Central film, m.
+    pub h_central: f64,
+    /// Minimum film, m.
+    pub h_min: f64,
+    /// Peak pressure, Pa.
+    pub p_max: f64,
+    /// Friction force, N (N/m).
+    pub friction: f64,
+    /// Friction coefficient.
+    pub mu: f64,
+    /// Damping C_m, N s/m (N s/m^2).
+    #[serde(rename = "C_m")]
+    pub c_m: f64,
+    /// Sliding friction F_s, N (N/m).
+    #[serde(rename = "F_s")]
+    pub f_s: f64,
+    /// Rolling friction F_r, N (N/m).
+    #[serde(rename = "F_r")]
+    pub f_r: f64,
+    /// Asperity load ratio.
+    pub contact_load_ratio: f64,
+}
+
+impl WindowStat {
+    /// The outputs of one solution, integrals times `width` (m; 1 per unit length).
+    pub fn of_solution(sol: &LineSolution, width: f64) -> Self {
+        WindowStat {
+            h_central: sol.central_film,
+            h_min: sol.min_film,
+            p_max: sol.peak_pressure,
+            friction: sol.friction_force * width,
+            mu: sol.friction_coefficient,
+            c_m: sol.damping * width,
+            f_s: sol.sliding_friction * width,
+            f_r: sol.rolling_friction * width,
+            contact_load_ratio: sol.contact_load_ratio,
+        }
+    }
+}
+
+/// The `--transient` window in the JSON.
+#[derive(Debug, Clone, Serialize)]
+pub struct WindowOut {
+    /// Time steps in the window.
+    pub steps: usize,
+    /// Window duration, s.
+    pub duration: f64,
+    /// Time step, s.
+    pub dt: f64,
+    /// Every step converged.
+    pub converged_all: bool,
+    /// Max relative discrete mass-balance error of a step.
+    pub mass_balance_error: f64,
+    /// Means over the window.
+    pub mean: WindowStat,
+    /// Minima over the window.
+    pub min: WindowStat,
+    /// Maxima over the window.
+    pub max: WindowStat,
+    /// Standard deviations over the window.
+    pub std: WindowStat,
+}
+
+impl WindowOut {
+    /// The window of `r`, integrals times `width` (m).
+    pub fn of(r: &WindowResult, width: f64) -> Self {
+        let stat = |f: fn(&Spread) -> f64| WindowStat {
+            h_central: f(&r.h_central),
+            h_min: f(&r.h_min),
+            p_max: f(&r.p_max),
+            friction: f(&r.friction) * width,
+            mu: f(&r.mu),
+            c_m: f(&r.c_m) * width,
+            f_s: f(&r.f_s) * width,
+            f_r: f(&r.f_r) * width,
+            contact_load_ratio: f(&r.contact_load_ratio),
+        };
+        WindowOut {
+            steps: r.steps.len(),
+            duration: r.duration,
+            dt: r.dt,
+            converged_all: r.converged_all,
+            mass_balance_error: r.mass_balance_error,
+            mean: stat(|s| s.mean),
+            min: stat(|s| s.min),
+            max: stat(|s| s.max),
+            std: stat(|s| s.std),
+        }
+    }
+}
+
+/// The model options of a line run (the coupled loop's [`LineTehlOptions`]).
+fn tehl_options(problem: &Problem, options: &EhlOptions, nodes: usize) -> LineTehlOptions {
+    LineTehlOptions {
+        nodes,
+        smooth: options.smooth,
+        isothermal: !options.thermal(problem),
+        newtonian: options.newtonian(problem),
+        seed: options.seed,
+        max_iterations: options.newton_limit(problem),
+        pressure_tolerance: problem.solver.pressure_tolerance,
+    }
+}
+
+/// The solver settings of a line `[contact]` and of the window (those [`LineTehl`] uses).
+fn solver_settings(problem: &Problem, o: &LineTehlOptions, textured: bool) -> LineSolverSettings {
+    let defaults = LineSolverSettings::default();
+    LineSolverSettings {
+        nodes: o.nodes,
+        x_start: -problem.solver.domain_inlet,
+        x_end: problem.solver.domain_outlet,
+        rheology: if o.newtonian {
+            Rheology::Newtonian
+        } else {
+            Rheology::ReeEyring
+        },
+        couette: if textured {
+            CouetteScheme::FirstOrder
+        } else {
+            CouetteScheme::SecondOrder
+        },
+        max_iterations: o.max_iterations.unwrap_or(defaults.max_iterations),
+        tolerance: o.pressure_tolerance.unwrap_or(defaults.tolerance),
+        ..defaults
+    }
+}
+
+/// A steady line `[contact]` (no flank path): the composite texture generated on the solver
+/// grid, reached by continuation in its amplitude, then the thermal coupling with the gear
+/// contacts' settings unless isothermal.
+fn solve_contact(
+    problem: &Problem,
+    cond: &Conditions,
+    o: &LineTehlOptions,
+    settings: &LineSolverSettings,
+    textured: bool,
+) -> Result<TehlSolve<LineSolution>> {
+    let b = cond.contact.hertz()?.half_width;
+    let n = settings.nodes;
+    let texture = if textured {
+        problem.composite_texture(n, settings.dx() * b, o.seed)?
+    } else {
+        Vec::new()
+    };
+    let lp = LineProblem {
+        texture,
+        ..LineProblem::smooth(cond.contact.clone())
+    };
+    let mut def = FftLineDeformation::hertzian(n, settings.dx())?;
+    let (start, ramp_steps) = if textured {
+        let (sol, steps) = amplitude_ramp(&lp, settings, &mut def)?;
+        (sol.converged().then_some(sol), Some(steps))
+    } else {
+        (None, None)
+    };
+    if o.isothermal {
+        let sol = line::solve(&lp, settings, &mut def, start.as_ref())?;
+        let converged = sol.converged();
+        return Ok(TehlSolve {
+            solution: sol,
+            film_temperature_rise: vec![0.0; n],
+            surface_temperature_rise: Vec::new(),
+            flash_temperature_max: 0.0,
+            max_contact_temperature: None,
+            thermal_iterations: 0,
+            thermal_last_change: None,
+            ramp_steps,
+            converged,
+            half_width: b,
+            warm: false,
+        });
+    }
+    let ts = thermal_settings(cond.solids);
+    let t = solve_thermal_line_with(&lp, settings, &ts, &mut def, start.as_ref())?;
+    let flash = t
+        .surface_temperature_rise
+        .iter()
+        .cloned()
+        .fold(0.0, f64::max);
+    Ok(TehlSolve {
+        solution: t.line,
+        film_temperature_rise: t.film_temperature_rise,
+        surface_temperature_rise: t.surface_temperature_rise,
+        flash_temperature_max: flash,
+        max_contact_temperature: Some(t.max_contact_temperature),
+        thermal_iterations: t.iterations,
+        thermal_last_change: Some(t.last_change),
+        ramp_steps,
+        converged: t.converged,
+        half_width: b,
+        warm: false,
+    })
+}
+
+/// The `--transient` window (isothermal): each flank's texture moves with its own surface
+/// speed over [`duration`], implicit Euler with one cell per step at the entrainment speed,
+/// from the steady solution at t = 0.
+fn solve_window(
+    problem: &Problem,
+    cond: &Conditions,
+    settings: &LineSolverSettings,
+    textured: bool,
+    seed: u64,
+) -> Result<WindowResult> {
+    let c = &cond.contact;
+    let b = c.hertz()?.half_width;
+    let domain = (settings.x_start * b, settings.x_end * b);
+    let dx = settings.dx() * b;
+    let ue = c.entrainment_speed();
+    let d = duration(problem, textured, [c.u1, c.u2], ue, domain.1 - domain.0);
+    let textures = if textured {
+        flank_windows(problem, [c.u1, c.u2], domain, dx, (1, dx, 0), d, seed)?
+            .into_iter()
+            .map(|f| MovingTexture {
+                profile: f.heights,
+                spacing: dx,
+                speed: f.speed,
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let ws = WindowSettings {
+        duration: Some(d),
+        ..WindowSettings::default()
+    };
+    let mut def = FftLineDeformation::hertzian(settings.nodes, settings.dx())?;
+    transient::solve_window(c, settings, &textures, &ws, &mut def)
+}
+
+/// Runs `cimt ehl` with the line model.
+pub(super) fn run_line(
+    problem: &Problem,
+    options: &EhlOptions,
+    started: Instant,
+) -> Result<EhlRun> {
+    if problem.solver.cavitation == Cavitation::MassConserving {
+        return Err(CimtError::invalid(
+            "solver.cavitation",
+            "\"mass-conserving\"",
+            "the line model has the Reynolds condition only: use --model strip, or cavitation \
+             = \"reynolds\"",
+        ));
+    }
+    let nodes = options.nx.unwrap_or(problem.solver.nx);
+    if nodes < 16 {
+        return Err(CimtError::invalid("nx", nodes, "must be >= 16"));
+    }
+    let cond = conditions(problem, options.at.as_deref())?;
+    let textured = options.textured(problem);
+    let o = tehl_options(problem, options, nodes);
+    let settings = solver_settings(problem, &o, textured);
+    settings.validate()?;
+    cond.contact.validate()?;
+    let hertz = cond.contact.hertz()?;
+    let width = cond.source.face_width.unwrap_or(1.0);
+
+    let mut window = None;
+    let solve = if options.transient {
+        let r = solve_window(problem, &cond, &settings, textured, options.seed)?;
+        let solve = TehlSolve {
+            solution: r.last.clone(),
+            film_temperature_rise: Vec::new(),
+            surface_temperature_rise: Vec::new(),
+            flash_temperature_max: 0.0,
+            max_contact_temperature: None,
+            thermal_iterations: 0,
+            thermal_last_change: None,
+            ramp_steps: textured.then_some(r.ramp_steps),
+            converged: r.converged_all && r.last.converged(),
+            half_width: hertz.half_width,
+            warm: false,
+        };
+        window = Some(r);
+        solve
+    } else if let Some(input) = cond.position {
+        LineTehl::new(problem, o)?.solve_position(&input, None)?
+    } else {
+        solve_contact(problem, &cond, &o, &settings, textured)?
+    };
+    let thermal = !o.isothermal;
+    let window_out = window.as_ref().map(|w| WindowOut::of(w, width));
+    let sol = &solve.solution;
+    // Headline outputs: the window means with --transient, else the single solve.
+    let head = match &window_out {
+        Some(w) => w.mean.clone(),
+        None => WindowStat::of_solution(sol, width),
+    };
+    let t_in = cond.contact.temperature;
+    let scuffing = solve.max_contact_temperature.and_then(|t| {
+        finite(crate::lubrication::iso_scuffing::scuffing_safety(
+            problem.lubricant.scuffing_temperature,
+            t_in,
+            t,
+        ))
+    });
+    // With --transient, the thinnest film of the window.
+    let h_min_worst = window_out.as_ref().map_or(head.h_min, |w| w.min.h_min);
+    let (iso, iso_warning) = iso_at(problem, cond.s());
+    let mut warnings = result_warnings(h_min_worst, head.c_m, cond.contact.u1, cond.contact.u2);
+    warnings.extend(iso_warning);
+    warnings.extend(problem.deprecations());
+    let failure = (!solve.converged).then(|| {
+        failure_message(
+            window.as_ref().filter(|w| !w.converged_all).map(|w| {
+                (
+                    w.steps.iter().filter(|s| !s.converged).count(),
+                    w.steps.len(),
+                    w.initial.converged(),
+                )
+            }),
+            true,
+            sol.converged(),
+            Some((
+                solve.thermal_iterations,
+                solve.thermal_last_change.unwrap_or(f64::NAN),
+            )),
+            (sol.status, sol.iterations, sol.residual),
+        )
+    });
+    let report = LineReport {
+        converged: solve.converged,
+        iterations: sol.iterations,
+        h_central: head.h_central,
+        h_min: head.h_min,
+        p_max: head.p_max,
+        load: cond.contact.load_per_length,
+        load_source: cond.source.clone(),
+        friction: head.friction,
+        mu: head.mu,
+        c_m: head.c_m,
+        f_s: head.f_s,
+        f_r: head.f_r,
+        contact_load_ratio: head.contact_load_ratio,
+        texture_ramp_steps: if textured { solve.ramp_steps } else { None },
+        thermal_iterations: thermal.then_some(solve.thermal_iterations),
+        thermal_last_change: solve.thermal_last_change,
+        flash_temperature_max: thermal.then_some(solve.flash_temperature_max),
+        max_contact_temperature: solve.max_contact_temperature,
+        scuffing_safety: scuffing,
+        iso_flash_temperature: iso.as_ref().map(|n| n.flash),
+        iso_contact_temperature_max: iso.as_ref().map(|n| n.contact_max),
+        iso_scuffing_safety: iso.as_ref().and_then(|n| finite(n.safety)),
+        seconds: started.elapsed().as_secs_f64(),
+        s: cond.s(),
+        radius: cond.contact.radius,
+        u1: cond.contact.u1,
+        u2: cond.contact.u2,
+        e_reduced: cond.contact.e_reduced,
+        hertz_half_width: hertz.half_width,
+        hertz_pressure: hertz.max_pressure,
+        nodes,
+        model: "line",
+        rheology: if o.newtonian {
+            "newtonian"
+        } else {
+            "ree_eyring"
+        },
+        limiting_shear: cond.contact.lubricant.limiting_shear,
+        thermal,
+        texture: if textured { "on" } else { "smooth" },
+        texture_motion: if options.transient {
+            "moving"
+        } else {
+            "stationary"
+        },
+        window: window_out,
+        warnings,
+    };
+    let rise = (!solve.surface_temperature_rise.is_empty())
+        .then(|| solve.surface_temperature_rise.clone());
+    Ok(EhlRun {
+        report: EhlReport::Line(report),
+        fields: EhlFields::Line(solve.solution, rise),
+        failure,
+    })
+}
+
+/// The ISO/TS 6336-20 rating at `s` (None for a `[contact]`), or a warning why there is none.
+pub(super) fn iso_at(problem: &Problem, s: Option<f64>) -> (Option<IsoNumbers>, Option<String>) {
+    match s {
+        Some(s) => match iso_numbers(problem, s) {
+            Ok(n) => (Some(n), None),
+            Err(e) => (None, Some(format!("no ISO/TS 6336-20 rating: {e}"))),
+        },
+        None => (None, None),
+    }
+}

@@ -1,0 +1,83 @@
+//! The moving-texture time window of `cimt ehl --transient`, shared by the line and area
+//! models: how long the window lasts, and each textured flank's heights over the flank
+//! coordinates that pass the domain in that time.
+
+use crate::error::Result;
+use crate::problem::Problem;
+
+/// Window duration, s: the time the slowest textured flank needs to carry one profile period
+/// past the contact (a flank at rest is floored at 1e-3 `u_e`), or one transit of the domain
+/// of length `domain` (m) at the entrainment speed `u_e` (m/s) for dimples, other patterns
+/// and smooth pairs. `u` are the surface speeds of the pinion and the gear, m/s.
+pub(crate) fn duration(
+    problem: &Problem,
+    textured: bool,
+    u: [f64; 2],
+    ue: f64,
+    domain: f64,
+) -> f64 {
+    let (p_on, g_on) = problem.textured_flanks();
+    let pass = |len: f64, u: f64| len / u.abs().max(1e-3 * ue);
+    match problem.texture.spec.profile_period().filter(|_| textured) {
+        Some(l) => [(p_on, u[0]), (g_on, u[1])]
+            .iter()
+            .filter(|f| f.0)
+            .map(|f| pass(l, f.1))
+            .fold(0.0, f64::max),
+        None => pass(domain, ue),
+    }
+}
+
+/// One textured flank's heights for a window: `nx` columns at the solver spacing by `ny`
+/// rows, row-major, moving at `speed` (m/s).
+pub(crate) struct FlankWindow {
+    /// Heights, m, row-major `(ny, nx)`.
+    pub heights: Vec<f64>,
+    /// Columns.
+    pub nx: usize,
+    /// Surface speed of the flank, m/s.
+    pub speed: f64,
+}
+
+/// The textured flanks (pinion `seed` at `u[0]`, gear `seed + 1` at `u[1]`) for a window of
+/// `duration` s over the domain `[x0, x1]` (m): each generated at spacing `dx` (m) over the
+/// flank coordinates that pass the domain in that time and on `ny` rows at spacing `dy` (m),
+/// stored rotated so that the periodic seam stays outside the range the window samples (rows
+/// shifted by `j0`, the index of the first solver row).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn flank_windows(
+    problem: &Problem,
+    u: [f64; 2],
+    (x0, x1): (f64, f64),
+    dx: f64,
+    (ny, dy, j0): (usize, f64, i64),
+    duration: f64,
+    seed: u64,
+) -> Result<Vec<FlankWindow>> {
+    let (p, g) = problem.textured_flanks();
+    let mut out = Vec::new();
+    for (on, sd, speed) in [(p, seed, u[0]), (g, seed.wrapping_add(1), u[1])] {
+        if !on {
+            continue;
+        }
+        let lo = x0 - (speed * duration).max(0.0);
+        let hi = x1 - (speed * duration).min(0.0);
+        let i0 = (lo / dx).floor() as i64 - 2;
+        let len = ((hi - lo) / dx).ceil() as usize + 5;
+        let surf = problem.texture.spec.generate(len, ny, dx, dy, sd)?;
+        let mut heights = vec![0.0; len * ny];
+        for k in 0..ny {
+            let row = (k as i64 + j0).rem_euclid(ny as i64) as usize;
+            for m in 0..len {
+                let col = (m as i64 + i0).rem_euclid(len as i64) as usize;
+                heights[row * len + col] = surf.heights[k * len + m];
+            }
+        }
+        out.push(FlankWindow {
+            heights,
+            nx: len,
+            speed,
+        });
+    }
+    Ok(out)
+}

@@ -1,0 +1,388 @@
+//! `cimt simulate`'s run: the coupled gear–TEHL loop of Fig. 3 on a gear problem with its
+//! TEHL model (`[solver] model`), on a thread pool of its own, and the summary that
+//! `summary.json` holds.
+
+use serde::Serialize;
+
+use crate::coupled::{
+    CoupledMetrics, CoupledProgress, CoupledResult, LineTehlOptions, ProblemTehl, coupled_settings,
+    simulate_coupled,
+};
+use crate::error::{CimtError, Result};
+use crate::gear::{FrictionModel, GearDynamics, GearPair};
+use crate::problem::Problem;
+
+/// The choices of one `cimt simulate` run (the command-line switches).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimulateOptions {
+    /// Grid nodes along x of each position solve (None: `[solver] nx`).
+    pub nx: Option<usize>,
+    /// Contact positions along the path (None: `[solver] ehl_positions`).
+    pub positions: Option<usize>,
+    /// Coupling iteration limit (None: `[solver] max_iterations`).
+    pub max_iterations: Option<usize>,
+    /// Textures off.
+    pub smooth: bool,
+    /// Thermal model off (also `[solver] isothermal`).
+    pub isothermal: bool,
+    /// Newtonian film (also `[solver] newtonian`).
+    pub newtonian: bool,
+    /// Seed of random textures (pinion; the gear flank uses seed + 1).
+    pub seed: u64,
+    /// Worker threads (None: rayon's default, all cores).
+    pub threads: Option<usize>,
+}
+
+impl Default for SimulateOptions {
+    fn default() -> Self {
+        SimulateOptions {
+            nx: None,
+            positions: None,
+            max_iterations: None,
+            smooth: false,
+            isothermal: false,
+            newtonian: false,
+            seed: 1,
+            threads: None,
+        }
+    }
+}
+
+/// A finished coupled run.
+#[derive(Debug, Clone)]
+pub struct SimulateRun {
+    /// What `summary.json` holds.
+    pub summary: Summary,
+    /// The coupled result (positions, last dynamics run, friction table).
+    pub result: CoupledResult,
+    /// `C_m` of the two tooth-pair slots at every time sample of the last dynamics run, N s/m.
+    pub pair_damping: [Vec<f64>; 2],
+    /// Why the run did not converge (None when it did).
+    pub failure: Option<String>,
+}
+
+/// Runs the coupled simulation of the gear problem `problem` with `options`, reporting each
+/// event to `progress`.
+///
+/// Errors: a `[contact]` problem, or options out of range, name the field or option.
+pub fn run_simulate(
+    problem: &Problem,
+    options: &SimulateOptions,
+    progress: &(dyn Fn(CoupledProgress) + Sync),
+) -> Result<SimulateRun> {
+    let started = std::time::Instant::now();
+    if problem.is_contact_problem() {
+        return Err(CimtError::invalid(
+            "contact",
+            "a [contact] section",
+            "cimt simulate needs a gear problem; this file has a [contact] section (use cimt \
+             ehl)",
+        ));
+    }
+    let nodes = options.nx.unwrap_or(problem.solver.nx);
+    if nodes < 16 {
+        return Err(CimtError::invalid("nx", nodes, "must be >= 16"));
+    }
+    let positions = options.positions.unwrap_or(problem.solver.ehl_positions);
+    if positions < 2 {
+        return Err(CimtError::invalid("positions", positions, "must be >= 2"));
+    }
+    let max_iterations = options
+        .max_iterations
+        .unwrap_or(problem.solver.max_iterations);
+    if max_iterations == 0 {
+        return Err(CimtError::invalid("max_iterations", 0, "must be >= 1"));
+    }
+    if options.threads == Some(0) {
+        return Err(CimtError::invalid("threads", 0, "must be >= 1"));
+    }
+    let tehl_options = LineTehlOptions {
+        nodes,
+        smooth: options.smooth,
+        isothermal: options.isothermal || problem.solver.isothermal,
+        newtonian: options.newtonian || problem.solver.newtonian,
+        seed: options.seed,
+        max_iterations: problem.solver.ehl_max_iterations,
+        pressure_tolerance: problem.solver.pressure_tolerance,
+    };
+    let tehl = ProblemTehl::new(problem, tehl_options)?;
+    let pair = GearPair::new(problem.gear_pair_spec()?)?;
+    let model = GearDynamics::new(pair.clone(), problem.dynamics_spec(FrictionModel::None)?)?;
+    let mut settings = coupled_settings(problem);
+    settings.positions = positions;
+    settings.max_iterations = max_iterations;
+    let threads = options.threads.unwrap_or_else(rayon::current_num_threads);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| CimtError::Numerical(format!("building the thread pool: {e}")))?;
+    let result = pool.install(|| simulate_coupled(&model, &tehl, &settings, progress))?;
+    let summary = summarize(problem, &pair, &result, &tehl, threads, started);
+    let failure = (!summary.converged).then(|| {
+        let why = if !result.residual_converged {
+            format!(
+                "the coupling residual stayed above {:.1e} after {} iterations (last {:.2e})",
+                settings.tolerance,
+                result.iterations,
+                result.residual_history.last().copied().unwrap_or(f64::NAN)
+            )
+        } else if !result.dynamics.converged {
+            "the last dynamics run did not become periodic".to_string()
+        } else {
+            format!(
+                "the contact solve did not converge at {} position(s): s = {:?} m",
+                result.unconverged_at.len(),
+                result.unconverged_at
+            )
+        };
+        format!("not converged: {why}")
+    });
+    let pair_damping = pair_damping(&result);
+    Ok(SimulateRun {
+        summary,
+        result,
+        pair_damping,
+        failure,
+    })
+}
+
+/// Values at the points A–E.
+#[derive(Debug, Clone, Copy, Serialize)]
+#[allow(non_snake_case)]
+pub struct AtPoints {
+    /// At A (start of the path).
+    pub A: f64,
+    /// At B.
+    pub B: f64,
+    /// At C (the pitch point).
+    pub C: f64,
+    /// At D.
+    pub D: f64,
+    /// At E (end of the path).
+    pub E: f64,
+}
+
+/// Stage timing in summary.json.
+#[derive(Debug, Clone, Serialize)]
+pub struct Timing {
+    /// Dynamics integration, s.
+    pub dynamics: f64,
+    /// TEHL position solves (wall clock), s.
+    pub tehl: f64,
+    /// TEHL position solves summed over threads, s.
+    pub tehl_cpu: f64,
+    /// The whole run, s.
+    pub total: f64,
+}
+
+/// Settings echoed in summary.json.
+#[derive(Debug, Clone, Serialize)]
+pub struct RunSettings {
+    /// `"line"` or `"strip"`.
+    pub model: &'static str,
+    /// Grid nodes along x.
+    pub nodes: usize,
+    /// Strip model: nodes across the strip (1 for the line model).
+    pub nodes_y: usize,
+    /// Contact positions along the path.
+    pub positions: usize,
+    /// Tolerance of Eq. 1's residual.
+    pub coupling_tolerance: f64,
+    /// Coupling iteration limit.
+    pub max_iterations: usize,
+    /// The thermal coupling was on.
+    pub thermal: bool,
+    /// `"ree_eyring"` or `"newtonian"`.
+    pub rheology: &'static str,
+    /// `"on"` or `"smooth"`.
+    pub texture: &'static str,
+    /// `"stationary"` (the composite of both flanks fixed in flank coordinates).
+    pub texture_motion: &'static str,
+    /// Worker threads.
+    pub threads: usize,
+}
+
+/// `summary.json` of `cimt simulate`.
+#[derive(Debug, Clone, Serialize)]
+pub struct Summary {
+    /// The run converged (coupling residual, periodic dynamics, every position).
+    pub converged: bool,
+    /// Contact-model passes.
+    pub coupling_iterations: usize,
+    /// Eq. 1's residual after each pass.
+    pub residual_history: Vec<f64>,
+    /// The residual fell below the tolerance.
+    pub residual_converged: bool,
+    /// The last dynamics run reached the periodic steady state.
+    pub periodic: bool,
+    /// Mean |mu| over the positions (uniform in s: the time mean along a pair's path).
+    pub mean_friction: f64,
+    /// Mean |friction force| of a pair over the positions, N.
+    pub mean_friction_force: f64,
+    /// RMS of the pinion's off-line-of-action displacement, m.
+    pub oloa_rms: f64,
+    /// RMS of the pinion's line-of-action displacement, m.
+    pub loa_rms: f64,
+    /// Maximum total dynamic mesh force, N.
+    pub dmf_max: f64,
+    /// Mean total dynamic mesh force, N.
+    pub dmf_mean: f64,
+    /// Static mesh force T / r_b1, N.
+    pub static_force: f64,
+    /// Eq. 25's C_m (unlimited) at A–E, N s/m.
+    pub damping_at: AtPoints,
+    /// Friction coefficient (signed with u1 - u2) at A–E.
+    pub friction_at: AtPoints,
+    /// Mean asperity load ratio over the loaded positions.
+    pub contact_load_ratio_mean: f64,
+    /// Smallest minimum film over the loaded positions, m.
+    pub h_min_min: f64,
+    /// Largest flash-temperature rise, K.
+    pub flash_temperature_max: f64,
+    /// Largest contact temperature, K.
+    pub max_contact_temperature: f64,
+    /// (T_scuffing - T_bulk) / (T_max - T_bulk) (null without a temperature rise).
+    pub scuffing_safety_min: Option<f64>,
+    /// C_m limit of the RK4 step handed to the dynamics, N s/m.
+    pub damping_limit: f64,
+    /// Positions (s, m) where C_m was limited.
+    pub damping_limited_at: Vec<f64>,
+    /// Positions (s, m) whose contact solve did not converge.
+    pub unconverged_at: Vec<f64>,
+    /// Positions (s, m) whose last solve failed and the previous pass's result was kept.
+    pub kept_previous_at: Vec<f64>,
+    /// The settings of the run.
+    pub settings: RunSettings,
+    /// Time per stage.
+    pub stage_seconds: Timing,
+    /// Wall-clock time of the run, s.
+    pub seconds: f64,
+    /// Plain-language warnings about results that should not be trusted.
+    pub warnings: Vec<String>,
+}
+
+impl AtPoints {
+    pub fn of(v: [f64; 5]) -> Self {
+        let [a, b, c, d, e] = v;
+        AtPoints {
+            A: a,
+            B: b,
+            C: c,
+            D: d,
+            E: e,
+        }
+    }
+}
+
+fn summarize(
+    problem: &Problem,
+    pair: &GearPair,
+    r: &CoupledResult,
+    tehl: &ProblemTehl,
+    threads: usize,
+    started: std::time::Instant,
+) -> Summary {
+    let pos = &r.positions;
+    let m = CoupledMetrics::of(
+        r,
+        pair,
+        problem.lubricant.temperature,
+        problem.lubricant.scuffing_temperature,
+    );
+    let mut warnings = Vec::new();
+    let negative = pos
+        .iter()
+        .filter(|p| p.force > 0.0 && p.h_min < 0.0)
+        .count();
+    if negative > 0 {
+        warnings.push(format!(
+            "negative minimum film at {negative} of {} positions (mixed regime not resolved by \
+             the line model at this grid: the surfaces interpenetrate there; friction and load \
+             ratio are not trustworthy there)",
+            pos.len()
+        ));
+    }
+    if !r.damping_limited_at.is_empty() {
+        warnings.push(format!(
+            "C_m limited to {:.3e} N s/m (RK4 stability) at s = {:?} m",
+            r.damping_limit, r.damping_limited_at
+        ));
+    }
+    if !r.kept_previous_at.is_empty() {
+        warnings.push(format!(
+            "contact solve failed in the last pass at s = {:?} m; the previous pass's converged \
+             result (a load within the coupling residual) was used there",
+            r.kept_previous_at
+        ));
+    }
+    if !r.unconverged_at.is_empty() {
+        warnings.push(format!(
+            "contact solve not converged at s = {:?} m",
+            r.unconverged_at
+        ));
+    }
+    warnings.extend(problem.deprecations());
+    let settings = RunSettings {
+        model: tehl.name(),
+        nodes: tehl.nodes().0,
+        nodes_y: tehl.nodes().1,
+        positions: pos.len(),
+        coupling_tolerance: problem.solver.coupling_tolerance,
+        max_iterations: r.iterations.max(problem.solver.max_iterations),
+        thermal: pos.iter().any(|p| p.thermal_iterations > 0),
+        rheology: match tehl.rheology() {
+            crate::lubrication::Rheology::Newtonian => "newtonian",
+            crate::lubrication::Rheology::ReeEyring => "ree_eyring",
+        },
+        texture: if tehl.textured() { "on" } else { "smooth" },
+        texture_motion: "stationary",
+        threads,
+    };
+    Summary {
+        converged: r.converged,
+        coupling_iterations: r.iterations,
+        residual_history: r.residual_history.clone(),
+        residual_converged: r.residual_converged,
+        periodic: r.dynamics.converged,
+        mean_friction: m.mean_friction,
+        mean_friction_force: m.mean_friction_force,
+        oloa_rms: m.oloa_rms,
+        loa_rms: m.loa_rms,
+        dmf_max: m.dmf_max,
+        dmf_mean: m.dmf_mean,
+        static_force: m.static_force,
+        damping_at: AtPoints::of(m.damping_at),
+        friction_at: AtPoints::of(m.friction_at),
+        contact_load_ratio_mean: m.contact_load_ratio_mean,
+        h_min_min: m.h_min_min,
+        flash_temperature_max: m.flash_temperature_max,
+        max_contact_temperature: m.max_contact_temperature,
+        scuffing_safety_min: m.scuffing_safety_min,
+        damping_limit: r.damping_limit,
+        damping_limited_at: r.damping_limited_at.clone(),
+        unconverged_at: r.unconverged_at.clone(),
+        kept_previous_at: r.kept_previous_at.clone(),
+        settings,
+        stage_seconds: Timing {
+            dynamics: r.stage_seconds.dynamics,
+            tehl: r.stage_seconds.contact,
+            tehl_cpu: r.stage_seconds.contact_cpu,
+            total: started.elapsed().as_secs_f64(),
+        },
+        seconds: started.elapsed().as_secs_f64(),
+        warnings,
+    }
+}
+
+/// `C_m` of the two tooth-pair slots at every time sample (the limited table value where the
+/// pair carries load, 0 where it does not), N s/m.
+fn pair_damping(r: &CoupledResult) -> [Vec<f64>; 2] {
+    let t = &r.dynamics.series;
+    [0, 1].map(|j| {
+        t.s[j]
+            .iter()
+            .zip(&t.force[j])
+            .map(|(&s, &f)| if f > 0.0 { r.table.eval(s).0 } else { 0.0 })
+            .collect()
+    })
+}
