@@ -12,7 +12,7 @@ use cimt::run::static_position;
 
 fn problem(name: &str) -> Problem {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    Problem::load(&root.join("problems").join(name)).unwrap()
+    Problem::load(root.join("problems").join(name)).unwrap()
 }
 
 fn rel(a: f64, b: f64) -> f64 {

@@ -493,7 +493,7 @@ pub(super) fn run_line(
         .then(|| solve.surface_temperature_rise.clone());
     Ok(EhlRun {
         report: EhlReport::Line(report),
-        fields: EhlFields::Line(solve.solution, rise),
+        fields: EhlFields::Line(Box::new(solve.solution), rise),
         failure,
     })
 }

@@ -115,7 +115,7 @@ impl EhlReport {
 #[derive(Debug, Clone)]
 pub enum EhlFields {
     /// Line model: the solution and the surface flash-temperature rise (K) when thermal.
-    Line(LineSolution, Option<Vec<f64>>),
+    Line(Box<LineSolution>, Option<Vec<f64>>),
     /// Strip or point model: likewise, `(ny, nx)` row-major.
     Area(Box<AreaSolution>, Option<Vec<f64>>),
 }
