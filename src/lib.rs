@@ -13,6 +13,8 @@
 //!
 //! All quantities are SI (m, N, Pa, s, rad, K) unless a name says otherwise (`_deg`, `_rpm`).
 
+#![warn(missing_docs)]
+
 pub mod contact;
 pub mod coupled;
 pub mod error;

@@ -262,6 +262,7 @@ pub struct Summary {
 }
 
 impl AtPoints {
+    /// The values `[A, B, C, D, E]`.
     pub fn of(v: [f64; 5]) -> Self {
         let [a, b, c, d, e] = v;
         AtPoints {

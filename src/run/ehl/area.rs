@@ -232,6 +232,7 @@ pub struct AreaWindowOut {
 }
 
 impl AreaWindowOut {
+    /// The window of `r` with time step `dt` (s), integrals times `w` (m).
     pub fn of(r: &AreaWindowResult, dt: f64, w: f64) -> Self {
         let spread =
             |f: fn(&StepSummary) -> f64| Spread::of(&r.steps.iter().map(f).collect::<Vec<_>>());
