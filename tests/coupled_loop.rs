@@ -270,3 +270,70 @@ fn strip_model_of_a_profile_texture_equals_the_line_model() {
     );
     assert!((os / ol - 1.0).abs() < 1e-4, "OLOA {ol} vs {os}");
 }
+
+/// A fixed friction table whose solve fails at one position from the second pass on.
+struct FailsLater {
+    fixed: FixedFriction,
+    /// Index of the failing position among the loop's positions (sorted by s).
+    fail_near: f64,
+}
+
+impl ContactModel for FailsLater {
+    type State = usize;
+
+    fn solve(
+        &self,
+        input: &PositionInput,
+        warm: Option<&usize>,
+    ) -> cimt::Result<(cimt::coupled::PositionOutput, Option<usize>)> {
+        let pass = warm.map_or(1, |p| p + 1);
+        let (mut out, _) = self.fixed.solve(input, None)?;
+        if pass >= 2 && (input.s - self.fail_near).abs() < 1e-12 {
+            out.converged = false;
+            out.note = "made to fail".into();
+        }
+        Ok((out, Some(pass)))
+    }
+
+    fn bulk_temperature(&self) -> f64 {
+        0.0
+    }
+}
+
+/// A position whose solve fails in the last pass is reported, and the run is not converged,
+/// although the previous pass's result stands in for it in the friction table.
+#[test]
+fn a_position_failing_in_the_last_pass_makes_the_run_unconverged() {
+    let problem = small_problem(TextureSpec::Smooth);
+    let model = dynamics(&problem);
+    let pair = &model.pair;
+    let table = FrictionTable {
+        s: vec![pair.s_a, 0.0, pair.s_e],
+        c_m: vec![200.0, 900.0, 150.0],
+        f_s: vec![-300.0, 0.0, 300.0],
+        f_r: vec![200.0; 3],
+    };
+    let fixed = FixedFriction { table };
+    // The loop's positions: midpoints of equal segments of A-E.
+    let n = 12;
+    let s3 = pair.s_a + (pair.s_e - pair.s_a) * 3.5 / n as f64;
+    let r0 = simulate_coupled(&model, &fixed, &settings(&problem, n), &|_| {}).unwrap();
+    assert!(r0.converged && r0.kept_previous_at.is_empty());
+    assert!(
+        r0.positions.iter().any(|p| (p.s - s3).abs() < 1e-12),
+        "position {s3} is one of the loop's"
+    );
+    let failing = FailsLater {
+        fixed,
+        fail_near: s3,
+    };
+    let r = simulate_coupled(&model, &failing, &settings(&problem, n), &|_| {}).unwrap();
+    assert!(r.residual_converged, "{:?}", r.residual_history);
+    assert!(r.iterations >= 2);
+    assert_eq!(r.kept_previous_at.len(), 1, "{:?}", r.kept_previous_at);
+    assert!((r.kept_previous_at[0] - s3).abs() < 1e-12);
+    assert!(
+        !r.converged,
+        "a failed last-pass solve must not be reported as converged"
+    );
+}

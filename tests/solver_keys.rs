@@ -77,5 +77,10 @@ fn load_tolerance_is_accepted_with_a_warning_and_changes_nothing() {
         "{:?}",
         with.warnings
     );
-    assert!(!without.warnings.iter().any(|w| w.contains("load_tolerance")));
+    assert!(
+        !without
+            .warnings
+            .iter()
+            .any(|w| w.contains("load_tolerance"))
+    );
 }

@@ -85,7 +85,8 @@ pub struct StageSeconds {
 #[derive(Debug, Clone, Serialize)]
 pub struct CoupledResult {
     /// True when Eq. 1's residual fell below the tolerance within the iteration limit, every
-    /// dynamics run became periodic and every position's contact solve converged.
+    /// dynamics run became periodic and every position's contact solve of the last pass
+    /// converged (a position listed in `kept_previous_at` makes it false).
     pub converged: bool,
     /// True when the residual criterion alone was met.
     pub residual_converged: bool,
@@ -333,7 +334,12 @@ pub fn simulate_coupled<M: ContactModel>(
         .map(|o| o.s)
         .collect();
     Ok(CoupledResult {
-        converged: residual_converged && all_periodic && unconverged_at.is_empty(),
+        // A position whose last solve failed is not converged, even where the previous
+        // pass's result stood in for it.
+        converged: residual_converged
+            && all_periodic
+            && unconverged_at.is_empty()
+            && kept.is_empty(),
         residual_converged,
         iterations,
         residual_history: history,

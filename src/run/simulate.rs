@@ -128,6 +128,13 @@ pub fn run_simulate(
             )
         } else if !result.dynamics.converged {
             "the last dynamics run did not become periodic".to_string()
+        } else if !result.kept_previous_at.is_empty() {
+            format!(
+                "the contact solve failed in the last pass at {} position(s): s = {:?} m (the \
+                 previous pass's result stood in for it)",
+                result.kept_previous_at.len(),
+                result.kept_previous_at
+            )
         } else {
             format!(
                 "the contact solve did not converge at {} position(s): s = {:?} m",
