@@ -98,7 +98,8 @@ fn paper_case_values_match_tables_1_and_2() {
     let m = p.material().unwrap();
     assert_eq!(m.youngs_modulus, PerGear::Both(207e9));
     assert_eq!(m.poisson_ratio.pair(), [0.31, 0.31]);
-    // E' = E/(1 - nu^2) for equal bodies: 207e9/(1 - 0.0961) = 229.0 GPa (MODEL.md: 229 GPa).
+    // E' = E/(1 - nu^2) for equal bodies: 207e9/(1 - 0.0961) = 229.0 GPa (docs/model.md §5:
+    // 229 GPa).
     let e_red = p.reduced_modulus().unwrap();
     assert!(
         (e_red - 207e9 / (1.0 - 0.31f64 * 0.31)).abs() < 1e-3,
@@ -741,6 +742,20 @@ fn serialization_round_trips_for_every_shipped_file() {
 fn load_reports_a_missing_file_as_io() {
     let r = Problem::load(problems_dir().join("no-such-file.toml"));
     assert!(matches!(r, Err(CimtError::Io { .. })));
+}
+
+/// `docs/interface.md` §12 carries the range table of the code verbatim, so the document that
+/// users read cannot drift from the bounds the validation applies.
+#[test]
+fn interface_doc_lists_the_accepted_ranges() {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("docs/interface.md");
+    let doc = std::fs::read_to_string(&path).unwrap();
+    let table = cimt::problem::ranges_markdown();
+    assert!(
+        doc.contains(&table),
+        "{} is out of date: replace its range table by\n{table}",
+        path.display()
+    );
 }
 
 proptest! {
