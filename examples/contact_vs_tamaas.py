@@ -1,7 +1,7 @@
 """Like-for-like timing of cimt's dry-contact solver against Tamaas' PolonskyKeerRey.
 
 Run from the crate root with a Python that has tamaas and numpy (not a crate dependency):
-    OMP_NUM_THREADS=1 /work/venv/bin/python examples/contact_vs_tamaas.py [BIN]
+    OMP_NUM_THREADS=1 python3 examples/contact_vs_tamaas.py [BIN]
 BIN is the built example (default: $CARGO_TARGET_DIR/debug/examples/contact_vs_tamaas).
 
 Both solve the same periodic self-affine surface (Tamaas' SurfaceGeneratorFilter with an

@@ -1,7 +1,7 @@
 """Writes docs/paper-comparison.md from the sweep outputs of examples/paper_comparison.sh.
 
 Usage: python3 examples/paper_comparison.py OUT_DIR docs/paper-comparison.md
-Only the Python standard library is used. Each of the paper's findings (MODEL.md section 6)
+Only the Python standard library is used. Each of the paper's findings (docs/model.md section 17)
 is checked against the project's numbers and marked "agrees" or "differs"; nothing is tuned.
 """
 import csv

@@ -2,7 +2,8 @@
 //! finding the laser micro-texture of a gear flank that minimizes friction and off-line-of-action
 //! vibration.
 //!
-//! The crate follows the data flow of the design (`ARCHITECTURE.md`):
+//! The crate follows the data flow of the model (`docs/model.md`; the command-line contract is
+//! `docs/interface.md`):
 //!
 //! * [`texture`]: the [`texture::Surface`] height map, its generators and ISO 25178-2 statistics;
 //! * [`contact`]: influence coefficients, the DC-FFT deformation operator and the dry

@@ -40,7 +40,8 @@ fn mesh_report_of_the_paper_case() {
     let us = |p: &str| v["points"][p]["sliding_speed"].as_f64().unwrap();
     assert!(us("C").abs() < 1e-9);
     assert!(us("A") * us("E") < 0.0);
-    // Mesh stiffness per face width within the ISO 6336 band of MODEL.md (factor 2 of 20 N/(mm µm)).
+    // Mesh stiffness per face width within the ISO 6336 band of docs/model.md §3 (factor 2 of
+    // 20 N/(mm µm)).
     let k_mean = v["stiffness"]["mesh_mean"].as_f64().unwrap() / 45.0 / 1e6;
     assert!(
         (10.0..40.0).contains(&k_mean),

@@ -1,4 +1,4 @@
-//! Command-line contract of `cimt simulate` (INTERFACE.md): outputs, keys, exit status.
+//! Command-line contract of `cimt simulate` (docs/interface.md §8): outputs, keys, exit status.
 
 use std::process::Command;
 

@@ -1,5 +1,5 @@
-//! Command-line contract of `cimt texture` and `cimt stats` (INTERFACE.md): outputs, sidecar,
-//! determinism and exit status 2 with the flag named for bad input.
+//! Command-line contract of `cimt texture` and `cimt stats` (docs/interface.md §2–3, §14):
+//! outputs, sidecar, determinism and exit status 2 with the flag named for bad input.
 
 use std::path::Path;
 use std::process::Command;

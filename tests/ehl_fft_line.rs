@@ -3,7 +3,7 @@
 use cimt::lubrication::Lubricant;
 use cimt::lubrication::line::{self, LineContact, LineProblem, LineSolverSettings, Rheology};
 
-/// The paper case at the pitch point (MODEL.md §4), with some sliding.
+/// The paper case at the pitch point (docs/model.md §17), with some sliding.
 fn paper_case() -> LineContact {
     LineContact {
         load_per_length: 1.95e5,

@@ -100,7 +100,7 @@ fn sliding_vanishes_at_the_pitch_point_and_changes_sign() {
                 < 1e-12
         );
     }
-    // MODEL.md magnitudes at the pitch point: R ≈ 11.4 mm, u_e ≈ 2.18 m/s.
+    // docs/model.md §17 magnitudes at the pitch point: R ≈ 11.4 mm, u_e ≈ 2.18 m/s.
     assert!(
         (c.reduced_radius - 11.4e-3).abs() < 0.1e-3,
         "R = {}",

@@ -202,7 +202,7 @@ fn single_pair_curve_is_smooth_with_interior_maximum_and_table_is_accurate() {
         worst = worst.max((t.eval(s) - k).abs() / k);
     }
     assert!(worst < 1e-7, "table interpolation error {worst:.2e}");
-    // ISO's c' ~ 14 N/(mm µm) band for the single-pair maximum (MODEL.md: factor 2).
+    // ISO's c' ~ 14 N/(mm µm) band for the single-pair maximum (docs/model.md §3: factor 2).
     let per_width = kmax / 45e-3 / 1e9;
     assert!((7.0..28.0).contains(&per_width), "{per_width}");
 }

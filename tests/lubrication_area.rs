@@ -10,7 +10,7 @@ use cimt::lubrication::area::{
 use cimt::lubrication::film_formulas::{hamrock_dowson_point_central, hamrock_dowson_point_min};
 use cimt::lubrication::line::{self, LineContact, LineProblem, LineSolverSettings, Rheology};
 
-/// The smooth ball-on-disc case of Mourier et al. (2006) (`shared/reference/mourier-2006`):
+/// The smooth ball-on-disc case of Mourier et al. (2006) (`data/mourier-2006/`):
 /// R = 12.5 mm, F = 15 N, E' = 110 GPa, eta0 = 0.25 Pa s, alpha = 22 GPa^-1, u_m = 0.09 m/s.
 fn mourier() -> AreaContact {
     let lubricant = Lubricant {

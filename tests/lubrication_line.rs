@@ -12,7 +12,7 @@ const R: f64 = 11.4e-3;
 const E: f64 = 229e9;
 const ETA0: f64 = 0.1;
 
-/// The paper case at the pitch point (MODEL.md §4), pure rolling: M ≈ 5.8, L ≈ 22.
+/// The paper case at the pitch point (docs/model.md §17), pure rolling: M ≈ 5.8, L ≈ 22.
 fn paper_case(dh_b: f64) -> LineContact {
     LineContact {
         load_per_length: 1.95e5,
@@ -141,7 +141,7 @@ fn paper_case_spike_and_constriction() {
     let sol = solve(&c, &settings(512, -4.5));
     check_basic(&sol, c.load_per_length);
     let b = sol.hertz.half_width;
-    // Film magnitudes of MODEL.md §4 (h_c 1.0–1.3 µm).
+    // Film magnitudes of docs/model.md §17 (h_c 1.0–1.3 µm).
     assert!(
         sol.central_film > 1.0e-6 && sol.central_film < 1.3e-6,
         "h_c {:.3e}",
@@ -258,7 +258,8 @@ fn friction_outputs_with_sliding() {
         "{} vs {f}",
         sol.friction_force
     );
-    // Pure Ree–Eyring has no ceiling: mu well above boundary values is expected (MODEL.md §4).
+    // Pure Ree–Eyring has no ceiling: mu well above boundary values is expected
+    // (docs/model.md §6).
     assert!(
         sol.friction_coefficient > 0.0,
         "mu {}",

@@ -6,7 +6,7 @@ use super::influence::reduced_modulus;
 use crate::error::{CimtError, Result};
 use crate::texture::Surface;
 
-/// The JSON summary of `cimt contact` (INTERFACE.md).
+/// The JSON summary of `cimt contact` (docs/interface.md §4).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct ContactSummary {
     /// Fraction of the map's cells in contact.

@@ -1,5 +1,6 @@
-//! The few involute relations the problem-file checks need (MODEL.md §1). The full gear geometry
-//! and kinematics live in `crate::gear`; these are kept minimal and private to validation.
+//! The few involute relations the problem-file checks need (docs/model.md §2). The full gear
+//! geometry and kinematics live in `crate::gear`; these are kept minimal and private to
+//! validation.
 //!
 //! inv(a) = tan(a) - a; working pressure angle from the shifts:
 //! inv(alpha_w) = inv(alpha) + 2 tan(alpha) (x1 + x2)/(z1 + z2); a_w = a cos(alpha)/cos(alpha_w).
@@ -228,7 +229,7 @@ mod tests {
         // 27/33 teeth, m = 4.5 mm, 20 deg, h_a = 1, no shift. Evaluated separately (Python):
         // r_a = 65.25/78.75 mm, r_b = 57.0863/69.7722 mm, legs 31.6024/36.5158 mm,
         // a sin(alpha) = 46.1727 mm, g = 21.9455 mm, p_b = 13.2846 mm, eps = 1.65195
-        // (MODEL.md: about 1.65).
+        // (docs/model.md §17: about 1.65).
         let g = pair_geometry(
             [27.0, 33.0],
             4.5e-3,

@@ -20,9 +20,10 @@
 //! Unknown sections and keys are errors that name the key. After parsing, [`Problem::validate`]
 //! range-checks every numeric field against [`FIELD_RANGES`] (the error names the field with its
 //! section, e.g. `gear.module`, the value and the accepted range) and checks the involute
-//! consistency of the pair (MODEL.md §1): a stated `gear.center_distance` must equal the working
-//! centre distance of the stated shifts, the contact ratio must be at least 1, the tips must not
-//! be pointed, interfere with the mating base circle or hit the mating root.
+//! consistency of the pair (docs/model.md §2): a stated `gear.center_distance` must equal the
+//! working centre distance of the stated shifts, the contact ratio must be at least 1, the tips
+//! must not be pointed, interfere with the mating base circle or hit the mating root. The
+//! sections, keys, defaults and ranges are listed in `docs/interface.md` §12.
 
 mod involute;
 pub mod overrides;

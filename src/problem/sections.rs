@@ -1,5 +1,5 @@
-//! The sections of a problem file. Key names are the contract of `INTERFACE.md`; every key with a
-//! default says so. Units are SI unless the name says otherwise (`_deg`, `_rpm`).
+//! The sections of a problem file. Key names are the contract of `docs/interface.md` §12; every
+//! key with a default says so. Units are SI unless the name says otherwise (`_deg`, `_rpm`).
 
 use serde::{Deserialize, Serialize};
 
@@ -163,8 +163,9 @@ pub struct LubricantSection {
     /// Optional limiting shear stress proportional to pressure: tau_L = Lambda p. Off if absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub limiting_shear_coeff: Option<f64>,
-    /// Optional constant limiting shear stress, Pa (with `limiting_shear_coeff` too, the smaller
-    /// of the two applies). Off if absent.
+    /// Optional constant limiting shear stress, Pa. Off if absent. Not together with
+    /// `limiting_shear_coeff`: both at once is an input error (the smaller of the two is not
+    /// implemented).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub limiting_shear_stress: Option<f64>,
     /// Maximum contact temperature at which scuffing is assumed, K. Default 423.15 (150 °C; an
@@ -260,7 +261,7 @@ pub struct SolverSection {
     /// TEHL iteration limit per contact. Default 2000.
     pub ehl_max_iterations: usize,
     /// Coupling loop tolerance: sum |F^k - F^(k-1)| / sum F^k over a mesh period
-    /// (MODEL.md §5). Default 1e-5.
+    /// (docs/model.md §13). Default 1e-5.
     pub coupling_tolerance: f64,
     /// Coupling loop iteration limit. Default 30.
     pub max_iterations: usize,
