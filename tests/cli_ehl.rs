@@ -659,3 +659,56 @@ fn solver_newtonian_in_the_problem_file_equals_the_switch() {
         "Newtonian mu {mu_n} vs Ree-Eyring {mu_e}"
     );
 }
+
+/// Every steady result carries its discretisation: the grid, the nodes per wavelength and an
+/// error estimate from the half-resolution solve, which equals that solve's change. The
+/// smooth contact at 256 nodes is resolved (under 2 %); the shipped textured case (5.5 nodes
+/// per 20 µm wavelength) is not, and says so.
+#[test]
+fn steady_results_report_their_discretization_and_error_estimate() {
+    let smooth = run_ok(&[
+        problem("paper-smooth.toml").to_str().unwrap(),
+        "--at",
+        "B",
+        "--json",
+    ]);
+    let d = &smooth["discretization"];
+    assert_eq!(d["nodes"].as_u64(), Some(256));
+    assert_eq!(d["coarse_nodes"].as_u64(), Some(128));
+    assert!(d["nodes_per_wavelength"].is_null());
+    assert_eq!(d["resolved"], true, "{d}");
+    let coarse = run_ok(&[
+        problem("paper-smooth.toml").to_str().unwrap(),
+        "--at",
+        "B",
+        "--nx",
+        "128",
+        "--no-error-estimate",
+        "--json",
+    ]);
+    assert!(coarse["discretization"]["error_estimate"].is_null());
+    let e = (num(&smooth, "mu") - num(&coarse, "mu")).abs() / num(&smooth, "mu").abs();
+    let reported = d["error_estimate"]["mu"].as_f64().unwrap();
+    assert!((e - reported).abs() < 1e-12, "{e} vs {reported}");
+    assert!(reported < 0.02);
+
+    let textured = run_ok(&[
+        problem("paper-case.toml").to_str().unwrap(),
+        "--at",
+        "B",
+        "--json",
+    ]);
+    let d = &textured["discretization"];
+    let per = d["nodes_per_wavelength"].as_f64().unwrap();
+    assert!((per - 20e-6 / d["dx"].as_f64().unwrap()).abs() < 1e-9);
+    assert!(per < 8.0, "{per}");
+    assert_eq!(d["resolved"], false);
+    assert!(
+        textured["warnings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|w| w.as_str().unwrap().contains("not resolved")),
+        "{textured}"
+    );
+}

@@ -127,6 +127,10 @@ pub struct EhlArgs {
     /// outputs become the window means; "window" holds the steps, duration, mean, min, max.
     #[arg(long)]
     pub transient: bool,
+    /// Skip the discretisation error estimate (the second, half-resolution solve whose
+    /// change is reported as "discretization": {"error_estimate", "resolved"}).
+    #[arg(long)]
+    pub no_error_estimate: bool,
 }
 
 impl EhlArgs {
@@ -143,6 +147,7 @@ impl EhlArgs {
             max_iterations: self.max_iterations,
             seed: self.seed,
             transient: self.transient,
+            error_estimate: !self.no_error_estimate,
         }
     }
 }

@@ -39,6 +39,7 @@ use crate::lubrication::{CouetteScheme, LimitingShear, Rheology};
 use crate::problem::Problem;
 
 use super::super::position::{LoadSource, conditions};
+use super::discretization::Discretization;
 use super::line::iso_at;
 use super::window::{duration, flank_windows};
 use super::{EhlFields, EhlOptions, EhlReport, EhlRun, failure_message, finite, result_warnings};
@@ -160,6 +161,8 @@ pub struct AreaReport {
     /// The time window of `--transient` (absent otherwise).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub window: Option<AreaWindowOut>,
+    /// The grid, the nodes per texture feature and the discretisation error estimate.
+    pub discretization: Discretization,
     /// Plain-language warnings about results that should not be trusted.
     pub warnings: Vec<String>,
 }
@@ -746,6 +749,15 @@ fn solve_and_report(
             "moving"
         } else {
             "stationary"
+        },
+        discretization: Discretization {
+            dt: window.as_ref().map(|w| w.dt),
+            ..Discretization::grid(
+                nodes_x,
+                nodes_y,
+                sol.x[1] - sol.x[0],
+                textured.then_some(&problem.texture.spec),
+            )
         },
         window,
         warnings,

@@ -19,6 +19,7 @@ use crate::problem::Problem;
 
 use super::super::iso::{IsoNumbers, iso_numbers};
 use super::super::position::{Conditions, LoadSource, conditions};
+use super::discretization::Discretization;
 use super::window::{duration, flank_windows};
 use super::{EhlFields, EhlOptions, EhlReport, EhlRun, failure_message, finite, result_warnings};
 
@@ -113,6 +114,8 @@ pub struct LineReport {
     /// The time window of `--transient` (absent otherwise).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub window: Option<WindowOut>,
+    /// The grid, the nodes per texture feature and the discretisation error estimate.
+    pub discretization: Discretization,
     /// Plain-language warnings about results that should not be trusted.
     pub warnings: Vec<String>,
 }
@@ -485,6 +488,15 @@ pub(super) fn run_line(
             "moving"
         } else {
             "stationary"
+        },
+        discretization: Discretization {
+            dt: window.as_ref().map(|w| w.dt),
+            ..Discretization::grid(
+                nodes,
+                1,
+                settings.dx() * hertz.half_width,
+                textured.then_some(&problem.texture.spec),
+            )
         },
         window: window_out,
         warnings,

@@ -9,6 +9,7 @@
 //! printed here are what the coupled loop computes at the same input.
 
 pub mod area;
+pub mod discretization;
 pub mod line;
 mod window;
 
@@ -18,6 +19,7 @@ use crate::error::{CimtError, Result};
 use crate::problem::{ContactKind, Model, Problem};
 
 pub use area::{AreaReport, AreaStat, AreaWindowOut};
+pub use discretization::{Discretization, ErrorEstimate};
 pub use line::{LineReport, WindowOut, WindowStat};
 
 use crate::lubrication::area::AreaSolution;
@@ -49,6 +51,9 @@ pub struct EhlOptions {
     pub seed: u64,
     /// Moving textures over a time window (isothermal).
     pub transient: bool,
+    /// Estimate the discretisation error of a steady result by a second solve on half the
+    /// nodes in each direction (`discretization` in the report).
+    pub error_estimate: bool,
 }
 
 impl EhlOptions {
@@ -56,6 +61,7 @@ impl EhlOptions {
     pub fn new() -> Self {
         EhlOptions {
             seed: 1,
+            error_estimate: true,
             ..EhlOptions::default()
         }
     }
@@ -109,6 +115,36 @@ impl EhlReport {
             EhlReport::Area(r) => r.converged,
         }
     }
+
+    /// `[h_central, h_min, mu, C_m]`, the outputs whose discretisation error is estimated.
+    pub fn headline(&self) -> [f64; 4] {
+        match self {
+            EhlReport::Line(r) => [r.h_central, r.h_min, r.mu, r.c_m],
+            EhlReport::Area(r) => [r.h_central, r.h_min, r.mu, r.c_m],
+        }
+    }
+
+    /// The discretisation of the result.
+    pub fn discretization(&self) -> &Discretization {
+        match self {
+            EhlReport::Line(r) => &r.discretization,
+            EhlReport::Area(r) => &r.discretization,
+        }
+    }
+
+    fn discretization_mut(&mut self) -> &mut Discretization {
+        match self {
+            EhlReport::Line(r) => &mut r.discretization,
+            EhlReport::Area(r) => &mut r.discretization,
+        }
+    }
+
+    fn warnings_mut(&mut self) -> &mut Vec<String> {
+        match self {
+            EhlReport::Line(r) => &mut r.warnings,
+            EhlReport::Area(r) => &mut r.warnings,
+        }
+    }
 }
 
 /// The fields of the solution a run reports (the last solve of a window).
@@ -137,6 +173,38 @@ pub struct EhlRun {
 /// `ny`, `solver.cavitation`, ...) and the accepted values; a failed solve is reported in the
 /// run (`failure`), not as an error.
 pub fn run_ehl(problem: &Problem, options: &EhlOptions) -> Result<EhlRun> {
+    let mut run = run_once(problem, options)?;
+    if options.error_estimate && !options.transient && run.failure.is_none() {
+        let d = run.report.discretization().clone();
+        let point = matches!(&run.report, EhlReport::Area(r) if r.model == "point");
+        let coarse_nx = d.nodes.div_ceil(2);
+        let coarse_ny = match (&run.report, point) {
+            (EhlReport::Line(_), _) => None,
+            (EhlReport::Area(_), true) => Some(d.nodes_y.div_ceil(2).max(16)),
+            (EhlReport::Area(_), false) => Some((d.nodes_y / 2).max(4)),
+        };
+        if coarse_nx >= 16 {
+            let coarse = EhlOptions {
+                nx: Some(coarse_nx),
+                ny: coarse_ny,
+                error_estimate: false,
+                ..options.clone()
+            };
+            let estimate = run_once(problem, &coarse)
+                .ok()
+                .filter(|c| c.failure.is_none())
+                .map(|c| ErrorEstimate::of(run.report.headline(), c.report.headline()));
+            let d = d.with_estimate(coarse_nx, estimate);
+            let warning = d.warning();
+            *run.report.discretization_mut() = d;
+            run.report.warnings_mut().extend(warning);
+        }
+    }
+    Ok(run)
+}
+
+/// One run of [`run_ehl`] without the error estimate.
+fn run_once(problem: &Problem, options: &EhlOptions) -> Result<EhlRun> {
     let started = std::time::Instant::now();
     let point = problem.contact.as_ref().map(|c| c.kind) == Some(ContactKind::Point);
     let model = match (options.model.as_deref(), point) {
