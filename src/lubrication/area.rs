@@ -300,6 +300,15 @@ impl Default for AreaSolverSettings {
     }
 }
 
+/// Largest grid of the area solver, nodes (`nx * ny`): 2^20 = 1024 x 1024.
+///
+/// The Newton–Krylov solve holds about 2.2 kB per node (measured: 145 MB at 257 x 257 for the
+/// point contact, the GMRES basis and the preconditioner dominate), so 2^20 nodes take about
+/// 2.3 GB and one solve minutes on two cores. The largest grids the range table allows
+/// separately (`solver.nx` 16384 by `solver.ny` 4096, or a point contact's ny = nx) would need
+/// 150 GB and more and abort on a failed allocation.
+pub const MAX_AREA_NODES: usize = 1 << 20;
+
 impl AreaSolverSettings {
     /// Checks the settings for `geometry`; names the offending field.
     pub fn validate(&self, geometry: &AreaGeometry) -> Result<()> {
@@ -313,6 +322,13 @@ impl AreaSolverSettings {
                 "ny",
                 self.ny,
                 format!("must be >= {ny_min}"),
+            ));
+        }
+        if self.nx.saturating_mul(self.ny) > MAX_AREA_NODES {
+            return Err(CimtError::invalid(
+                "nx",
+                format!("{} (ny = {})", self.nx, self.ny),
+                format!("nx * ny must not exceed {MAX_AREA_NODES} nodes (solver memory)"),
             ));
         }
         if !(self.x_start.is_finite()

@@ -24,6 +24,7 @@
 //! centre distance of the stated shifts, the contact ratio must be at least 1, the tips must not
 //! be pointed, interfere with the mating base circle or hit the mating root.
 
+mod flags;
 mod involute;
 pub mod overrides;
 mod per_gear;
@@ -40,6 +41,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{CimtError, Result};
 
+pub use flags::{FLAG_RANGES, check_flag, check_flag_count, flag_range, flag_ranges_markdown};
 pub use per_gear::PerGear;
 pub use ranges::{FIELD_RANGES, FieldRange, field_range, ranges_markdown};
 pub use sections::{
