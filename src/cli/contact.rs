@@ -13,28 +13,28 @@ pub struct ContactArgs {
     /// Height map (.npy, .csv, .png, .x3p), heights in metres.
     pub file: PathBuf,
     /// Grid spacing, m, where the file (or its sidecar) does not carry it.
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::flags::map_dx)]
     pub dx: Option<f64>,
     /// Young's modulus of body 1 (and of body 2 unless --modulus2 is given), Pa.
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::flags::modulus)]
     pub modulus: f64,
     /// Poisson's ratio of body 1 (and of body 2 unless --poisson2 is given).
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::flags::poisson)]
     pub poisson: f64,
     /// Young's modulus of body 2, Pa.
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::flags::modulus2)]
     pub modulus2: Option<f64>,
     /// Poisson's ratio of body 2.
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::flags::poisson2)]
     pub poisson2: Option<f64>,
     /// Prescribed mean (nominal) pressure over the map, Pa.
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::flags::pressure)]
     pub pressure: f64,
     /// Treat the map as one period in both directions (default: an isolated patch).
     #[arg(long)]
     pub periodic: bool,
     /// Relative tolerance on the complementarity residual.
-    #[arg(long, allow_hyphen_values = true, default_value_t = 1e-8)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 1e-8, value_parser = super::flags::contact_tolerance)]
     pub tolerance: f64,
     /// Print one JSON object on standard output.
     #[arg(long)]

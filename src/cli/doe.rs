@@ -29,7 +29,7 @@ pub struct DoeArgs {
     #[arg(short = 'o', long = "output", required = true)]
     pub output: Option<PathBuf>,
     /// Run only the share K/N of the points (indices i with i % N == K - 1), for job arrays.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::flags::shard)]
     pub shard: Option<String>,
     /// Continue DIR/results.csv, skipping the points already in it.
     #[arg(long)]

@@ -26,7 +26,7 @@ pub struct DynamicsArgs {
     #[arg(short = 'o', long = "output")]
     pub output: PathBuf,
     /// Constant Coulomb friction coefficient of the dry run (0 switches friction off).
-    #[arg(long, default_value_t = 0.05, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = 0.05, allow_hyphen_values = true, value_parser = super::flags::mu)]
     pub mu: f64,
     /// Print the summary as one JSON object on standard output.
     #[arg(long)]

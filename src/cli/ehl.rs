@@ -98,7 +98,7 @@ pub struct EhlArgs {
     pub problem: PathBuf,
     /// Position on the path of contact: A, B, C, D, E or a number S (m from the pitch point,
     /// within [s_A, s_E]). Ignored (optional) for a problem with a `[contact]` section.
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::flags::at)]
     pub at: Option<String>,
     /// TEHL model: line or strip (x and y, periodic in y); point for a `[contact]` kind =
     /// "point" (its only model). Default: `[solver] model` (point for a point contact).
@@ -114,18 +114,18 @@ pub struct EhlArgs {
     #[arg(long)]
     pub newtonian: bool,
     /// Grid nodes along x (overrides `[solver] nx`; point contact: default 129).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::flags::solver_nx)]
     pub nx: Option<usize>,
     /// Grid nodes along y of the strip (overrides `[solver] ny`; at least 4) or the point
     /// contact (default: the point contact's nx; at least 16). Unused by the line model.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::flags::solver_ny)]
     pub ny: Option<usize>,
     /// Newton iteration limit per grid level of each EHL solve (default 80; strip and point
     /// models 60).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::flags::newton_max_iterations)]
     pub max_iterations: Option<usize>,
     /// Seed of random textures (pinion flank; the gear flank uses seed + 1).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true, value_parser = super::flags::seed)]
     pub seed: u64,
     /// Write DIR/fields.csv and pressure/film plots (svg, png) into DIR (created if missing).
     #[arg(long)]

@@ -20,7 +20,7 @@ pub struct MeshArgs {
     #[arg(long)]
     pub csv: Option<PathBuf>,
     /// Samples over one mesh period in the CSV.
-    #[arg(long, default_value_t = 200)]
+    #[arg(long, default_value_t = 200, allow_hyphen_values = true, value_parser = super::flags::samples)]
     pub samples: usize,
 }
 

@@ -8,6 +8,7 @@ mod doe;
 mod dynamics;
 mod ehl;
 mod ehl_area;
+mod flags;
 mod mesh;
 mod optimize;
 mod simulate;

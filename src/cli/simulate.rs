@@ -47,13 +47,13 @@ pub struct SimulateArgs {
     #[arg(short = 'o', long = "output")]
     pub output: PathBuf,
     /// Grid nodes of each line solve (overrides `[solver] nx`).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::flags::solver_nx)]
     pub nx: Option<usize>,
     /// Contact positions along the path (overrides `[solver] ehl_positions`).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::flags::positions)]
     pub positions: Option<usize>,
     /// Coupling iteration limit (overrides `[solver] max_iterations`).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::flags::coupling_max_iterations)]
     pub max_iterations: Option<usize>,
     /// Textures off (smooth flanks).
     #[arg(long)]
@@ -65,10 +65,10 @@ pub struct SimulateArgs {
     #[arg(long)]
     pub newtonian: bool,
     /// Seed of random textures (pinion flank; the gear flank uses seed + 1).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true, value_parser = super::flags::seed)]
     pub seed: u64,
     /// Worker threads (default: all cores).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::flags::threads)]
     pub threads: Option<usize>,
     /// No progress bar.
     #[arg(long)]

@@ -14,7 +14,7 @@ pub struct StatsArgs {
     /// Height map (.npy, .csv, .png, .x3p), heights in metres.
     pub file: PathBuf,
     /// Grid spacing, m, where the file (or its sidecar) does not carry it.
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::flags::map_dx)]
     pub dx: Option<f64>,
     /// Print one JSON object on standard output.
     #[arg(long)]

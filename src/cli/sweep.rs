@@ -35,7 +35,7 @@ pub struct SweepArgs {
     #[arg(short = 'o', long = "output")]
     pub output: PathBuf,
     /// Points run at once (default: 1; each point's positions already run in parallel).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true, value_parser = super::flags::jobs)]
     pub jobs: usize,
     /// No progress bar.
     #[arg(long)]

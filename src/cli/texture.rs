@@ -69,31 +69,31 @@ pub struct TextureArgs {
     #[arg(long)]
     pub problem: Option<PathBuf>,
     /// Number of grid points along x (rolling direction).
-    #[arg(long, default_value_t = 1024)]
+    #[arg(long, default_value_t = 1024, allow_hyphen_values = true, value_parser = super::flags::map_nx)]
     pub nx: usize,
     /// Number of grid points along y (1 for a profile).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true, value_parser = super::flags::map_ny)]
     pub ny: usize,
     /// Grid spacing along x, m (required with --pattern).
-    #[arg(long, allow_hyphen_values = true, required_unless_present = "problem")]
+    #[arg(long, allow_hyphen_values = true, required_unless_present = "problem", value_parser = super::flags::map_dx)]
     pub dx: Option<f64>,
     /// Grid spacing along y, m (default: dx).
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::flags::map_dy)]
     pub dy: Option<f64>,
     /// Target RMS height Sq, m.
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::flags::rq)]
     pub rq: Option<f64>,
     /// Wavelength L (period, or correlation wavelength for random), m.
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::flags::wavelength)]
     pub wavelength: Option<f64>,
     /// Feature depth, m.
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::flags::depth)]
     pub depth: Option<f64>,
     /// Dimple diameter, m.
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::flags::diameter)]
     pub diameter: Option<f64>,
     /// Area density of dimples, (0, 0.9).
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::flags::density)]
     pub density: Option<f64>,
     /// Dimple layout.
     #[arg(long, value_enum, default_value_t = LayoutArg::Square)]
@@ -102,37 +102,37 @@ pub struct TextureArgs {
     #[arg(long, value_enum, default_value_t = ProfileArg::Spherical)]
     pub profile: ProfileArg,
     /// Elliptic dimple major axis, m.
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::flags::major)]
     pub major: Option<f64>,
     /// Elliptic dimple minor axis, m.
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::flags::minor)]
     pub minor: Option<f64>,
     /// Groove width, m.
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::flags::width)]
     pub width: Option<f64>,
     /// Groove pitch, m.
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::flags::pitch)]
     pub pitch: Option<f64>,
     /// Feature angle, degrees.
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::flags::angle_deg)]
     pub angle_deg: Option<f64>,
     /// Fractal dimension D of the Weierstrass-Mandelbrot surface, (2, 3).
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::flags::fractal_dimension)]
     pub fractal_dimension: Option<f64>,
     /// Hurst exponent of the self-affine surface, (0, 1].
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::flags::hurst)]
     pub hurst: Option<f64>,
     /// Short cut-off wavelength of the self-affine spectrum, m.
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::flags::short_cutoff)]
     pub short_cutoff: Option<f64>,
     /// Roll-off wavelength of the self-affine spectrum, m.
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::flags::rolloff)]
     pub rolloff: Option<f64>,
     /// Sierpinski carpet level, 1..=6.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::flags::level)]
     pub level: Option<u32>,
     /// Random seed (random, fractal-wm, self-affine).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true, value_parser = super::flags::seed)]
     pub seed: u64,
     /// Output file (.npy, .csv, .png, .x3p).
     #[arg(short = 'o', long = "output")]
