@@ -78,9 +78,10 @@ pub const FLAG_RANGES: &[FieldRange] = &[
     range("dry_contact.poisson_ratio", (0.0, CLOSED), (0.5, OPEN), "1"),
     // Mean nominal pressure over the map: up to 10 GPa, above the hardness of any steel.
     range("dry_contact.pressure", (0.0, OPEN), (1.0e10, CLOSED), "Pa"),
-    // Relative complementarity residual: double round-off (1e-16) bounds what the solver can
-    // reach; below 1e-15 a run could only exhaust its iteration cap.
-    range("dry_contact.tolerance", (1.0e-15, CLOSED), (1.0, OPEN), "1"),
+    // Relative complementarity residual, as the solver takes it: (0, 1). A tolerance below
+    // round-off (1e-16) is legitimate: the run exhausts its 10000-iteration cap (seconds on a
+    // map the generator makes) and reports non-convergence, exit 1.
+    range("dry_contact.tolerance", (0.0, OPEN), (1.0, OPEN), "1"),
     // `cimt dynamics`: a dry Coulomb friction coefficient (0 switches friction off; above 1 is
     // no gear contact).
     range("dry_dynamics.mu", (0.0, CLOSED), (1.0, CLOSED), "1"),
