@@ -25,6 +25,7 @@
 //! must not be pointed, interfere with the mating base circle or hit the mating root. The
 //! sections, keys, defaults and ranges are listed in `docs/interface.md` §12.
 
+mod flags;
 mod involute;
 pub mod overrides;
 mod per_gear;
@@ -41,6 +42,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{CimtError, Result};
 
+pub use flags::{FLAG_RANGES, check_flag, check_flag_count, flag_range, flag_ranges_markdown};
 pub use per_gear::PerGear;
 pub use ranges::{FIELD_RANGES, FieldRange, field_range, ranges_markdown};
 pub use sections::{
