@@ -1,4 +1,5 @@
-//! Mixed thermal elastohydrodynamic lubrication (TEHL) of a gear mesh position (MODEL.md §4).
+//! Mixed thermal elastohydrodynamic lubrication (TEHL) of a gear mesh position (`docs/model.md`,
+//! the TEHL section).
 //!
 //! * [`rheology`]: Roelands viscosity, Dowson–Higginson density, Ree–Eyring shear thinning,
 //!   limiting shear stress, all held in the serde struct [`Lubricant`];
@@ -14,6 +15,9 @@
 //!   path, with [`krylov`] (GMRES) as its inner solver, and [`area_transient`]: moving
 //!   textures on it (time marching, means and spread), [`area_thermal`]: its flash-temperature
 //!   coupling;
+//! * `local_rheology` (crate-internal): the per-node rheology (temperature, Ree–Eyring
+//!   viscosity and its slopes, Poiseuille and Couette coefficients, film shear stress) that
+//!   the line and area models share;
 //! * [`mourier2006`]: the published single-dimple ball-on-disc case (data in
 //!   `data/mourier-2006/`), the real-world check of the transient point-contact solver;
 //! * [`transient`]: moving flank textures, time marching over a window (means and spread).
@@ -26,6 +30,7 @@ pub mod film_formulas;
 pub mod iso_scuffing;
 pub mod krylov;
 pub mod line;
+mod local_rheology;
 pub mod mourier2006;
 pub mod multigrid;
 pub mod rheology;

@@ -1,5 +1,5 @@
-//! Moving flank textures: time marching of the line-contact EHL over a window (MODEL.md §4,
-//! issue 5 item 3).
+//! Moving flank textures: time marching of the line-contact EHL over a window (`docs/model.md`,
+//! the TEHL section; issue 5 item 3).
 //!
 //! Each flank carries its own height profile `z_k(x)`, which moves with that flank's surface
 //! speed `u_k`: at time t the flank height at x is `z_k(x - u_k t)`. The composite gap

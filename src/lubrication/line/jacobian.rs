@@ -1,0 +1,274 @@
+//! The complementarity form `min(P_i, -R_i/d_i) = 0` of the cavitation condition, its row
+//! scaling `d_i`, and the structured Jacobian `[A + B K | c ; l 1^T | 0]` of the Newton system
+//! (matrix-free product, dense form, banded pressure block).
+
+use std::f64::consts::PI;
+
+use super::linear::BandLu;
+use super::model::{Evaluation, Model};
+use crate::lubrication::deformation::LineDeformation;
+use crate::lubrication::local_rheology::couette_coefficients;
+
+/// The complementarity residual F (n - 1 entries: interior nodes, then load) in the min form
+/// `phi(a, b) = min(a, b)`, `a = P_i`, `b = -R_i/d_i`, and the (generalized) partial
+/// derivatives (dphi/da, dphi/db) per node.
+pub(super) fn complementarity(
+    ev: &Evaluation,
+    p: &[f64],
+    diag: &[f64],
+    dx: f64,
+    load_target: f64,
+) -> (Vec<f64>, Vec<(f64, f64)>) {
+    let n = p.len();
+    let mut f = vec![0.0; n - 1];
+    let mut w = vec![(1.0, 0.0); n];
+    for i in 1..n - 1 {
+        let a = p[i];
+        let b = -ev.r[i] / diag[i];
+        if a <= b {
+            f[i - 1] = a;
+            w[i] = (1.0, 0.0);
+        } else {
+            f[i - 1] = b;
+            w[i] = (0.0, 1.0);
+        }
+    }
+    let load: f64 = p.iter().sum::<f64>() * dx;
+    f[n - 2] = (load - load_target) / load_target;
+    (f, w)
+}
+
+/// The positive scaling `d_i` of the complementarity rows: the Poiseuille diagonal plus the
+/// elastic self-influence of the Couette term, `(eps_{i+1/2} + eps_{i-1/2})/dX + rho_i K_0`
+/// (plus the compressibility part). Any positive scaling gives the same solution set; this one
+/// makes `-R_i/d_i` the local (Gauss–Seidel) pressure update, so `min(P_i, -R_i/d_i) = 0` is
+/// the Christopherson condition.
+pub(super) fn diagonal<D: LineDeformation>(
+    m: &Model,
+    def: &D,
+    ev: &Evaluation,
+    p: &[f64],
+) -> Vec<f64> {
+    let n = p.len();
+    let dx = m.settings.dx();
+    let k0 = def.diagonal();
+    (0..n)
+        .map(|i| {
+            if i == 0 || i == n - 1 {
+                return 1.0;
+            }
+            let ep = 0.5 * (ev.locals[i].eps + ev.locals[i + 1].eps);
+            let em = 0.5 * (ev.locals[i].eps + ev.locals[i - 1].eps);
+            let v =
+                (ep + em) / dx + ev.locals[i].rho * k0.abs() + (ev.locals[i].drho * ev.h[i]).abs();
+            v.max(1e-300)
+        })
+        .collect()
+}
+
+/// The Jacobian of F in structured form. Rows `r = 0..N-3` are the complementarity rows of the
+/// interior nodes `i = r + 1`, row `N-2` the load row; columns `0..N-3` are `P_1..P_{N-2}`,
+/// column `N-2` is `H0`:
+/// `J = [A + B K_int | c ; l 1^T | 0]`, with `A` the direct pressure derivatives (band offsets
+/// -2..=1, the `dphi/da` weight on the diagonal), `B` the film derivatives (row `r` couples the
+/// films of nodes `r-1..=r+2`), `K_int` the interior columns of the elastic kernel, `c = B 1`
+/// the film constant column and `l = dX/(pi/2)` the load row.
+pub(super) struct StructuredJacobian {
+    /// Per row: coefficients of the columns `r + o - 2`, `o = 0..4`.
+    pub(super) a: Vec<[f64; 4]>,
+    /// Per row: coefficients of the films of nodes `r + o - 1`, `o = 0..4`.
+    pub(super) b: Vec<[f64; 4]>,
+    /// The `H0` column.
+    pub(super) c: Vec<f64>,
+    /// The load-row entry of every pressure column.
+    pub(super) load: f64,
+}
+
+impl StructuredJacobian {
+    pub(super) fn new(
+        m: &Model,
+        ev: &Evaluation,
+        p: &[f64],
+        diag: &[f64],
+        fbw: &[(f64, f64)],
+    ) -> Self {
+        let settings = m.settings;
+        let n = p.len();
+        let dx = settings.dx();
+        let load_target = 0.5 * PI;
+        let mut a = vec![[0.0f64; 4]; n - 2];
+        let mut b = vec![[0.0f64; 4]; n - 2];
+        let mut c = vec![0.0f64; n - 2];
+        for i in 1..n - 1 {
+            let r = i - 1;
+            let (wa, wb) = fbw[i];
+            a[r][2] = wa;
+            if wb == 0.0 {
+                continue;
+            }
+            let l = &ev.locals;
+            let (c0, c1, c2) = couette_coefficients(settings.couette, i);
+            let ep = 0.5 * (l[i].eps + l[i + 1].eps);
+            let em = 0.5 * (l[i].eps + l[i - 1].eps);
+            let gp = p[i + 1] - p[i];
+            let gm = p[i] - p[i - 1];
+            // Direct pressure derivatives.
+            let mut dp = [0.0f64; 4]; // P_{i-2}, P_{i-1}, P_i, P_{i+1}
+            dp[3] = ep / dx + 0.5 * l[i + 1].deps_dp * gp / dx;
+            let k_sq = m.squeeze.as_ref().map_or(0.0, |q| q.0);
+            dp[2] = -(ep + em) / dx + 0.5 * l[i].deps_dp * (gp - gm) / dx
+                - (c0 + k_sq) * l[i].drho * ev.h[i];
+            dp[1] = em / dx - 0.5 * l[i - 1].deps_dp * gm / dx - c1 * l[i - 1].drho * ev.h[i - 1];
+            if c2 != 0.0 {
+                dp[0] = -c2 * l[i - 2].drho * ev.h[i - 2];
+            }
+            // Film derivatives.
+            let mut dh = [0.0f64; 4];
+            dh[3] = 0.5 * l[i + 1].deps_dh * gp / dx;
+            dh[2] = 0.5 * l[i].deps_dh * (gp - gm) / dx - (c0 + k_sq) * l[i].rho;
+            dh[1] = -0.5 * l[i - 1].deps_dh * gm / dx - c1 * l[i - 1].rho;
+            if c2 != 0.0 {
+                dh[0] = -c2 * l[i - 2].rho;
+            }
+            let scale = -wb / diag[i];
+            for (o, &d) in dp.iter().enumerate() {
+                let node = i + o;
+                if (2..n + 1).contains(&node) {
+                    let node = node - 2;
+                    if node >= 1 && node <= n - 2 {
+                        a[r][o] += scale * d;
+                    }
+                }
+            }
+            let mut dh0 = 0.0;
+            for (o, &d) in dh.iter().enumerate() {
+                if d == 0.0 || i + o < 2 {
+                    continue;
+                }
+                dh0 += d;
+                b[r][o] = scale * d;
+            }
+            c[r] = scale * dh0;
+        }
+        StructuredJacobian {
+            a,
+            b,
+            c,
+            load: dx / load_target,
+        }
+    }
+
+    /// Number of unknowns (`N - 1`).
+    pub(super) fn len(&self) -> usize {
+        self.c.len() + 1
+    }
+
+    /// `out = J v` with one kernel application (`e`, `u`: scratch of N entries).
+    pub(super) fn apply<D: LineDeformation>(
+        &self,
+        def: &mut D,
+        v: &[f64],
+        out: &mut [f64],
+        e: &mut [f64],
+        u: &mut [f64],
+    ) {
+        let np = self.c.len();
+        let n = np + 2;
+        e[0] = 0.0;
+        e[n - 1] = 0.0;
+        e[1..n - 1].copy_from_slice(&v[..np]);
+        def.apply(e, u);
+        let vh = v[np];
+        for r in 0..np {
+            let (ar, br) = (&self.a[r], &self.b[r]);
+            let mut s = self.c[r] * vh;
+            for o in 0..4 {
+                // Column r + o - 2 (pressure), node r + o - 1 (film).
+                if r + o >= 2 && r + o - 2 < np {
+                    s += ar[o] * v[r + o - 2];
+                }
+                if r + o >= 1 {
+                    s += br[o] * u[r + o - 1];
+                }
+            }
+            out[r] = s;
+        }
+        out[np] = self.load * v[..np].iter().sum::<f64>();
+    }
+
+    /// The dense Jacobian (row-major, `len()^2`).
+    pub(super) fn dense(&self, kernel: &[f64], jac: &mut [f64]) {
+        let np = self.c.len();
+        let nu = np + 1;
+        jac.iter_mut().for_each(|v| *v = 0.0);
+        for r in 0..np {
+            let row = &mut jac[r * nu..(r + 1) * nu];
+            for o in 0..4 {
+                if r + o >= 2 && r + o - 2 < np {
+                    row[r + o - 2] = self.a[r][o];
+                }
+            }
+            for o in 0..4 {
+                let sd = self.b[r][o];
+                if sd == 0.0 || r + o < 1 {
+                    continue;
+                }
+                let mnode = r + o - 1;
+                for k in 1..np + 1 {
+                    row[k - 1] += sd * kernel[mnode.abs_diff(k)];
+                }
+            }
+            row[nu - 1] += self.c[r];
+        }
+        let row = &mut jac[np * nu..nu * nu];
+        for v in row.iter_mut().take(np) {
+            *v = self.load;
+        }
+    }
+
+    /// The pressure block `A + B K_int` truncated to the band `|column - row| <= w`
+    /// (`w >= 2`), LU-factored.
+    pub(super) fn banded(&self, kernel: &[f64], w: usize) -> BandLu {
+        let np = self.c.len();
+        let mut lu = BandLu::zeros(np, w, w);
+        let width = lu.width;
+        for r in 0..np {
+            let lo = r.saturating_sub(w);
+            let hi = (r + w).min(np - 1);
+            // Row r holds column col at offset col + w - r.
+            let row = &mut lu.ab[r * width + lo + w - r..=r * width + hi + w - r];
+            for o in 0..4 {
+                let bo = self.b[r][o];
+                if bo == 0.0 || r + o < 1 {
+                    continue;
+                }
+                // Film node r + o - 1 against pressure node col + 1.
+                let node = r + o - 1;
+                for (col, v) in (lo..=hi).zip(row.iter_mut()) {
+                    *v += bo * kernel[node.abs_diff(col + 1)];
+                }
+            }
+            for o in 0..4 {
+                if r + o >= 2 && r + o - 2 < np {
+                    lu.add(r, r + o - 2, self.a[r][o]);
+                }
+            }
+        }
+        lu.factor();
+        lu
+    }
+}
+
+/// Assembles the dense Jacobian of F (row-major, rows = equations, cols = P_1..P_{n-2}, H0).
+#[cfg(test)]
+pub(super) fn assemble_jacobian(
+    m: &Model,
+    ev: &Evaluation,
+    p: &[f64],
+    diag: &[f64],
+    fbw: &[(f64, f64)],
+    kernel: &[f64],
+    jac: &mut [f64],
+) {
+    StructuredJacobian::new(m, ev, p, diag, fbw).dense(kernel, jac);
+}

@@ -1,0 +1,143 @@
+//! The discrete line-contact model: the Hertzian scales, the grid, and the Reynolds residual
+//! (central Poiseuille, upwind Couette, implicit-Euler squeeze) at a pressure field and `H0`,
+//! with the per-node rheology of [`crate::lubrication::local_rheology`].
+
+use super::{LineContact, LineProblem, LineSolverSettings};
+use crate::error::Result;
+use crate::lubrication::deformation::LineDeformation;
+use crate::lubrication::film_formulas::HertzLine;
+use crate::lubrication::local_rheology::{Local, LocalRheology, couette_coefficients};
+
+/// Hertzian scales of a contact.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Scales {
+    /// Hertz half-width `b`, m.
+    pub(super) b: f64,
+    /// Hertz pressure `p_H`, Pa.
+    pub(super) p_h: f64,
+    /// Reduced radius `R`, m.
+    pub(super) r: f64,
+    /// `lambda = 12 eta0 u_e R^2 / (b^3 p_H)`.
+    pub(super) lambda: f64,
+    pub(super) hertz: HertzLine,
+}
+
+impl Scales {
+    pub(super) fn new(c: &LineContact) -> Result<Self> {
+        let hertz = c.hertz()?;
+        let b = hertz.half_width;
+        let p_h = hertz.max_pressure;
+        let lambda = 12.0 * c.lubricant.eta0 * c.entrainment_speed() * c.radius * c.radius
+            / (b.powi(3) * p_h);
+        Ok(Scales {
+            b,
+            p_h,
+            r: c.radius,
+            lambda,
+            hertz,
+        })
+    }
+
+    /// Film unit `b^2 / R`, m.
+    pub(super) fn h_scale(&self) -> f64 {
+        self.b * self.b / self.r
+    }
+}
+
+/// Node positions `X = x / b` of the grid.
+pub(super) fn grid(settings: &LineSolverSettings) -> Vec<f64> {
+    let dx = settings.dx();
+    (0..settings.nodes)
+        .map(|i| settings.x_start + i as f64 * dx)
+        .collect()
+}
+
+/// The model of one problem on one grid: rheology per node and the squeeze term.
+pub(super) struct Model<'a> {
+    pub(super) problem: &'a LineProblem,
+    pub(super) settings: &'a LineSolverSettings,
+    pub(super) s: Scales,
+    /// Squeeze: (dX / dT, previous rho_bar H per node), dT = dt u_e / b.
+    pub(super) squeeze: Option<(f64, Vec<f64>)>,
+    /// Temperature, viscosity, density and Poiseuille coefficient per node.
+    pub(super) rheology: LocalRheology<'a>,
+}
+
+impl<'a> Model<'a> {
+    pub(super) fn new(
+        problem: &'a LineProblem,
+        settings: &'a LineSolverSettings,
+        s: Scales,
+    ) -> Self {
+        let squeeze = problem.squeeze.as_ref().map(|q| {
+            let dt_bar = q.dt * problem.contact.entrainment_speed() / s.b;
+            let scale = problem.contact.lubricant.rho0 * s.h_scale();
+            (
+                settings.dx() / dt_bar,
+                q.previous_mass_per_area.iter().map(|v| v / scale).collect(),
+            )
+        });
+        let c = &problem.contact;
+        let rheology = LocalRheology::new(
+            &c.lubricant,
+            settings.rheology,
+            c.temperature,
+            &problem.temperature_rise,
+            c.sliding_speed(),
+            s.p_h,
+            s.h_scale(),
+            s.lambda,
+        );
+        Model {
+            problem,
+            settings,
+            s,
+            squeeze,
+            rheology,
+        }
+    }
+}
+
+/// The state of one Newton iterate: film, local properties and Reynolds residual.
+pub(super) struct Evaluation {
+    pub(super) h: Vec<f64>,
+    pub(super) locals: Vec<Local>,
+    /// Reynolds residual (scaled by dX) at interior nodes, 0 at the ends.
+    pub(super) r: Vec<f64>,
+}
+
+/// Evaluates the film and the Reynolds residual at (P, H0); `kp` is scratch for `K P`.
+pub(super) fn evaluate<D: LineDeformation>(
+    m: &Model,
+    def: &mut D,
+    x: &[f64],
+    p: &[f64],
+    h0: f64,
+    kp: &mut [f64],
+) -> Evaluation {
+    let n = p.len();
+    let dx = m.settings.dx();
+    def.apply(p, kp);
+    let hs = m.s.h_scale();
+    let h: Vec<f64> = (0..n)
+        .map(|i| {
+            h0 + 0.5 * x[i] * x[i] + kp[i] + m.problem.texture.get(i).copied().unwrap_or(0.0) / hs
+        })
+        .collect();
+    let locals: Vec<Local> = (0..n).map(|i| m.rheology.local(i, p[i], h[i])).collect();
+    let mut r = vec![0.0; n];
+    for i in 1..n - 1 {
+        let ep = 0.5 * (locals[i].eps + locals[i + 1].eps);
+        let em = 0.5 * (locals[i].eps + locals[i - 1].eps);
+        let (c0, c1, c2) = couette_coefficients(m.settings.couette, i);
+        let mut couette = c0 * locals[i].rho * h[i] + c1 * locals[i - 1].rho * h[i - 1];
+        if c2 != 0.0 {
+            couette += c2 * locals[i - 2].rho * h[i - 2];
+        }
+        if let Some((k, old)) = m.squeeze.as_ref() {
+            couette += k * (locals[i].rho * h[i] - old[i]);
+        }
+        r[i] = (ep * (p[i + 1] - p[i]) - em * (p[i] - p[i - 1])) / dx - couette;
+    }
+    Evaluation { h, locals, r }
+}

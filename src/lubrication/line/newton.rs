@@ -1,0 +1,250 @@
+//! The semismooth Newton iteration on the complementarity system: inexact Newton–Krylov
+//! steps (Eisenstat–Walker forcing, band-preconditioned GMRES) or dense-LU steps, and the
+//! backtracking line search that globalizes both.
+
+use std::f64::consts::PI;
+
+use faer::Mat;
+
+use super::jacobian::{StructuredJacobian, complementarity, diagonal};
+use super::linear::{BandPreconditioner, gmres, lu_solve};
+use super::model::{Evaluation, Model, Scales, evaluate, grid};
+use super::sequencing::Start;
+use super::{LineProblem, LineSolverSettings, SolveStatus};
+use crate::error::Result;
+use crate::lubrication::deformation::LineDeformation;
+
+/// The end state of one Newton solve on one grid (dimensionless) and its work counters.
+pub(super) struct NewtonOut {
+    pub(super) p: Vec<f64>,
+    pub(super) h: Vec<f64>,
+    pub(super) h0: f64,
+    pub(super) iterations: usize,
+    pub(super) linear_iterations: usize,
+    pub(super) dense_steps: usize,
+    pub(super) update: f64,
+    pub(super) residual: f64,
+    pub(super) status: SolveStatus,
+}
+
+/// Half-width of the kernel band kept in the GMRES preconditioner (measured fastest at 256 to
+/// 1024 nodes among 2, 3, 4, 6, 8, 16, 24, 32: 4 and 3 tie).
+pub(super) const PRECONDITIONER_BAND: usize = 4;
+/// Smallest Eisenstat–Walker forcing term (and the forcing of a retried step).
+pub(super) const EW_MIN: f64 = 1e-10;
+/// Krylov basis size before a restart.
+pub(super) const GMRES_RESTART: usize = 40;
+/// GMRES products per Newton step before the step falls back to the dense LU.
+pub(super) const GMRES_MAX_PRODUCTS: usize = 200;
+
+/// The dense-LU Newton step `J s = -F`.
+pub(super) fn dense_step(j: &StructuredJacobian, kernel: &[f64], f: &[f64]) -> Vec<f64> {
+    let nu = j.len();
+    let mut jac = vec![0.0; nu * nu];
+    j.dense(kernel, &mut jac);
+    let mut a = Mat::from_fn(nu, nu, |r, c| jac[r * nu + c]);
+    let mut rhs = Mat::from_fn(nu, 1, |r, _| -f[r]);
+    lu_solve(&mut a, &mut rhs);
+    (0..nu).map(|r| rhs[(r, 0)]).collect()
+}
+
+/// An accepted line-search point.
+pub(super) struct Accepted {
+    pub(super) p: Vec<f64>,
+    pub(super) h0: f64,
+    pub(super) ev: Evaluation,
+    pub(super) update: f64,
+}
+
+/// Backtracking line search along `step` on the L2 merit of F (Armijo, scaling `diag`
+/// frozen), with a cap of 5 on the pressure change.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn line_search<D: LineDeformation>(
+    m: &Model,
+    def: &mut D,
+    x: &[f64],
+    p: &[f64],
+    h0: f64,
+    step: &[f64],
+    diag: &[f64],
+    fmerit: f64,
+    kp: &mut [f64],
+) -> Option<Accepted> {
+    let n = p.len();
+    let nu = n - 1;
+    let dx = m.settings.dx();
+    let load_target = 0.5 * PI;
+    let smax = step[..nu - 1].iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    let mut t = if smax > 5.0 { 5.0 / smax } else { 1.0 };
+    for _ in 0..40 {
+        let mut pt = p.to_vec();
+        for i in 1..n - 1 {
+            pt[i] = p[i] + t * step[i - 1];
+        }
+        let h0t = h0 + t * step[nu - 1];
+        let evt = evaluate(m, def, x, &pt, h0t, kp);
+        let (ft, _) = complementarity(&evt, &pt, diag, dx, load_target);
+        let fn_t = ft.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let fm_t = ft.iter().map(|v| v * v).sum::<f64>().sqrt();
+        // Armijo on the L2 merit (scaling frozen within the line search).
+        if fm_t.is_finite() && (fm_t < (1.0 - 1e-4 * t) * fmerit || fn_t < 1e-13) {
+            let update = (1..n - 1).fold(0.0f64, |a, i| a.max((pt[i] - p[i]).abs()));
+            return Some(Accepted {
+                p: pt,
+                h0: h0t,
+                ev: evt,
+                update,
+            });
+        }
+        t *= 0.5;
+    }
+    None
+}
+
+/// Semismooth Newton from `start` on the grid of `settings` (see the module doc of the line
+/// solver for the step choice).
+pub(super) fn newton<D: LineDeformation>(
+    problem: &LineProblem,
+    settings: &LineSolverSettings,
+    s: &Scales,
+    def: &mut D,
+    start: Start,
+) -> Result<NewtonOut> {
+    let m = Model::new(problem, settings, *s);
+    let n = settings.nodes;
+    let nu = n - 1;
+    let dx = settings.dx();
+    let x = grid(settings);
+    let load_target = 0.5 * PI;
+    let kernel: Vec<f64> = (0..n).map(|k| def.coefficient(k as isize)).collect();
+    let mut p = start.p;
+    p[0] = 0.0;
+    p[n - 1] = 0.0;
+    for v in p.iter_mut() {
+        *v = v.max(0.0);
+    }
+    let mut h0 = start.h0;
+    let mut kp = vec![0.0; n];
+    let mut ev = evaluate(&m, def, &x, &p, h0, &mut kp);
+    let mut diag = diagonal(&m, def, &ev, &p);
+    let (mut f, mut fbw) = complementarity(&ev, &p, &diag, dx, load_target);
+    let norm = |f: &[f64]| f.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    let merit = |f: &[f64]| f.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let mut fnorm = norm(&f);
+    let mut fmerit = merit(&f);
+    let mut update = f64::INFINITY;
+    let mut status = SolveStatus::MaxIterations;
+    let mut iterations = 0;
+    let mut linear_iterations = 0;
+    let mut dense_steps = 0;
+    let use_gmres = settings.uses_gmres();
+    // Eisenstat–Walker forcing (their choice 2: gamma = 0.9, alpha = 2, with the safeguard).
+    let (ew_gamma, ew_max) = (0.9, 0.1);
+    let mut eta = ew_max;
+    let mut prev_merit = f64::NAN;
+    let (mut e, mut u) = (vec![0.0; n], vec![0.0; n]);
+    for _ in 0..settings.max_iterations {
+        iterations += 1;
+        let jac = StructuredJacobian::new(&m, &ev, &p, &diag, &fbw);
+        let rhs: Vec<f64> = f.iter().map(|v| -v).collect();
+        let mut accepted = None;
+        let mut tight_rejected = false;
+        if use_gmres {
+            if prev_merit.is_finite() {
+                let ratio = fmerit / prev_merit;
+                let mut next = ew_gamma * ratio * ratio;
+                let safeguard = ew_gamma * eta * eta;
+                if safeguard > 0.1 {
+                    next = next.max(safeguard);
+                }
+                eta = next.clamp(EW_MIN, ew_max);
+            }
+            if let Some(pc) = BandPreconditioner::new(&jac, &kernel, PRECONDITIONER_BAND) {
+                // The forcing term first; if the line search rejects that step, a tight solve.
+                let forcing = [eta, EW_MIN];
+                for &eta_try in forcing.iter().take(if eta > EW_MIN { 2 } else { 1 }) {
+                    let mut step = vec![0.0; nu];
+                    let tol = (eta_try * fmerit).max(1e-14);
+                    let (its, res) = gmres(
+                        |v, out| jac.apply(def, v, out, &mut e, &mut u),
+                        |v| pc.apply(v),
+                        &rhs,
+                        &mut step,
+                        tol,
+                        GMRES_RESTART,
+                        GMRES_MAX_PRODUCTS,
+                    );
+                    linear_iterations += its;
+                    // The rows `P_i = 0` (cavitation) are exact identities: make them exact
+                    // in the step too, so that a cavitated node stays at exactly zero pressure.
+                    for (r, sr) in step[..nu - 1].iter_mut().enumerate() {
+                        if fbw[r + 1].1 == 0.0 {
+                            *sr = -f[r];
+                        }
+                    }
+                    // Accept an inexact step that at least halves the linear model (or meets
+                    // its tolerance, at round-off).
+                    if (res < 0.5 * fmerit || res <= tol) && step.iter().all(|v| v.is_finite()) {
+                        accepted = line_search(&m, def, &x, &p, h0, &step, &diag, fmerit, &mut kp);
+                        if accepted.is_some() {
+                            break;
+                        }
+                        tight_rejected = eta_try <= EW_MIN;
+                    }
+                }
+            }
+        }
+        if accepted.is_none() && tight_rejected && fnorm < 1e-10 {
+            // At round-off even a tight GMRES step cannot reduce the residual: the dense
+            // path's own exit below, without an O(N^3) step that could not do better.
+            status = SolveStatus::Converged;
+            break;
+        }
+        if accepted.is_none() {
+            // The dense LU step: the only one without GMRES, the fallback with it.
+            dense_steps += 1;
+            let step = dense_step(&jac, &kernel, &f);
+            if step.iter().any(|v| !v.is_finite()) {
+                status = SolveStatus::Stalled;
+                break;
+            }
+            accepted = line_search(&m, def, &x, &p, h0, &step, &diag, fmerit, &mut kp);
+        }
+        let Some(acc) = accepted else {
+            // Converged to round-off if the residual is already tiny.
+            if fnorm < 1e-10 {
+                status = SolveStatus::Converged;
+            } else {
+                status = SolveStatus::Stalled;
+            }
+            break;
+        };
+        update = acc.update;
+        p = acc.p;
+        h0 = acc.h0;
+        ev = acc.ev;
+        // New scaling at the accepted point.
+        diag = diagonal(&m, def, &ev, &p);
+        let (fnew, wnew) = complementarity(&ev, &p, &diag, dx, load_target);
+        f = fnew;
+        fbw = wnew;
+        fnorm = norm(&f);
+        prev_merit = fmerit;
+        fmerit = merit(&f);
+        if update < settings.tolerance && fnorm < 1e-8 {
+            status = SolveStatus::Converged;
+            break;
+        }
+    }
+    Ok(NewtonOut {
+        p,
+        h: ev.h,
+        h0,
+        iterations,
+        linear_iterations,
+        dense_steps,
+        update,
+        residual: fnorm,
+        status,
+    })
+}

@@ -1,0 +1,232 @@
+//! Unit tests of the line solver's internals: the analytic Jacobian against finite
+//! differences, the matrix-free product, the band preconditioner with GMRES and the banded LU.
+
+use faer::Mat;
+
+use super::jacobian::{StructuredJacobian, assemble_jacobian, diagonal};
+use super::linear::{BandLu, BandPreconditioner, gmres, lu_solve};
+use super::model::{Model, Scales, evaluate, grid};
+use super::newton::dense_step;
+use super::sequencing::hertz_start;
+use super::*;
+use crate::lubrication::deformation::{DenseLineDeformation, LineDeformation};
+
+fn contact(dh_b: f64) -> LineContact {
+    LineContact {
+        load_per_length: 1.95e5,
+        radius: 11.4e-3,
+        e_reduced: 229e9,
+        u1: 2.5,
+        u2: 1.86,
+        lubricant: Lubricant {
+            dh_b,
+            ..Lubricant::default()
+        },
+        temperature: 313.15,
+    }
+}
+
+/// The analytic Jacobian of the Reynolds rows equals a central finite difference.
+fn check_jacobian(rheology: Rheology, scheme: CouetteScheme) {
+    let problem = LineProblem::smooth(contact(1.34));
+    let settings = LineSolverSettings {
+        nodes: 41,
+        rheology,
+        couette: scheme,
+        ..Default::default()
+    };
+    let s = Scales::new(&problem.contact).unwrap();
+    let m = Model::new(&problem, &settings, s);
+    let n = settings.nodes;
+    let nu = n - 1;
+    let x = grid(&settings);
+    let mut def = DenseLineDeformation::hertzian(n, settings.dx());
+    let kernel: Vec<f64> = (0..n).map(|k| def.coefficient(k as isize)).collect();
+    let start = hertz_start(&settings, &s, &mut def, &problem);
+    let mut p = start.p.clone();
+    for (i, v) in p.iter_mut().enumerate() {
+        *v = (*v + 0.05) * (1.0 + 0.1 * (i as f64).sin());
+    }
+    p[0] = 0.0;
+    p[n - 1] = 0.0;
+    let h0 = start.h0;
+    let mut kp = vec![0.0; n];
+    let ev = evaluate(&m, &mut def, &x, &p, h0, &mut kp);
+    // All Reynolds rows (w = (0, 1)) with unit scaling, to test dR/du itself.
+    let diag = vec![1.0; n];
+    let w = vec![(0.0, 1.0); n];
+    let mut jac = vec![0.0; nu * nu];
+    assemble_jacobian(&m, &ev, &p, &diag, &w, &kernel, &mut jac);
+    let mut worst = 0.0f64;
+    for k in 0..nu {
+        let hstep = 1e-6;
+        let (mut pp, mut pm) = (p.clone(), p.clone());
+        let (mut h0p, mut h0m) = (h0, h0);
+        if k < nu - 1 {
+            pp[k + 1] += hstep;
+            pm[k + 1] -= hstep;
+        } else {
+            h0p += hstep;
+            h0m -= hstep;
+        }
+        let rp = evaluate(&m, &mut def, &x, &pp, h0p, &mut kp).r;
+        let rm = evaluate(&m, &mut def, &x, &pm, h0m, &mut kp).r;
+        for i in 1..n - 1 {
+            let fd = -(rp[i] - rm[i]) / (2.0 * hstep);
+            let an = jac[(i - 1) * nu + k];
+            let scale = 1.0 + an.abs().max(fd.abs());
+            worst = worst.max((an - fd).abs() / scale);
+        }
+    }
+    assert!(
+        worst < 1e-5,
+        "{rheology:?} {scheme:?}: worst relative Jacobian error {worst:.3e}"
+    );
+}
+
+/// A Newton state of the paper contact on `n` nodes (perturbed Hertz pressure, some nodes
+/// cavitated) and its structured Jacobian.
+fn jacobian_state(n: usize) -> (StructuredJacobian, Vec<f64>, DenseLineDeformation, Vec<f64>) {
+    let problem = LineProblem::smooth(contact(1.34));
+    let settings = LineSolverSettings {
+        nodes: n,
+        ..Default::default()
+    };
+    let s = Scales::new(&problem.contact).unwrap();
+    let m = Model::new(&problem, &settings, s);
+    let x = grid(&settings);
+    let mut def = DenseLineDeformation::hertzian(n, settings.dx());
+    let kernel: Vec<f64> = (0..n).map(|k| def.coefficient(k as isize)).collect();
+    let start = hertz_start(&settings, &s, &mut def, &problem);
+    let mut p = start.p.clone();
+    for (i, v) in p.iter_mut().enumerate() {
+        *v = (*v + 0.05) * (1.0 + 0.1 * (i as f64).sin());
+    }
+    p[0] = 0.0;
+    p[n - 1] = 0.0;
+    let mut kp = vec![0.0; n];
+    let ev = evaluate(&m, &mut def, &x, &p, start.h0, &mut kp);
+    let diag = diagonal(&m, &def, &ev, &p);
+    // Every third node on the cavitation row, the rest on the Reynolds row.
+    let w: Vec<(f64, f64)> = (0..n)
+        .map(|i| if i % 3 == 0 { (1.0, 0.0) } else { (0.0, 1.0) })
+        .collect();
+    let j = StructuredJacobian::new(&m, &ev, &p, &diag, &w);
+    let mut dense = vec![0.0; (n - 1) * (n - 1)];
+    j.dense(&kernel, &mut dense);
+    (j, kernel, def, dense)
+}
+
+fn dense_mul(a: &[f64], v: &[f64]) -> Vec<f64> {
+    let nu = v.len();
+    (0..nu)
+        .map(|r| (0..nu).map(|c| a[r * nu + c] * v[c]).sum())
+        .collect()
+}
+
+/// The matrix-free product (one kernel application) equals the dense Jacobian times v.
+#[test]
+fn matrix_free_product_equals_dense_jacobian() {
+    let n = 61;
+    let (j, _, mut def, dense) = jacobian_state(n);
+    let nu = n - 1;
+    let v: Vec<f64> = (0..nu).map(|k| (0.37 * k as f64).cos() + 0.1).collect();
+    let reference = dense_mul(&dense, &v);
+    let mut out = vec![0.0; nu];
+    let (mut e, mut u) = (vec![0.0; n], vec![0.0; n]);
+    let before = def.evaluations();
+    j.apply(&mut def, &v, &mut out, &mut e, &mut u);
+    assert_eq!(
+        def.evaluations(),
+        before + 1,
+        "one kernel application per product"
+    );
+    let scale = reference.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    let err = reference
+        .iter()
+        .zip(&out)
+        .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()))
+        / scale;
+    eprintln!("matrix-free vs dense product: {err:.3e}");
+    assert!(err < 1e-13, "matrix-free vs dense: {err:.3e}");
+}
+
+/// With the band covering the whole matrix the preconditioner is the exact inverse; with a
+/// narrow band GMRES still reaches a tight tolerance, and both match the dense LU step.
+#[test]
+fn band_preconditioner_and_gmres_solve_the_newton_system() {
+    let n = 61;
+    let (j, kernel, mut def, _) = jacobian_state(n);
+    let nu = n - 1;
+    let b: Vec<f64> = (0..nu).map(|k| (0.11 * k as f64).sin() + 0.2).collect();
+    let exact = dense_step(&j, &kernel, &b.iter().map(|v| -v).collect::<Vec<_>>());
+    let check = |x: &[f64], tol: f64, what: &str| {
+        let s = exact.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let err = exact
+            .iter()
+            .zip(x)
+            .fold(0.0f64, |a, (p, q)| a.max((p - q).abs()))
+            / s;
+        eprintln!("{what}: {err:.3e} relative to the dense LU step");
+        assert!(err < tol, "{what}: {err:.3e}");
+    };
+    let full = BandPreconditioner::new(&j, &kernel, nu).unwrap();
+    let mut x = b.clone();
+    full.apply(&mut x);
+    check(&x, 1e-9, "full-band preconditioner");
+    let narrow = BandPreconditioner::new(&j, &kernel, 4).unwrap();
+    let (mut e, mut u) = (vec![0.0; n], vec![0.0; n]);
+    let mut x = vec![0.0; nu];
+    let bn = b.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let (its, res) = gmres(
+        |v, out| j.apply(&mut def, v, out, &mut e, &mut u),
+        |v| narrow.apply(v),
+        &b,
+        &mut x,
+        1e-12 * bn,
+        8,
+        400,
+    );
+    eprintln!("GMRES: {its} products, residual {:.3e} of ||b||", res / bn);
+    assert!(res <= 1e-12 * bn, "GMRES residual {res:.3e} after {its}");
+    check(&x, 1e-8, "GMRES, band 4, restart 8");
+}
+
+/// The banded LU with pivoting equals a dense solve on a random band matrix whose
+/// diagonal is small (so rows are interchanged).
+#[test]
+fn band_lu_with_pivoting_equals_dense_solve() {
+    let (n, kl, ku) = (40usize, 3usize, 2usize);
+    let mut lu = BandLu::zeros(n, kl, ku);
+    let mut a = Mat::<f64>::zeros(n, n);
+    for r in 0..n {
+        for c in r.saturating_sub(kl)..=(r + ku).min(n - 1) {
+            let v = if r == c {
+                1e-3
+            } else {
+                ((r * 7 + c * 13) as f64).sin()
+            };
+            lu.set(r, c, v);
+            a[(r, c)] = v;
+        }
+    }
+    lu.factor();
+    assert!(lu.ok);
+    assert!(lu.piv.iter().enumerate().any(|(j, &p)| p != j));
+    let b: Vec<f64> = (0..n).map(|k| 1.0 + k as f64 * 0.1).collect();
+    let mut x = b.clone();
+    lu.solve(&mut x);
+    let mut rhs = Mat::from_fn(n, 1, |r, _| b[r]);
+    lu_solve(&mut a, &mut rhs);
+    let err = (0..n).fold(0.0f64, |m, r| m.max((x[r] - rhs[(r, 0)]).abs()));
+    let s = (0..n).fold(0.0f64, |m, r| m.max(rhs[(r, 0)].abs()));
+    eprintln!("band LU vs dense LU: {:.3e}", err / s);
+    assert!(err / s < 1e-11, "{:.3e}", err / s);
+}
+
+#[test]
+fn jacobian_matches_finite_differences() {
+    check_jacobian(Rheology::Newtonian, CouetteScheme::SecondOrder);
+    check_jacobian(Rheology::Newtonian, CouetteScheme::FirstOrder);
+    check_jacobian(Rheology::ReeEyring, CouetteScheme::SecondOrder);
+}
