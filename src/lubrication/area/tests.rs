@@ -4,8 +4,6 @@
 use super::model::Model;
 use super::*;
 
-use super::*;
-
 fn contact(geometry: AreaGeometry, load: f64) -> AreaContact {
     AreaContact {
         load,
