@@ -9,6 +9,10 @@
 //! * [`contact`]: influence coefficients, the DC-FFT deformation operator and the dry
 //!   rough-surface contact solver;
 //! * [`gear`]: involute geometry and kinematics, potential-energy mesh stiffness, 6-DoF dynamics;
+//! * [`lubrication`]: TEHL of a mesh position: rheology, line and area solvers, flash temperature;
+//! * [`coupled`]: the gear–TEHL loop: dynamics and contact solves until the mesh loads agree;
+//! * [`optimize`]: the texture optimizer and design of experiments (plans, DOE, search);
+//! * [`run`]: the command-line runs as library calls (ehl, simulate, export) with typed results;
 //! * [`problem`]: the problem-file schema with validation that names the offending field;
 //! * [`io`]: exports (npy, csv, 16-bit png, x3p, json sidecars), plots and manifests.
 //!
