@@ -4,13 +4,12 @@
 //! where one exists, the accepted range, so the command-line front can print it verbatim and
 //! exit with status 2.
 
-use thiserror::Error;
+use std::fmt;
 
 /// Errors of the `cimt` library.
-#[derive(Debug, Error)]
+#[derive(Debug)]
 pub enum CimtError {
     /// A parameter is outside its accepted range or otherwise inconsistent.
-    #[error("invalid `{field}` = {value}: {expected}")]
     InvalidParameter {
         /// Name of the field or flag, e.g. `gear.module` or `--wavelength`.
         field: String,
@@ -20,24 +19,22 @@ pub enum CimtError {
         expected: String,
     },
     /// A problem or plan file could not be parsed.
-    #[error("cannot parse {what}: {message}")]
     Parse {
         /// What was being parsed (a file name or a format).
         what: String,
         /// The parser's message, including the location where available.
         message: String,
     },
-    /// A file could not be read or written.
-    #[error("{path}: {source}")]
+    /// A file could not be read or written. The message is `path: OS error`; the OS error is
+    /// not reported again as [`std::error::Error::source`], so a printed error chain (`{:#}`)
+    /// shows it once.
     Io {
         /// The path involved.
         path: String,
-        /// The underlying error.
-        #[source]
+        /// The underlying error (its message is part of this error's message).
         source: std::io::Error,
     },
     /// A file exists but its content is not what the reader expects.
-    #[error("{path}: bad file format: {message}")]
     Format {
         /// The path involved.
         path: String,
@@ -45,9 +42,6 @@ pub enum CimtError {
         message: String,
     },
     /// An iterative solver stopped before reaching its tolerance.
-    #[error(
-        "{solver} did not converge: residual {residual:.3e} after {iterations} iterations (tolerance {tolerance:.1e})"
-    )]
     NotConverged {
         /// Which solver.
         solver: String,
@@ -59,7 +53,6 @@ pub enum CimtError {
         tolerance: f64,
     },
     /// A numerical kernel failed (a singular factorization, an allocation of a factor).
-    #[error("numerical failure: {0}")]
     Numerical(String),
 }
 
@@ -93,6 +86,37 @@ impl CimtError {
         )
     }
 }
+
+impl fmt::Display for CimtError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            CimtError::InvalidParameter {
+                field,
+                value,
+                expected,
+            } => write!(f, "invalid `{field}` = {value}: {expected}"),
+            CimtError::Parse { what, message } => write!(f, "cannot parse {what}: {message}"),
+            CimtError::Io { path, source } => write!(f, "{path}: {source}"),
+            CimtError::Format { path, message } => write!(f, "{path}: bad file format: {message}"),
+            CimtError::NotConverged {
+                solver,
+                iterations,
+                residual,
+                tolerance,
+            } => write!(
+                f,
+                "{solver} did not converge: residual {residual:.3e} after {iterations} iterations \
+                 (tolerance {tolerance:.1e})"
+            ),
+            CimtError::Numerical(message) => write!(f, "numerical failure: {message}"),
+        }
+    }
+}
+
+/// No variant has a [`std::error::Error::source`]: the only wrapped error, the OS error of
+/// [`CimtError::Io`], is already part of the message, and reporting it as the source too made
+/// every chained print (`error: {err:#}`) show it twice.
+impl std::error::Error for CimtError {}
 
 /// Result alias of the library.
 pub type Result<T> = std::result::Result<T, CimtError>;

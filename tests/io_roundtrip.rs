@@ -494,6 +494,31 @@ fn unwritable_path_gives_an_io_error_naming_the_path() {
     assert!(listing(d.path()).is_empty());
 }
 
+/// A missing input file is reported with the path and its OS error once, both in the message
+/// and in the error chain the command line prints (`error: {err:#}`).
+#[test]
+fn a_missing_input_file_names_its_os_error_once() {
+    let d = tmp();
+    for ext in ["npy", "csv", "png", "x3p"] {
+        let p = d.path().join(format!("missing.{ext}"));
+        let e = read_surface(&p, Some(1e-6)).unwrap_err();
+        let os = match &e {
+            CimtError::Io { path, source } => {
+                assert_eq!(path, &p.display().to_string());
+                assert_eq!(source.kind(), std::io::ErrorKind::NotFound, "{e}");
+                source.to_string()
+            }
+            other => panic!("{ext}: expected Io error, got {other:?}"),
+        };
+        let message = e.to_string();
+        let chain = format!("{:#}", anyhow::Error::from(e));
+        for text in [message, chain] {
+            assert_eq!(text.matches(&os).count(), 1, "{ext}: {text}");
+            assert!(text.contains(&format!("missing.{ext}")), "{ext}: {text}");
+        }
+    }
+}
+
 #[test]
 fn unknown_extension_lists_the_accepted_ones() {
     let d = tmp();

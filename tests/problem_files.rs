@@ -762,6 +762,16 @@ fn interface_doc_lists_the_accepted_ranges() {
     );
 }
 
+#[test]
+fn a_missing_problem_file_prints_its_os_error_once() {
+    let path = problems_dir().join("no-such-file.toml");
+    let e = Problem::load(&path).unwrap_err();
+    let os = std::fs::read(&path).unwrap_err().to_string();
+    let chain = format!("{:#}", anyhow::Error::from(e));
+    assert_eq!(chain.matches(&os).count(), 1, "{chain}");
+    assert!(chain.contains("no-such-file.toml"), "{chain}");
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
 
