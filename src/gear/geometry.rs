@@ -1,7 +1,7 @@
 //! Involute spur gear pair: radii, working pressure angle, centre distance, path of contact,
 //! contact ratio, the points A–E on the line of action, and the kinematics along it.
 //!
-//! Textbook relations (e.g. Niemann/Winter, ISO 21771; `docs/model.md`, section 1):
+//! Textbook relations (e.g. Niemann/Winter, ISO 21771; `docs/model.md` §2):
 //! `r = m z / 2`, `r_b = r cos(alpha)`, `r_a = r + m (h_a* + x)`, `r_f = r - m (h_a* + c* - x)`,
 //! `inv(alpha_w) = inv(alpha) + 2 tan(alpha) (x1 + x2) / (z1 + z2)`,
 //! `a_w = a cos(alpha) / cos(alpha_w)`,
@@ -79,7 +79,7 @@ pub struct GearPairSpec {
 }
 
 impl GearPairSpec {
-    /// The paper's pair (Wang et al. 2022, Table 1) with the fix of `docs/model.md`, section 1:
+    /// The paper's pair (Wang et al. 2022, Table 1) with the fix of `docs/model.md` §2:
     /// 27/33 teeth, m = 4.5 mm, 20°, b = 45 mm, h_a* = 1, c* = 0.25, no shift, steel
     /// E = 207 GPa, nu = 0.31, a = 135 mm.
     pub fn paper_case() -> Self {

@@ -1,6 +1,6 @@
 //! Time-varying mesh stiffness by the potential energy method.
 //!
-//! Per tooth pair (`docs/model.md`, section 2):
+//! Per tooth pair (`docs/model.md` §3):
 //! `1/k = 1/k_h + sum_{teeth} (1/k_b + 1/k_s + 1/k_a + 1/k_f)`.
 //!
 //! * Hertzian (Yang & Sun 1985): `k_h = pi L / (2 [(1 - nu1^2)/E1 + (1 - nu2^2)/E2])`, which is

@@ -4,7 +4,7 @@
 //! steps of [`ode`]), modal analysis ([`modal`]) and the serializable mesh report ([`report`]).
 //!
 //! Reference: Wang et al., Materials 2022, 15, 2075, Sect. 2 (Eqs. 2–12, 26–31), with the
-//! corrections of `docs/model.md`, sections 1–3. SI units throughout.
+//! corrections of `docs/model.md` §2–4 and §15. SI units throughout.
 
 // Index loops over fixed-size state arrays read like the equations they implement.
 #![allow(clippy::needless_range_loop)]

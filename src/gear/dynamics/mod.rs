@@ -1,5 +1,4 @@
-//! Six-degree-of-freedom spur gear pair dynamics (paper Eqs. 2–12 and 26–31; `docs/model.md`,
-//! section 3).
+//! Six-degree-of-freedom spur gear pair dynamics (paper Eqs. 2–12 and 26–31; `docs/model.md` §4).
 //!
 //! # Sign convention (used throughout)
 //! * DoFs `q = [theta_p, theta_g, y_p, y_g, x_p, x_g]`: vibratory rotations (rad) superposed on

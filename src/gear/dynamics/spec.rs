@@ -72,7 +72,7 @@ pub struct DynamicsSpec {
 
 impl DynamicsSpec {
     /// The paper's duty and rotor data (Table 1 and Sect. 4, with the unit fixes of
-    /// `docs/model.md`, section 3): masses 2.89/3.02 kg, J 5.4e-3/7.8e-3 kg·m², bearings
+    /// `docs/model.md` §15): masses 2.89/3.02 kg, J 5.4e-3/7.8e-3 kg·m², bearings
     /// 5.82e8 N/m and 6.53e3 N·s/m in x and y, 500 N·m, 1000 r/min, e = 1 µm; mesh damping ratio
     /// 0.05 (the paper's Eq. 11 needs an approach velocity it does not give), no friction.
     pub fn paper_case() -> Self {
