@@ -430,3 +430,17 @@ fn area_grids_beyond_the_solver_memory_are_rejected() {
         assert!(!err.contains("panicked"), "{err}");
     }
 }
+
+/// docs/interface.md states the accepted range of every flag without a problem-file field,
+/// generated from the same table the parser checks.
+#[test]
+fn interface_doc_lists_the_flag_ranges() {
+    let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("docs/interface.md");
+    let doc = std::fs::read_to_string(&path).unwrap();
+    let table = cimt::problem::flag_ranges_markdown();
+    assert!(
+        doc.contains(&table),
+        "{} is out of date: put this flag range table in section 1\n{table}",
+        path.display()
+    );
+}
