@@ -1,6 +1,6 @@
 //! The command-line front: clap definitions and the mapping of errors to exit status.
 //!
-//! Exit status (INTERFACE.md): 0 success, 1 a run that failed or did not converge, 2 bad input
+//! Exit status (`docs/interface.md` §1): 0 success, 1 a run that failed or did not converge, 2 bad input
 //! (the message names the field or flag and the accepted range).
 
 mod contact;

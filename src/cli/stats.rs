@@ -21,7 +21,7 @@ pub struct StatsArgs {
     pub json: bool,
 }
 
-/// The JSON record of `cimt stats --json` (INTERFACE.md).
+/// The JSON record of `cimt stats --json` (`docs/interface.md` §3).
 #[derive(Debug, Serialize)]
 struct StatsRecord {
     sq: f64,

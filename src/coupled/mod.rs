@@ -1,4 +1,4 @@
-//! The coupled gear–TEHL simulation (paper Fig. 3, MODEL.md §5).
+//! The coupled gear–TEHL simulation (paper Fig. 3, `docs/model.md` §13).
 //!
 //! The loop alternates the 6-DoF gear dynamics ([`crate::gear::GearDynamics`]) and a contact
 //! model solved at a fixed set of positions on the path of contact:
