@@ -279,39 +279,17 @@ impl LineTehl {
         if self.options.isothermal {
             let sol = line::solve(&lp, &settings, &mut def, start.as_ref())?;
             let converged = sol.converged();
-            return Ok(TehlSolve {
-                solution: sol,
-                film_temperature_rise: vec![0.0; n],
-                surface_temperature_rise: Vec::new(),
-                flash_temperature_max: 0.0,
-                max_contact_temperature: None,
-                thermal_iterations: 0,
-                thermal_last_change: None,
-                ramp_steps,
+            return Ok(TehlSolve::isothermal(
+                sol,
                 converged,
-                half_width: b_grid,
-                warm: warm.is_some(),
-            });
+                n,
+                ramp_steps,
+                b_grid,
+                warm.is_some(),
+            ));
         }
         let t = solve_thermal_line_with(&lp, &settings, &self.thermal(), &mut def, start.as_ref())?;
-        let flash = t
-            .surface_temperature_rise
-            .iter()
-            .cloned()
-            .fold(0.0, f64::max);
-        Ok(TehlSolve {
-            solution: t.line,
-            film_temperature_rise: t.film_temperature_rise,
-            surface_temperature_rise: t.surface_temperature_rise,
-            flash_temperature_max: flash,
-            max_contact_temperature: Some(t.max_contact_temperature),
-            thermal_iterations: t.iterations,
-            thermal_last_change: Some(t.last_change),
-            ramp_steps,
-            converged: t.converged,
-            half_width: b_grid,
-            warm: warm.is_some(),
-        })
+        Ok(TehlSolve::thermal(t, ramp_steps, b_grid, warm.is_some()))
     }
 }
 

@@ -7,8 +7,9 @@
 
 use crate::error::Result;
 use crate::lubrication::area::AreaSolution;
+use crate::lubrication::area_thermal::ThermalAreaSolution;
 use crate::lubrication::line::LineSolution;
-use crate::lubrication::thermal::{SolidThermal, ThermalSettings};
+use crate::lubrication::thermal::{SolidThermal, ThermalLineSolution, ThermalSettings};
 
 use super::contact_model::{PositionInput, PositionOutput, SolveFigures};
 
@@ -84,6 +85,43 @@ impl TehlSolution for AreaSolution {
     }
 }
 
+/// The outcome of a flash-temperature coupling (line or area), as [`TehlSolve::thermal`]
+/// takes it.
+pub trait ThermalOutcome<S> {
+    /// `(solution, film rise K, surface rise K, max contact temperature K, iterations,
+    /// last change K, converged)`.
+    #[allow(clippy::type_complexity)]
+    fn into_parts(self) -> (S, Vec<f64>, Vec<f64>, f64, usize, f64, bool);
+}
+
+impl ThermalOutcome<LineSolution> for ThermalLineSolution {
+    fn into_parts(self) -> (LineSolution, Vec<f64>, Vec<f64>, f64, usize, f64, bool) {
+        (
+            self.line,
+            self.film_temperature_rise,
+            self.surface_temperature_rise,
+            self.max_contact_temperature,
+            self.iterations,
+            self.last_change,
+            self.converged,
+        )
+    }
+}
+
+impl ThermalOutcome<AreaSolution> for ThermalAreaSolution {
+    fn into_parts(self) -> (AreaSolution, Vec<f64>, Vec<f64>, f64, usize, f64, bool) {
+        (
+            self.area,
+            self.film_temperature_rise,
+            self.surface_temperature_rise,
+            self.max_contact_temperature,
+            self.iterations,
+            self.last_change,
+            self.converged,
+        )
+    }
+}
+
 /// One TEHL solve of a position: the solution and how it was reached.
 #[derive(Debug, Clone)]
 pub struct TehlSolve<S> {
@@ -127,6 +165,56 @@ pub struct TehlState<S> {
 }
 
 impl<S: TehlSolution> TehlSolve<S> {
+    /// An isothermal solve: `solution` on `nodes` nodes (zero temperature rise), reached from
+    /// a continuation of `ramp_steps` (cold textured starts), on the grid of `half_width` (m).
+    pub fn isothermal(
+        solution: S,
+        converged: bool,
+        nodes: usize,
+        ramp_steps: Option<usize>,
+        half_width: f64,
+        warm: bool,
+    ) -> Self {
+        TehlSolve {
+            solution,
+            film_temperature_rise: vec![0.0; nodes],
+            surface_temperature_rise: Vec::new(),
+            flash_temperature_max: 0.0,
+            max_contact_temperature: None,
+            thermal_iterations: 0,
+            thermal_last_change: None,
+            ramp_steps,
+            converged,
+            half_width,
+            warm,
+        }
+    }
+
+    /// A thermal solve from the coupling's outcome `t` (see [`ThermalOutcome`]).
+    pub fn thermal(
+        t: impl ThermalOutcome<S>,
+        ramp_steps: Option<usize>,
+        half_width: f64,
+        warm: bool,
+    ) -> Self {
+        let (solution, film, surface, max_contact, iterations, last_change, converged) =
+            t.into_parts();
+        let flash = surface.iter().cloned().fold(0.0, f64::max);
+        TehlSolve {
+            solution,
+            film_temperature_rise: film,
+            surface_temperature_rise: surface,
+            flash_temperature_max: flash,
+            max_contact_temperature: Some(max_contact),
+            thermal_iterations: iterations,
+            thermal_last_change: Some(last_change),
+            ramp_steps,
+            converged,
+            half_width,
+            warm,
+        }
+    }
+
     /// The solve with a warm retry rule: `solve_once(warm)`, and when a warm start did not
     /// converge, `solve_once(None)` (a warm start from another load can fail where a cold
     /// start does not); the cold result is kept only if it converged.

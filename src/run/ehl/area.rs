@@ -509,24 +509,7 @@ fn steady_grid(
         Some(ts) => {
             let start = ramped.as_ref().filter(|s| s.converged());
             let t = solve_thermal_area(solver, &ap, ts, start)?;
-            let flash = t
-                .surface_temperature_rise
-                .iter()
-                .cloned()
-                .fold(0.0, f64::max);
-            TehlSolve {
-                solution: t.area,
-                film_temperature_rise: t.film_temperature_rise,
-                surface_temperature_rise: t.surface_temperature_rise,
-                flash_temperature_max: flash,
-                max_contact_temperature: Some(t.max_contact_temperature),
-                thermal_iterations: t.iterations,
-                thermal_last_change: Some(t.last_change),
-                ramp_steps,
-                converged: t.converged,
-                half_width,
-                warm: false,
-            }
+            TehlSolve::thermal(t, ramp_steps, half_width, false)
         }
         None => {
             let sol = match ramped.filter(|s| s.converged()) {
@@ -534,19 +517,7 @@ fn steady_grid(
                 None => solver.solve(&ap, None)?,
             };
             let converged = sol.converged();
-            TehlSolve {
-                solution: sol,
-                film_temperature_rise: Vec::new(),
-                surface_temperature_rise: Vec::new(),
-                flash_temperature_max: 0.0,
-                max_contact_temperature: None,
-                thermal_iterations: 0,
-                thermal_last_change: None,
-                ramp_steps,
-                converged,
-                half_width,
-                warm: false,
-            }
+            TehlSolve::isothermal(sol, converged, 0, ramp_steps, half_width, false)
         }
     };
     Ok((solve, ramp_ok))
@@ -626,19 +597,8 @@ fn solve_and_report(
         let mut solver = AreaSolver::new(&case.contact, &case.settings)?;
         let (r, dt) = transient_window(problem, &case, &mut solver, options.seed)?;
         let out = AreaWindowOut::of(&r, dt, w);
-        let solve = TehlSolve {
-            converged: r.converged_all,
-            ramp_steps: case.textured.then_some(r.ramp_steps),
-            solution: r.last,
-            film_temperature_rise: Vec::new(),
-            surface_temperature_rise: Vec::new(),
-            flash_temperature_max: 0.0,
-            max_contact_temperature: None,
-            thermal_iterations: 0,
-            thermal_last_change: None,
-            half_width: 0.0,
-            warm: false,
-        };
+        let ramp_steps = case.textured.then_some(r.ramp_steps);
+        let solve = TehlSolve::isothermal(r.last, r.converged_all, 0, ramp_steps, 0.0, false);
         (solve, r.initial.converged(), Some(out))
     } else {
         match &case.steady {

@@ -281,40 +281,13 @@ fn solve_contact(
     if o.isothermal {
         let sol = line::solve(&lp, settings, &mut def, start.as_ref())?;
         let converged = sol.converged();
-        return Ok(TehlSolve {
-            solution: sol,
-            film_temperature_rise: vec![0.0; n],
-            surface_temperature_rise: Vec::new(),
-            flash_temperature_max: 0.0,
-            max_contact_temperature: None,
-            thermal_iterations: 0,
-            thermal_last_change: None,
-            ramp_steps,
-            converged,
-            half_width: b,
-            warm: false,
-        });
+        return Ok(TehlSolve::isothermal(
+            sol, converged, n, ramp_steps, b, false,
+        ));
     }
     let ts = thermal_settings(cond.solids);
     let t = solve_thermal_line_with(&lp, settings, &ts, &mut def, start.as_ref())?;
-    let flash = t
-        .surface_temperature_rise
-        .iter()
-        .cloned()
-        .fold(0.0, f64::max);
-    Ok(TehlSolve {
-        solution: t.line,
-        film_temperature_rise: t.film_temperature_rise,
-        surface_temperature_rise: t.surface_temperature_rise,
-        flash_temperature_max: flash,
-        max_contact_temperature: Some(t.max_contact_temperature),
-        thermal_iterations: t.iterations,
-        thermal_last_change: Some(t.last_change),
-        ramp_steps,
-        converged: t.converged,
-        half_width: b,
-        warm: false,
-    })
+    Ok(TehlSolve::thermal(t, ramp_steps, b, false))
 }
 
 /// The `--transient` window (isothermal): each flank's texture moves with its own surface
@@ -383,19 +356,14 @@ pub(super) fn run_line(
     let mut window = None;
     let solve = if options.transient {
         let r = solve_window(problem, &cond, &settings, textured, options.seed)?;
-        let solve = TehlSolve {
-            solution: r.last.clone(),
-            film_temperature_rise: Vec::new(),
-            surface_temperature_rise: Vec::new(),
-            flash_temperature_max: 0.0,
-            max_contact_temperature: None,
-            thermal_iterations: 0,
-            thermal_last_change: None,
-            ramp_steps: textured.then_some(r.ramp_steps),
-            converged: r.converged_all && r.last.converged(),
-            half_width: hertz.half_width,
-            warm: false,
-        };
+        let solve = TehlSolve::isothermal(
+            r.last.clone(),
+            r.converged_all && r.last.converged(),
+            0,
+            textured.then_some(r.ramp_steps),
+            hertz.half_width,
+            false,
+        );
         window = Some(r);
         solve
     } else if let Some(input) = cond.position {
