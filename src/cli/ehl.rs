@@ -1,16 +1,14 @@
 //! `cimt ehl`: one lubricated contact, at a point of a gear pair's path of contact or the
 //! problem's explicit `[contact]`, thermal unless `--isothermal`, Ree–Eyring unless
-//! `--newtonian`: a line contact by the Newton line-contact EHL solver (here), the strip
-//! model (`--model strip`) and the point contact (`[contact] kind = "point"`) by the area
-//! (x, y) solver ([`super::ehl_area`]).
+//! `--newtonian`: a line contact by the Newton line-contact EHL solver, the strip model
+//! (`--model strip`) and the point contact (`[contact] kind = "point"`) by the area (x, y)
+//! solver (the run: [`cimt::run::ehl`]; `--fields`: [`cimt::io::report::ehl`]).
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use anyhow::Context;
 use clap::Args;
 
-use cimt::io::plot::LinePlot;
-use cimt::lubrication::line::LineSolution;
+use cimt::io::report::ehl::{write_area_fields, write_line_fields};
 use cimt::run::ehl::{EhlFields, EhlOptions, EhlReport, run_ehl};
 
 use super::{RunFailed, UsageError};
@@ -155,11 +153,11 @@ pub fn run(args: &EhlArgs) -> anyhow::Result<()> {
         eprintln!("warning: {w}");
     }
     if let Some(dir) = &args.fields {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| UsageError(format!("cannot create --fields {}: {e}", dir.display())))?;
         match &run.fields {
-            EhlFields::Line(sol, rise) => write_fields(dir, sol, rise.as_deref())?,
-            EhlFields::Area(sol, rise) => {
-                super::ehl_area::write_area_fields(dir, sol, rise.as_deref())?
-            }
+            EhlFields::Line(sol, rise) => write_line_fields(dir, sol, rise.as_deref())?,
+            EhlFields::Area(sol, rise) => write_area_fields(dir, sol, rise.as_deref())?,
         }
     }
     if args.json {
@@ -203,38 +201,4 @@ fn one_line(report: &EhlReport) -> String {
             if r.model == "point" { "N" } else { "N/m" }
         ),
     }
-}
-
-fn write_fields(dir: &Path, sol: &LineSolution, rise: Option<&[f64]>) -> anyhow::Result<()> {
-    std::fs::create_dir_all(dir)
-        .map_err(|e| UsageError(format!("cannot create --fields {}: {e}", dir.display())))?;
-    let n = sol.x.len();
-    let rows: Vec<Vec<f64>> = (0..n)
-        .map(|i| {
-            vec![
-                sol.x[i],
-                sol.pressure[i],
-                sol.film[i],
-                sol.shear_stress[i],
-                rise.map_or(0.0, |r| r[i]),
-            ]
-        })
-        .collect();
-    let path = dir.join("fields.csv");
-    cimt::io::table::write_table_csv(
-        &path,
-        &["x", "pressure", "film", "shear_stress", "temperature_rise"],
-        &rows,
-    )
-    .with_context(|| format!("writing {}", path.display()))?;
-    let um: Vec<f64> = sol.x.iter().map(|x| x * 1e6).collect();
-    let pressure = LinePlot::new("EHL pressure", "x (µm)", "pressure (GPa)", um.clone())
-        .with_series("p", sol.pressure.iter().map(|p| p * 1e-9).collect());
-    let film = LinePlot::new("EHL film thickness", "x (µm)", "film (µm)", um)
-        .with_series("h", sol.film.iter().map(|h| h * 1e6).collect());
-    for (name, plot) in [("pressure", pressure), ("film", film)] {
-        cimt::io::plot::line_plot_svg(&dir.join(format!("{name}.svg")), &plot)?;
-        cimt::io::plot::line_plot_png(&dir.join(format!("{name}.png")), &plot)?;
-    }
-    Ok(())
 }

@@ -7,7 +7,6 @@ mod contact;
 mod doe;
 mod dynamics;
 mod ehl;
-mod ehl_area;
 mod mesh;
 mod optimize;
 mod simulate;
@@ -118,6 +117,12 @@ pub fn load_problem(path: &std::path::Path) -> anyhow::Result<cimt::problem::Pro
         .into());
     }
     Ok(cimt::problem::Problem::load(path)?)
+}
+
+/// Creates the output directory `-o DIR` (and its parents); failing to is bad input.
+pub fn create_output(dir: &std::path::Path) -> anyhow::Result<()> {
+    std::fs::create_dir_all(dir)
+        .map_err(|e| UsageError(format!("cannot create -o/--output {}: {e}", dir.display())).into())
 }
 
 /// Rewrites a library parameter error so that it names the command-line flag instead of the

@@ -1,19 +1,15 @@
 //! `cimt simulate`: the coupled gear–TEHL run of Fig. 3 on a gear problem, with summary JSON,
 //! per-position and time-series CSV, a manifest and plots.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use anyhow::Context;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
-use serde::Serialize;
 
-use cimt::coupled::{CoupledProgress, CoupledResult, PositionOutput};
-use cimt::io::plot::LinePlot;
-use cimt::problem::Problem;
+use cimt::coupled::CoupledProgress;
 use cimt::run::simulate::{SimulateOptions, run_simulate};
 
-use super::{RunFailed, UsageError};
+use super::{RunFailed, UsageError, create_output};
 
 /// The choices `cimt simulate --help` states after the options.
 const AFTER_HELP: &str = "\
@@ -106,12 +102,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         )
         .into());
     }
-    std::fs::create_dir_all(&args.output).map_err(|e| {
-        UsageError(format!(
-            "cannot create -o/--output {}: {e}",
-            args.output.display()
-        ))
-    })?;
+    create_output(&args.output)?;
     let bar = if args.quiet {
         ProgressBar::hidden()
     } else {
@@ -142,18 +133,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         eprintln!("warning: {w}");
     }
     let dir = &args.output;
-    let result = &run.result;
-    cimt::io::write_json_atomic(&dir.join("summary.json"), summary)?;
-    write_positions(&dir.join("positions.csv"), &result.positions)?;
-    let cm = &run.pair_damping;
-    super::dynamics::write_timeseries(
-        &dir.join("timeseries.csv"),
-        &result.dynamics,
-        &[("C_m_1", &cm[0]), ("C_m_2", &cm[1])],
-    )?;
-    super::dynamics::write_plots(dir, &result.dynamics)?;
-    write_plots(dir, result, cm)?;
-    write_manifest(dir, &args.problem, &problem)?;
+    run.write(dir, &args.problem, &problem)?;
     if args.json {
         println!("{}", serde_json::to_string(summary)?);
     } else {
@@ -182,180 +162,4 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         Some(msg) => Err(RunFailed(msg).into()),
         None => Ok(()),
     }
-}
-
-fn write_positions(path: &Path, pos: &[PositionOutput]) -> anyhow::Result<()> {
-    let header = [
-        "s",
-        "force",
-        "sliding_speed",
-        "converged",
-        "mu",
-        "friction",
-        "C_m",
-        "F_s",
-        "F_r",
-        "h_central",
-        "h_min",
-        "p_max",
-        "contact_load_ratio",
-        "flash_temperature_max",
-        "max_contact_temperature",
-        "iterations",
-        "thermal_iterations",
-        "seconds",
-    ];
-    let rows: Vec<Vec<f64>> = pos
-        .iter()
-        .map(|p| {
-            vec![
-                p.s,
-                p.force,
-                p.sliding_speed,
-                f64::from(u8::from(p.converged)),
-                p.mu,
-                p.friction,
-                p.c_m,
-                p.f_s,
-                p.f_r,
-                p.h_central,
-                p.h_min,
-                p.p_max,
-                p.contact_load_ratio,
-                p.flash_temperature_max,
-                p.max_contact_temperature,
-                p.iterations as f64,
-                p.thermal_iterations as f64,
-                p.seconds,
-            ]
-        })
-        .collect();
-    cimt::io::table::write_table_csv(path, &header, &rows)
-        .with_context(|| format!("writing {}", path.display()))
-}
-
-fn write_plots(dir: &Path, r: &CoupledResult, cm: &[Vec<f64>; 2]) -> anyhow::Result<()> {
-    let t = &r.dynamics.series;
-    let ms: Vec<f64> = t.time.iter().map(|x| x * 1e3).collect();
-    let friction = LinePlot::new(
-        "Tooth friction force on the pinion (x)",
-        "time (ms)",
-        "friction (N)",
-        ms.clone(),
-    )
-    .with_series("pair 1", t.friction[0].clone())
-    .with_series("pair 2", t.friction[1].clone());
-    let damping = LinePlot::new(
-        "Film damping C_m fed to the dynamics",
-        "time (ms)",
-        "C_m (N s/m)",
-        ms,
-    )
-    .with_series("pair 1", cm[0].clone())
-    .with_series("pair 2", cm[1].clone());
-    let mm: Vec<f64> = r.positions.iter().map(|p| p.s * 1e3).collect();
-    let mu = LinePlot::new(
-        "Friction coefficient along the path",
-        "s (mm from the pitch point)",
-        "mu (signed with u1 - u2)",
-        mm.clone(),
-    )
-    .with_series("mu", r.positions.iter().map(|p| p.mu).collect());
-    let temp = LinePlot::new(
-        "Flash temperature along the path",
-        "s (mm from the pitch point)",
-        "temperature rise (K)",
-        mm.clone(),
-    )
-    .with_series(
-        "max flash temperature rise",
-        r.positions
-            .iter()
-            .map(|p| p.flash_temperature_max)
-            .collect(),
-    );
-    let film = LinePlot::new(
-        "Film thickness along the path",
-        "s (mm from the pitch point)",
-        "film (µm)",
-        mm,
-    )
-    .with_series(
-        "h_central",
-        r.positions.iter().map(|p| p.h_central * 1e6).collect(),
-    )
-    .with_series("h_min", r.positions.iter().map(|p| p.h_min * 1e6).collect());
-    let it: Vec<f64> = (1..=r.residual_history.len()).map(|k| k as f64).collect();
-    let residual = LinePlot::new(
-        "Coupling residual (Eq. 1)",
-        "iteration",
-        "log10 residual",
-        it,
-    )
-    .with_series(
-        "log10 residual",
-        r.residual_history
-            .iter()
-            .map(|v| v.max(1e-300).log10())
-            .collect(),
-    );
-    for (name, plot) in [
-        ("friction", friction),
-        ("damping", damping),
-        ("friction_along_path", mu),
-        ("flash_temperature", temp),
-        ("film_along_path", film),
-        ("residual", residual),
-    ] {
-        cimt::io::plot::line_plot_svg(&dir.join(format!("{name}.svg")), &plot)?;
-        cimt::io::plot::line_plot_png(&dir.join(format!("{name}.png")), &plot)?;
-    }
-    Ok(())
-}
-
-/// The files of a simulate run, for scripts.
-#[derive(Debug, Serialize)]
-struct Manifest<'a> {
-    cimt_version: &'a str,
-    command: &'a str,
-    problem_file: String,
-    files: Vec<(&'a str, &'a str)>,
-    problem: String,
-}
-
-fn write_manifest(dir: &Path, path: &Path, problem: &Problem) -> anyhow::Result<()> {
-    let m = Manifest {
-        cimt_version: env!("CARGO_PKG_VERSION"),
-        command: "simulate",
-        problem_file: path.display().to_string(),
-        files: vec![
-            ("summary.json", "headline results, settings, warnings"),
-            (
-                "positions.csv",
-                "contact results at each position of the last pass",
-            ),
-            ("timeseries.csv", "steady periods of the last dynamics run"),
-            ("mesh_force.svg", "dynamic mesh force, total and per pair"),
-            ("oloa.svg", "off-line-of-action displacement"),
-            ("dte.svg", "dynamic transmission error"),
-            ("friction.svg", "friction force per pair over time"),
-            (
-                "damping.svg",
-                "C_m per pair over time (as fed to the dynamics)",
-            ),
-            (
-                "friction_along_path.svg",
-                "friction coefficient along the path",
-            ),
-            ("flash_temperature.svg", "flash temperature along the path"),
-            (
-                "film_along_path.svg",
-                "central and minimum film along the path",
-            ),
-            ("residual.svg", "coupling residual history"),
-        ],
-        problem: problem.to_toml_string()?,
-    };
-    cimt::io::write_json_atomic(&dir.join("manifest.json"), &m)?;
-    Ok(())
 }

@@ -6,6 +6,7 @@ use anyhow::Context;
 use clap::{Args, ValueEnum};
 
 use cimt::CimtError;
+use cimt::run::export::{export_grid, texture_sidecar};
 use cimt::texture::{DimpleProfile, Layout, TextureSpec};
 
 use super::{UsageError, as_flag_error};
@@ -247,17 +248,14 @@ pub fn run(args: &TextureArgs) -> anyhow::Result<()> {
             return Err(UsageError("one of --pattern or --problem is required".into()).into());
         }
     };
-    let dx = args.dx.unwrap_or_else(|| default_spacing(&spec));
+    // The exported grid's spacing: 64 points per wavelength for the periodic profiles, 1 µm
+    // otherwise.
+    let dx = args.dx.unwrap_or_else(|| export_grid(&spec).2);
     let dy = args.dy.unwrap_or(dx);
     let surface = spec
         .generate(args.nx, args.ny, dx, dy, args.seed)
         .map_err(as_flag_error)?;
-    let stats = cimt::texture::areal_stats(&surface);
-    let mut sidecar = cimt::io::Sidecar::for_surface(&surface, "");
-    sidecar.generator = spec.name().to_string();
-    sidecar.parameters = serde_json::to_value(&spec)?;
-    sidecar.seed = Some(args.seed);
-    sidecar.statistics = serde_json::to_value(stats)?;
+    let sidecar = texture_sidecar(&surface, &spec, args.seed)?;
     cimt::io::write_surface_with_sidecar(&args.output, &surface, &sidecar).map_err(
         |e| match e {
             CimtError::Io { .. } => anyhow::Error::from(UsageError(format!(
@@ -282,20 +280,9 @@ pub fn run(args: &TextureArgs) -> anyhow::Result<()> {
             args.output.display(),
             args.nx,
             args.ny,
-            stats.sq,
+            sidecar.statistics["sq"].as_f64().unwrap_or(f64::NAN),
             sidecar_path.display()
         );
     }
     Ok(())
-}
-
-/// Grid spacing used with `--problem` when `--dx` is not given: 64 points per wavelength for
-/// the periodic profiles, 1 µm otherwise, m.
-fn default_spacing(spec: &TextureSpec) -> f64 {
-    match spec {
-        TextureSpec::Random { wavelength, .. }
-        | TextureSpec::Sine { wavelength, .. }
-        | TextureSpec::SemiEllipse { wavelength, .. } => wavelength / 64.0,
-        _ => 1e-6,
-    }
 }

@@ -16,6 +16,8 @@
 //!
 //! A [`sidecar::Sidecar`] (`map.npy.json`) records generator, parameters, seed and statistics;
 //! [`table::write_table_csv`] writes numeric tables and [`atomic::write_json_atomic`] JSON.
+//! [`report`] writes the result directories of the command-line runs (manifests, histories,
+//! result tables and plots).
 //! This module knows no physics: heights and spacings are metres throughout.
 
 pub mod atomic;
@@ -23,6 +25,7 @@ pub mod csv_grid;
 pub mod npy;
 pub mod plot;
 pub mod png16;
+pub mod report;
 pub mod sidecar;
 pub mod table;
 pub mod x3p;

@@ -24,13 +24,20 @@ pub fn export_texture(spec: &TextureSpec, seed: u64) -> Result<Option<(Surface, 
     }
     let (nx, ny, dx) = export_grid(spec);
     let surface: Surface = spec.generate(nx, ny, dx, dx, seed)?;
-    let stats = crate::texture::areal_stats(&surface);
-    let mut sidecar = Sidecar::for_surface(&surface, "");
+    let sidecar = texture_sidecar(&surface, spec, seed)?;
+    Ok(Some((surface, sidecar)))
+}
+
+/// The sidecar of `surface` drawn from `spec` with `seed`: generator, parameters, seed and
+/// ISO 25178-2 statistics (`format` and the grid are set when it is written).
+pub fn texture_sidecar(surface: &Surface, spec: &TextureSpec, seed: u64) -> Result<Sidecar> {
+    let stats = crate::texture::areal_stats(surface);
+    let mut sidecar = Sidecar::for_surface(surface, "");
     sidecar.generator = spec.name().to_string();
     sidecar.parameters = serde_json::to_value(spec)
         .map_err(|e| crate::CimtError::Numerical(format!("texture parameters as JSON: {e}")))?;
     sidecar.seed = Some(seed);
     sidecar.statistics = serde_json::to_value(stats)
         .map_err(|e| crate::CimtError::Numerical(format!("texture statistics as JSON: {e}")))?;
-    Ok(Some((surface, sidecar)))
+    Ok(sidecar)
 }

@@ -2,6 +2,8 @@
 //! TEHL model (`[solver] model`), on a thread pool of its own, and the summary that
 //! `summary.json` holds.
 
+use std::path::Path;
+
 use serde::Serialize;
 
 use crate::coupled::{
@@ -59,6 +61,27 @@ pub struct SimulateRun {
     pub pair_damping: [Vec<f64>; 2],
     /// Why the run did not converge (None when it did).
     pub failure: Option<String>,
+}
+
+impl SimulateRun {
+    /// Writes the run's result files into the existing directory `dir`: `summary.json`,
+    /// `positions.csv`, `timeseries.csv` (with the C_m of the two pair slots), the dynamics
+    /// and coupled plots (svg, png) and `manifest.json` naming `problem_file`, whose problem
+    /// (as run) is `problem`.
+    pub fn write(&self, dir: &Path, problem_file: &Path, problem: &Problem) -> Result<()> {
+        use crate::io::report::{dynamics, simulate};
+        crate::io::write_json_atomic(&dir.join("summary.json"), &self.summary)?;
+        simulate::write_positions(&dir.join("positions.csv"), &self.result.positions)?;
+        let cm = &self.pair_damping;
+        dynamics::write_timeseries(
+            &dir.join("timeseries.csv"),
+            &self.result.dynamics,
+            &[("C_m_1", &cm[0]), ("C_m_2", &cm[1])],
+        )?;
+        dynamics::write_plots(dir, &self.result.dynamics)?;
+        simulate::write_plots(dir, &self.result, cm)?;
+        simulate::write_manifest(dir, problem_file, problem.to_toml_string()?)
+    }
 }
 
 /// Runs the coupled simulation of the gear problem `problem` with `options`, reporting each

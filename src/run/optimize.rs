@@ -1,0 +1,282 @@
+//! `cimt optimize`'s run: the plan's evaluator, the search with its history written as it
+//! goes, and the result files of the best design.
+//!
+//! Writes into the output directory (which must exist): `manifest.json` (plan and problem
+//! files with their MD5, seeds, crate version), `history.csv` (one row per evaluation,
+//! flushed as it is made), `pareto.csv` (Pareto mode), `convergence.png`, `pareto.png`
+//! (Pareto mode, two or more objectives), `slice_K.png` (response-surface slices: a
+//! least-squares quadratic of the objective over the best pattern's evaluations, through the
+//! best design along each variable, see [`crate::optimize::slices`]), `best.json`, and — when
+//! the plan names a problem file (or an analytic plan a `texture_base`) — the best texture
+//! map in every export format (`best_texture.{npy,csv,png,x3p}`, each with its JSON sidecar).
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+
+use crate::error::{CimtError, Result};
+use crate::io::report::history::HistoryCsv;
+use crate::io::report::manifest::Manifest;
+use crate::io::report::optimize::{write_pareto, write_plots, write_slice_plots};
+use crate::optimize::local::SurrogateStats;
+use crate::optimize::plan::{Method, ObjectiveMode};
+use crate::optimize::progress::Progress;
+use crate::optimize::runner::ResultColumns;
+use crate::optimize::score::Scoring;
+use crate::optimize::search::PatternSummary;
+use crate::optimize::simulation::SimulationEvaluator;
+use crate::optimize::{Design, Evaluator, OptimizeResult, Plan, Record, optimize};
+use crate::problem::Problem;
+
+/// Points along each response-surface slice.
+const SLICE_POINTS: usize = 101;
+
+/// The evaluator of a plan: its analytic function, or the coupled gear–TEHL simulation
+/// ([`SimulationEvaluator`]) on the plan's validated problem file with its design space.
+///
+/// Errors: a problem file that does not load or validate (bad input).
+pub fn evaluator_for(plan: &Plan) -> Result<Box<dyn Evaluator>> {
+    if let Some(e) = plan.analytic_evaluator() {
+        return Ok(Box::new(e));
+    }
+    let path = plan.problem_file().expect("validated: file or analytic");
+    let base = base_document(&path)?;
+    Ok(Box::new(SimulationEvaluator::new(
+        plan.design_space(),
+        base,
+        None,
+    )))
+}
+
+/// The base problem document of a problem-file plan, validated.
+fn base_document(path: &Path) -> Result<toml::Table> {
+    Problem::load(path)?;
+    let text = std::fs::read_to_string(path).map_err(|e| CimtError::io(path, e))?;
+    toml::from_str(&text).map_err(|e| CimtError::Parse {
+        what: path.display().to_string(),
+        message: e.to_string(),
+    })
+}
+
+/// The problem file whose texture the best design is applied to: the plan's problem file,
+/// or an analytic plan's `texture_base`.
+pub fn texture_base(plan: &Plan) -> Option<PathBuf> {
+    plan.problem_file().or_else(|| plan.texture_base())
+}
+
+/// `best.json` of `cimt optimize` (also its `--json` line).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BestReport {
+    /// The plan file as given.
+    pub plan: String,
+    /// The optimizer method.
+    pub method: Method,
+    /// The optimizer seed.
+    pub seed: u64,
+    /// The evaluation budget.
+    pub budget: usize,
+    /// Evaluator calls made.
+    pub evaluations: usize,
+    /// True when every pattern's search met its tolerance.
+    pub converged: bool,
+    /// True when a feasible design was found.
+    pub feasible: bool,
+    /// The best design (None: none feasible).
+    pub design: Option<DesignReport>,
+    /// Its weighted objective.
+    pub objective: Option<f64>,
+    /// Every figure the evaluator returned for it, in its units.
+    pub objectives: Option<BTreeMap<String, f64>>,
+    /// Its constraint margins by name (all >= 0).
+    pub constraint_margins: Option<BTreeMap<String, f64>>,
+    /// Fidelity of its evaluation.
+    pub fidelity: Option<&'static str>,
+    /// Its 1-based evaluation number in `history.csv`.
+    pub best_evaluation: Option<usize>,
+    /// Per-pattern summaries.
+    pub patterns: Vec<PatternSummary>,
+    /// Surrogate statistics.
+    pub surrogate: SurrogateStats,
+    /// The best texture map files written (none without a texture base or when smooth).
+    pub texture_maps: Vec<String>,
+    /// The response-surface slice plots written.
+    pub slice_plots: Vec<String>,
+    /// Crate version.
+    pub crate_version: &'static str,
+}
+
+/// A design in `best.json`: its pattern and its variable values (SI units) by name.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DesignReport {
+    /// The texture pattern (None for a plan without patterns).
+    pub pattern: Option<String>,
+    /// Values by variable name.
+    pub values: BTreeMap<String, f64>,
+}
+
+/// A finished optimization.
+#[derive(Debug, Clone)]
+pub struct OptimizeRun {
+    /// What `best.json` holds.
+    pub best: BestReport,
+    /// The search result (history, best, Pareto front).
+    pub result: OptimizeResult,
+    /// Why the run failed its goal: no feasible, converged design (None when one was found).
+    pub failure: Option<String>,
+}
+
+/// Runs the search of `plan` (read from `plan_path`) with `evaluator` (see
+/// [`evaluator_for`]) and writes its result files into the existing directory `output`
+/// (module doc); `progress` draws a bar on standard error (on a terminal).
+pub fn run_optimize(
+    plan: &Plan,
+    plan_path: &Path,
+    evaluator: &dyn Evaluator,
+    output: &Path,
+    progress: bool,
+) -> Result<OptimizeRun> {
+    let base = texture_base(plan);
+    Manifest::new("optimize", plan_path, plan, base.as_deref(), None)?.write(output)?;
+    let scoring = Scoring::from_plan(plan);
+    let mut history = HistoryCsv::create(
+        &output.join("history.csv"),
+        ResultColumns::from_scoring(&scoring),
+    )?;
+    let bar = Progress::new(plan.optimizer.budget, "optimize", progress);
+    let mut best = None::<f64>;
+    let result = optimize(&scoring, &plan.optimizer, evaluator, &mut |r: &Record| {
+        history.row(r);
+        if r.score.feasible && best.is_none_or(|b| r.score.objective < b) {
+            best = Some(r.score.objective);
+        }
+        bar.step(best);
+    })?;
+    bar.finish();
+    history.finish()?;
+    if plan.objectives.mode == ObjectiveMode::Pareto {
+        write_pareto(&output.join("pareto.csv"), &scoring, &result)?;
+    }
+    write_plots(output, &result)?;
+    let slices = crate::optimize::slices::slices(
+        &result,
+        &scoring,
+        plan.optimizer.screen_fidelity,
+        SLICE_POINTS,
+    );
+    let slice_plots = write_slice_plots(output, &slices)?;
+    let texture_maps = match (&result.best, &base) {
+        (Some(b), Some(base)) => export_best_texture(output, plan, base, &b.design)?,
+        _ => vec![],
+    };
+    let b = result.best.as_ref();
+    let report = BestReport {
+        plan: plan_path.display().to_string(),
+        method: plan.optimizer.method,
+        seed: plan.optimizer.seed,
+        budget: plan.optimizer.budget,
+        evaluations: result.evaluations(),
+        converged: result.converged,
+        feasible: b.is_some(),
+        design: b.map(|b| DesignReport {
+            pattern: b.design.pattern.clone(),
+            values: b.design.values.iter().cloned().collect(),
+        }),
+        objective: b.map(|b| b.objective),
+        objectives: b.map(|b| b.objectives.clone()),
+        constraint_margins: b.map(|b| b.margins.iter().cloned().collect()),
+        fidelity: b.map(|b| b.fidelity.name()),
+        best_evaluation: b.map(|b| b.evaluation),
+        patterns: result.patterns.clone(),
+        surrogate: result.surrogate,
+        texture_maps,
+        slice_plots,
+        crate_version: env!("CARGO_PKG_VERSION"),
+    };
+    crate::io::write_json_atomic(&output.join("best.json"), &report)?;
+    let failure = b.is_none().then(|| {
+        format!(
+            "no feasible, converged design was found in {} evaluations",
+            result.evaluations()
+        )
+    });
+    Ok(OptimizeRun {
+        best: report,
+        result,
+        failure,
+    })
+}
+
+/// Applies `design` to the base problem `base_path`, generates its texture (the plan's
+/// optimizer seed, on [`super::export::export_grid`]) and writes it into `dir` as
+/// `best_texture.{npy,csv,png,x3p}` with sidecars; returns the file names written (none for
+/// a smooth best design).
+pub fn export_best_texture(
+    dir: &Path,
+    plan: &Plan,
+    base_path: &Path,
+    design: &Design,
+) -> Result<Vec<String>> {
+    let base = base_document(base_path)?;
+    let problem = plan.design_space().problem(&base, design)?;
+    let seed = plan.optimizer.seed;
+    let Some((surface, sidecar)) = super::export::export_texture(&problem.texture.spec, seed)?
+    else {
+        return Ok(vec![]);
+    };
+    let mut written = Vec::new();
+    for ext in ["npy", "csv", "png", "x3p"] {
+        let name = format!("best_texture.{ext}");
+        crate::io::write_surface_with_sidecar(&dir.join(&name), &surface, &sidecar)?;
+        written.push(name);
+    }
+    Ok(written)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn best_texture_is_exported_in_every_format_with_its_design() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let plan = Plan::from_toml_str(
+            r#"
+[problem]
+analytic = "sphere"
+texture_base = "problems/paper-case.toml"
+[space]
+patterns = ["semi-ellipse"]
+variables = [ { name = "texture.wavelength", lower = 10e-6, upper = 60e-6 },
+              { name = "texture.rq", lower = 0.2e-6, upper = 2e-6 } ]
+[objectives]
+weights = { f = 1.0 }
+"#,
+            root,
+        )
+        .unwrap();
+        let design = Design {
+            pattern: Some("semi-ellipse".into()),
+            values: vec![
+                ("texture.wavelength".into(), 32e-6),
+                ("texture.rq".into(), 0.7e-6),
+            ],
+        };
+        let dir = tempfile::tempdir().unwrap();
+        let files =
+            export_best_texture(dir.path(), &plan, &plan.texture_base().unwrap(), &design).unwrap();
+        assert_eq!(files.len(), 4);
+        for f in &files {
+            let path = dir.path().join(f);
+            let s = crate::io::read_surface(&path, None).unwrap();
+            assert_eq!((s.nx, s.ny), (1024, 1));
+            assert!((s.dx - 32e-6 / 64.0).abs() < 1e-18, "{f}: dx {}", s.dx);
+            let sq = crate::texture::areal_stats(&s).sq;
+            // png quantizes to 16 bits: half a step of the range.
+            assert!((sq - 0.7e-6).abs() < 0.7e-6 * 1e-4, "{f}: Sq {sq}");
+            let side = crate::io::read_sidecar(&path).unwrap().unwrap();
+            assert_eq!(side.generator, "semi-ellipse");
+            assert_eq!(side.parameters["wavelength"].as_f64(), Some(32e-6));
+        }
+    }
+}
