@@ -7,7 +7,7 @@ use clap::{Args, ValueEnum};
 
 use cimt::CimtError;
 use cimt::run::export::{export_grid, texture_sidecar};
-use cimt::texture::{DimpleProfile, Layout, TextureSpec};
+use cimt::texture::{DimpleProfile, Layout, TextureSpec, defaults};
 
 use super::{UsageError, as_flag_error};
 
@@ -166,10 +166,10 @@ pub enum ProfileArg {
 impl TextureArgs {
     /// The texture specification these flags describe, with the documented defaults.
     pub fn spec(&self, pattern: PatternArg) -> TextureSpec {
-        let rq = self.rq.unwrap_or(1e-6);
-        let wavelength = self.wavelength.unwrap_or(20e-6);
-        let depth = self.depth.unwrap_or(2e-6);
-        let density = self.density.unwrap_or(0.2);
+        let rq = self.rq.unwrap_or(defaults::RQ);
+        let wavelength = self.wavelength.unwrap_or(defaults::WAVELENGTH);
+        let depth = self.depth.unwrap_or(defaults::DEPTH);
+        let density = self.density.unwrap_or(defaults::DENSITY);
         let layout = match self.layout {
             LayoutArg::Square => Layout::Square,
             LayoutArg::Hexagonal => Layout::Hexagonal,
@@ -185,7 +185,7 @@ impl TextureArgs {
             PatternArg::Sine => TextureSpec::Sine { rq, wavelength },
             PatternArg::SemiEllipse => TextureSpec::SemiEllipse { rq, wavelength },
             PatternArg::Dimples => TextureSpec::Dimples {
-                diameter: self.diameter.unwrap_or(50e-6),
+                diameter: self.diameter.unwrap_or(defaults::DIAMETER),
                 depth,
                 density,
                 layout,
@@ -193,9 +193,9 @@ impl TextureArgs {
                 rq: self.rq,
             },
             PatternArg::EllipticDimples => TextureSpec::EllipticDimples {
-                major: self.major.unwrap_or(80e-6),
-                minor: self.minor.unwrap_or(40e-6),
-                angle_deg: self.angle_deg.unwrap_or(0.0),
+                major: self.major.unwrap_or(defaults::MAJOR),
+                minor: self.minor.unwrap_or(defaults::MINOR),
+                angle_deg: self.angle_deg.unwrap_or(defaults::ANGLE_DEG),
                 depth,
                 density,
                 layout,
@@ -203,35 +203,37 @@ impl TextureArgs {
                 rq: self.rq,
             },
             PatternArg::Grooves => TextureSpec::Grooves {
-                width: self.width.unwrap_or(20e-6),
+                width: self.width.unwrap_or(defaults::WIDTH),
                 depth,
-                pitch: self.pitch.unwrap_or(100e-6),
-                angle_deg: self.angle_deg.unwrap_or(0.0),
+                pitch: self.pitch.unwrap_or(defaults::PITCH),
+                angle_deg: self.angle_deg.unwrap_or(defaults::ANGLE_DEG),
                 rq: self.rq,
             },
             PatternArg::Chevrons => TextureSpec::Chevrons {
-                width: self.width.unwrap_or(20e-6),
+                width: self.width.unwrap_or(defaults::WIDTH),
                 depth,
-                pitch: self.pitch.unwrap_or(100e-6),
-                angle_deg: self.angle_deg.unwrap_or(30.0),
+                pitch: self.pitch.unwrap_or(defaults::PITCH),
+                angle_deg: self.angle_deg.unwrap_or(defaults::CHEVRON_ANGLE_DEG),
                 rq: self.rq,
             },
             PatternArg::FractalWm => TextureSpec::FractalWm {
                 rq,
-                fractal_dimension: self.fractal_dimension.unwrap_or(2.4),
+                fractal_dimension: self
+                    .fractal_dimension
+                    .unwrap_or(defaults::FRACTAL_DIMENSION),
                 gamma: None,
                 ridges: None,
                 wavelength: self.wavelength,
             },
             PatternArg::SelfAffine => TextureSpec::SelfAffine {
                 rq,
-                hurst: self.hurst.unwrap_or(0.8),
+                hurst: self.hurst.unwrap_or(defaults::HURST),
                 rolloff_wavelength: self.rolloff,
                 long_cutoff: self.wavelength,
                 short_cutoff: self.short_cutoff,
             },
             PatternArg::Sierpinski => TextureSpec::Sierpinski {
-                level: self.level.unwrap_or(3),
+                level: self.level.unwrap_or(defaults::SIERPINSKI_LEVEL),
                 depth,
                 rq: self.rq,
             },

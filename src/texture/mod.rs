@@ -3,8 +3,10 @@
 //! * [`TextureSpec::generate`] makes a [`Surface`] from a [`TextureSpec`] on a grid, with a seed
 //!   (conventions and defaults: module `generate`; the paper's Cases 1–3: [`profiles`];
 //!   dimples, grooves and chevrons: [`parametric`]; fractal textures: [`fractal`]).
+//! * [`defaults`]: the parameters `cimt texture` uses for flags not given.
 //! * [`areal_stats`] gives the ISO 25178-2 parameters Sq, Sa, Ssk, Sku, Sp, Sv, Sz, Sdq, Sdr.
 
+pub mod defaults;
 mod fft2;
 pub mod fractal;
 mod generate;
