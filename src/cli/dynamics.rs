@@ -1,5 +1,5 @@
 //! `cimt dynamics`: the dry 6-DoF dynamics run (constant Coulomb friction), with summary JSON,
-//! time series CSV and plots.
+//! time series CSV and plots (the run: [`cimt::run::dynamics`]).
 
 use std::path::PathBuf;
 

@@ -1,6 +1,6 @@
 //! `cimt sweep`: a parameter sweep of the coupled simulation, run in parallel, one summary
 //! row per point in `results.csv` (written as each point finishes) and plots of the swept
-//! summaries.
+//! summaries (the run: [`cimt::run::sweep`]).
 
 use std::path::PathBuf;
 
