@@ -6,7 +6,8 @@ use anyhow::Context;
 use clap::{Args, ValueEnum};
 
 use cimt::CimtError;
-use cimt::texture::{DimpleProfile, Layout, TextureSpec};
+use cimt::run::export::{export_grid, texture_sidecar};
+use cimt::texture::{DimpleProfile, Layout, TextureSpec, defaults};
 
 use super::{UsageError, as_flag_error};
 
@@ -165,10 +166,10 @@ pub enum ProfileArg {
 impl TextureArgs {
     /// The texture specification these flags describe, with the documented defaults.
     pub fn spec(&self, pattern: PatternArg) -> TextureSpec {
-        let rq = self.rq.unwrap_or(1e-6);
-        let wavelength = self.wavelength.unwrap_or(20e-6);
-        let depth = self.depth.unwrap_or(2e-6);
-        let density = self.density.unwrap_or(0.2);
+        let rq = self.rq.unwrap_or(defaults::RQ);
+        let wavelength = self.wavelength.unwrap_or(defaults::WAVELENGTH);
+        let depth = self.depth.unwrap_or(defaults::DEPTH);
+        let density = self.density.unwrap_or(defaults::DENSITY);
         let layout = match self.layout {
             LayoutArg::Square => Layout::Square,
             LayoutArg::Hexagonal => Layout::Hexagonal,
@@ -184,7 +185,7 @@ impl TextureArgs {
             PatternArg::Sine => TextureSpec::Sine { rq, wavelength },
             PatternArg::SemiEllipse => TextureSpec::SemiEllipse { rq, wavelength },
             PatternArg::Dimples => TextureSpec::Dimples {
-                diameter: self.diameter.unwrap_or(50e-6),
+                diameter: self.diameter.unwrap_or(defaults::DIAMETER),
                 depth,
                 density,
                 layout,
@@ -192,9 +193,9 @@ impl TextureArgs {
                 rq: self.rq,
             },
             PatternArg::EllipticDimples => TextureSpec::EllipticDimples {
-                major: self.major.unwrap_or(80e-6),
-                minor: self.minor.unwrap_or(40e-6),
-                angle_deg: self.angle_deg.unwrap_or(0.0),
+                major: self.major.unwrap_or(defaults::MAJOR),
+                minor: self.minor.unwrap_or(defaults::MINOR),
+                angle_deg: self.angle_deg.unwrap_or(defaults::ANGLE_DEG),
                 depth,
                 density,
                 layout,
@@ -202,35 +203,37 @@ impl TextureArgs {
                 rq: self.rq,
             },
             PatternArg::Grooves => TextureSpec::Grooves {
-                width: self.width.unwrap_or(20e-6),
+                width: self.width.unwrap_or(defaults::WIDTH),
                 depth,
-                pitch: self.pitch.unwrap_or(100e-6),
-                angle_deg: self.angle_deg.unwrap_or(0.0),
+                pitch: self.pitch.unwrap_or(defaults::PITCH),
+                angle_deg: self.angle_deg.unwrap_or(defaults::ANGLE_DEG),
                 rq: self.rq,
             },
             PatternArg::Chevrons => TextureSpec::Chevrons {
-                width: self.width.unwrap_or(20e-6),
+                width: self.width.unwrap_or(defaults::WIDTH),
                 depth,
-                pitch: self.pitch.unwrap_or(100e-6),
-                angle_deg: self.angle_deg.unwrap_or(30.0),
+                pitch: self.pitch.unwrap_or(defaults::PITCH),
+                angle_deg: self.angle_deg.unwrap_or(defaults::CHEVRON_ANGLE_DEG),
                 rq: self.rq,
             },
             PatternArg::FractalWm => TextureSpec::FractalWm {
                 rq,
-                fractal_dimension: self.fractal_dimension.unwrap_or(2.4),
+                fractal_dimension: self
+                    .fractal_dimension
+                    .unwrap_or(defaults::FRACTAL_DIMENSION),
                 gamma: None,
                 ridges: None,
                 wavelength: self.wavelength,
             },
             PatternArg::SelfAffine => TextureSpec::SelfAffine {
                 rq,
-                hurst: self.hurst.unwrap_or(0.8),
+                hurst: self.hurst.unwrap_or(defaults::HURST),
                 rolloff_wavelength: self.rolloff,
                 long_cutoff: self.wavelength,
                 short_cutoff: self.short_cutoff,
             },
             PatternArg::Sierpinski => TextureSpec::Sierpinski {
-                level: self.level.unwrap_or(3),
+                level: self.level.unwrap_or(defaults::SIERPINSKI_LEVEL),
                 depth,
                 rq: self.rq,
             },
@@ -247,17 +250,14 @@ pub fn run(args: &TextureArgs) -> anyhow::Result<()> {
             return Err(UsageError("one of --pattern or --problem is required".into()).into());
         }
     };
-    let dx = args.dx.unwrap_or_else(|| default_spacing(&spec));
+    // The exported grid's spacing: 64 points per wavelength for the periodic profiles, 1 µm
+    // otherwise.
+    let dx = args.dx.unwrap_or_else(|| export_grid(&spec).2);
     let dy = args.dy.unwrap_or(dx);
     let surface = spec
         .generate(args.nx, args.ny, dx, dy, args.seed)
         .map_err(as_flag_error)?;
-    let stats = cimt::texture::areal_stats(&surface);
-    let mut sidecar = cimt::io::Sidecar::for_surface(&surface, "");
-    sidecar.generator = spec.name().to_string();
-    sidecar.parameters = serde_json::to_value(&spec)?;
-    sidecar.seed = Some(args.seed);
-    sidecar.statistics = serde_json::to_value(stats)?;
+    let sidecar = texture_sidecar(&surface, &spec, args.seed)?;
     cimt::io::write_surface_with_sidecar(&args.output, &surface, &sidecar).map_err(
         |e| match e {
             CimtError::Io { .. } => anyhow::Error::from(UsageError(format!(
@@ -282,20 +282,9 @@ pub fn run(args: &TextureArgs) -> anyhow::Result<()> {
             args.output.display(),
             args.nx,
             args.ny,
-            stats.sq,
+            sidecar.statistics["sq"].as_f64().unwrap_or(f64::NAN),
             sidecar_path.display()
         );
     }
     Ok(())
-}
-
-/// Grid spacing used with `--problem` when `--dx` is not given: 64 points per wavelength for
-/// the periodic profiles, 1 µm otherwise, m.
-fn default_spacing(spec: &TextureSpec) -> f64 {
-    match spec {
-        TextureSpec::Random { wavelength, .. }
-        | TextureSpec::Sine { wavelength, .. }
-        | TextureSpec::SemiEllipse { wavelength, .. } => wavelength / 64.0,
-        _ => 1e-6,
-    }
 }
