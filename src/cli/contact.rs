@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use super::{RunFailed, UsageError};
+use super::RunFailed;
 
 /// Arguments of `cimt contact`.
 #[derive(Debug, Args)]
@@ -41,47 +41,12 @@ pub struct ContactArgs {
     pub json: bool,
 }
 
-fn check_positive(flag: &str, v: f64, what: &str) -> Result<(), UsageError> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(UsageError(format!("invalid {flag} = {v}: {what}")))
-    }
-}
-
-fn check_poisson(flag: &str, v: f64) -> Result<(), UsageError> {
-    if v.is_finite() && (-1.0..0.5).contains(&v) {
-        Ok(())
-    } else {
-        Err(UsageError(format!(
-            "invalid {flag} = {v}: must lie in [-1, 0.5)"
-        )))
-    }
-}
-
 /// Runs `cimt contact`.
 pub fn run(args: &ContactArgs) -> anyhow::Result<()> {
-    check_positive("--modulus", args.modulus, "must be a modulus > 0 Pa")?;
-    check_poisson("--poisson", args.poisson)?;
+    // Every numeric flag was range-checked by its parser (flags.rs); the second body's
+    // modulus and ratio default to the first's.
     let e2 = args.modulus2.unwrap_or(args.modulus);
     let nu2 = args.poisson2.unwrap_or(args.poisson);
-    check_positive("--modulus2", e2, "must be a modulus > 0 Pa")?;
-    check_poisson("--poisson2", nu2)?;
-    check_positive(
-        "--pressure",
-        args.pressure,
-        "must be a mean pressure > 0 Pa",
-    )?;
-    if !(args.tolerance.is_finite() && args.tolerance > 0.0 && args.tolerance < 1.0) {
-        return Err(UsageError(format!(
-            "invalid --tolerance = {}: must lie in (0, 1)",
-            args.tolerance
-        ))
-        .into());
-    }
-    if let Some(dx) = args.dx {
-        check_positive("--dx", dx, "must be a finite spacing > 0 m")?;
-    }
     let surface = cimt::io::read_surface(&args.file, args.dx)?;
     let summary = cimt::contact::dry_contact_of_map(
         &surface,

@@ -8,7 +8,7 @@ use clap::Args;
 use cimt::problem::Problem;
 use cimt::run::dynamics::run_dynamics;
 
-use super::{RunFailed, UsageError, create_output};
+use super::{RunFailed, create_output};
 
 /// Arguments of `cimt dynamics`.
 #[derive(Debug, Args)]
@@ -29,9 +29,6 @@ pub struct DynamicsArgs {
 
 /// Runs `cimt dynamics`.
 pub fn run(args: &DynamicsArgs) -> anyhow::Result<()> {
-    if !(args.mu.is_finite() && (0.0..=1.0).contains(&args.mu)) {
-        return Err(UsageError(format!("invalid --mu = {}: must lie in [0, 1]", args.mu)).into());
-    }
     let problem = Problem::load(&args.problem)?;
     let run = run_dynamics(&problem, args.mu)?;
     create_output(&args.output)?;

@@ -46,9 +46,6 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         ))
         .into());
     }
-    if args.jobs == 0 {
-        return Err(UsageError("invalid --jobs = 0: must be >= 1".into()).into());
-    }
     let plan = SweepPlan::load(&args.plan)?;
     create_output(&args.output)?;
     let bar = if args.quiet {
