@@ -22,7 +22,9 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use crate::coupled::{LineTehlOptions, StripTehl, TehlSolve, strip_period, thermal_settings};
+use crate::coupled::{
+    LineTehlOptions, StripTehl, TehlSolution, TehlSolve, strip_period, thermal_settings,
+};
 use crate::error::{CimtError, Result};
 use crate::lubrication::area::{
     AreaContact, AreaGeometry, AreaPreconditioner, AreaProblem, AreaSolution, AreaSolver,
@@ -40,7 +42,7 @@ use crate::problem::Problem;
 
 use super::super::position::{LoadSource, conditions};
 use super::discretization::Discretization;
-use super::line::iso_at;
+use super::line::{WindowOut, WindowStat, iso_at};
 use super::window::{duration, flank_windows};
 use super::{EhlFields, EhlOptions, EhlReport, EhlRun, failure_message, finite, result_warnings};
 
@@ -167,111 +169,49 @@ pub struct AreaReport {
     pub warnings: Vec<String>,
 }
 
-/// One statistic of the main outputs over the `--transient` window (units as in
+/// One statistic of the main outputs of a solve or a window (the line model's, units as in
 /// [`AreaReport`]; forces of a gear strip for the whole tooth pair).
-#[derive(Debug, Clone, Serialize)]
-pub struct AreaStat {
-    /// Central film, m.
-    pub h_central: f64,
-    /// Minimum film, m.
-    pub h_min: f64,
-    /// Peak pressure, Pa.
-    pub p_max: f64,
-    /// Friction force (units as in the report).
-    pub friction: f64,
-    /// Friction coefficient.
-    pub mu: f64,
-    /// Damping C_m (units as in the report).
-    #[serde(rename = "C_m")]
-    pub c_m: f64,
-    /// Sliding friction F_s (tooth pair N, point contact N, line `[contact]` strip N/m).
-    #[serde(rename = "F_s")]
-    pub f_s: f64,
-    /// Rolling friction F_r (units as `friction`).
-    #[serde(rename = "F_r")]
-    pub f_r: f64,
-    /// Fraction of the load carried by asperity contact.
-    pub contact_load_ratio: f64,
-}
+pub type AreaStat = WindowStat;
 
-impl AreaStat {
-    /// The outputs of one solution, integrals times `w`.
-    pub fn of_solution(sol: &AreaSolution, w: f64) -> Self {
-        AreaStat {
-            h_central: sol.central_film,
-            h_min: sol.min_film,
-            p_max: sol.peak_pressure,
-            friction: sol.friction_force * w,
-            mu: sol.friction_coefficient,
-            c_m: sol.damping * w,
-            f_s: sol.sliding_friction * w,
-            f_r: sol.rolling_friction * w,
-            contact_load_ratio: sol.contact_load_ratio,
-        }
-    }
-}
+/// The `--transient` window in the JSON (the line model's keys).
+pub type AreaWindowOut = WindowOut;
 
-/// The `--transient` window in the JSON.
-#[derive(Debug, Clone, Serialize)]
-pub struct AreaWindowOut {
-    /// Time steps in the window.
-    pub steps: usize,
-    /// Window duration, s.
-    pub duration: f64,
-    /// Time step, s.
-    pub dt: f64,
-    /// Every step converged.
-    pub converged_all: bool,
-    /// Max relative discrete mass-balance error of a step.
-    pub mass_balance_error: f64,
-    /// Means over the window.
-    pub mean: AreaStat,
-    /// Minima over the window.
-    pub min: AreaStat,
-    /// Maxima over the window.
-    pub max: AreaStat,
-    /// Standard deviations over the window.
-    pub std: AreaStat,
-}
-
-impl AreaWindowOut {
-    /// The window of `r` with time step `dt` (s), integrals times `w` (m).
-    pub fn of(r: &AreaWindowResult, dt: f64, w: f64) -> Self {
-        let spread =
-            |f: fn(&StepSummary) -> f64| Spread::of(&r.steps.iter().map(f).collect::<Vec<_>>());
-        let all = [
-            spread(|s| s.h_central),
-            spread(|s| s.h_min),
-            spread(|s| s.p_max),
-            spread(|s| s.friction),
-            spread(|s| s.mu),
-            spread(|s| s.c_m),
-            spread(|s| s.f_s),
-            spread(|s| s.f_r),
-            spread(|s| s.contact_load_ratio),
-        ];
-        let stat = |g: fn(&Spread) -> f64| AreaStat {
-            h_central: g(&all[0]),
-            h_min: g(&all[1]),
-            p_max: g(&all[2]),
-            friction: g(&all[3]) * w,
-            mu: g(&all[4]),
-            c_m: g(&all[5]) * w,
-            f_s: g(&all[6]) * w,
-            f_r: g(&all[7]) * w,
-            contact_load_ratio: g(&all[8]),
-        };
-        AreaWindowOut {
-            steps: r.steps.len(),
-            duration: r.steps.len() as f64 * dt,
-            dt,
-            converged_all: r.converged_all,
-            mass_balance_error: r.mass_balance_error,
-            mean: stat(|s| s.mean),
-            min: stat(|s| s.min),
-            max: stat(|s| s.max),
-            std: stat(|s| s.std),
-        }
+/// The window of `r` with time step `dt` (s), integrals times `w` (m).
+pub fn area_window(r: &AreaWindowResult, dt: f64, w: f64) -> AreaWindowOut {
+    let spread =
+        |f: fn(&StepSummary) -> f64| Spread::of(&r.steps.iter().map(f).collect::<Vec<_>>());
+    let all = [
+        spread(|s| s.h_central),
+        spread(|s| s.h_min),
+        spread(|s| s.p_max),
+        spread(|s| s.friction),
+        spread(|s| s.mu),
+        spread(|s| s.c_m),
+        spread(|s| s.f_s),
+        spread(|s| s.f_r),
+        spread(|s| s.contact_load_ratio),
+    ];
+    let stat = |g: fn(&Spread) -> f64| AreaStat {
+        h_central: g(&all[0]),
+        h_min: g(&all[1]),
+        p_max: g(&all[2]),
+        friction: g(&all[3]) * w,
+        mu: g(&all[4]),
+        c_m: g(&all[5]) * w,
+        f_s: g(&all[6]) * w,
+        f_r: g(&all[7]) * w,
+        contact_load_ratio: g(&all[8]),
+    };
+    AreaWindowOut {
+        steps: r.steps.len(),
+        duration: r.steps.len() as f64 * dt,
+        dt,
+        converged_all: r.converged_all,
+        mass_balance_error: r.mass_balance_error,
+        mean: stat(|s| s.mean),
+        min: stat(|s| s.min),
+        max: stat(|s| s.max),
+        std: stat(|s| s.std),
     }
 }
 
@@ -596,7 +536,7 @@ fn solve_and_report(
     let (solve, ramp_ok, window) = if options.transient {
         let mut solver = AreaSolver::new(&case.contact, &case.settings)?;
         let (r, dt) = transient_window(problem, &case, &mut solver, options.seed)?;
-        let out = AreaWindowOut::of(&r, dt, w);
+        let out = area_window(&r, dt, w);
         let ramp_steps = case.textured.then_some(r.ramp_steps);
         let solve = TehlSolve::isothermal(r.last, r.converged_all, 0, ramp_steps, 0.0, false);
         (solve, r.initial.converged(), Some(out))
@@ -633,7 +573,7 @@ fn solve_and_report(
     // Headline outputs: the window means with --transient, else the single solve.
     let head = match &window {
         Some(win) => win.mean.clone(),
-        None => AreaStat::of_solution(sol, w),
+        None => WindowStat::of_figures(&sol.figures(), w),
     };
     // With --transient, the thinnest film of the window.
     let h_min_worst = window.as_ref().map_or(head.h_min, |win| win.min.h_min);

@@ -6,7 +6,9 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use crate::coupled::{LineTehl, LineTehlOptions, TehlSolve, thermal_settings};
+use crate::coupled::{
+    LineTehl, LineTehlOptions, SolveFigures, TehlSolution, TehlSolve, thermal_settings,
+};
 use crate::error::{CimtError, Result};
 use crate::lubrication::area::Cavitation;
 use crate::lubrication::line::{self, LineProblem, LineSolution, LineSolverSettings};
@@ -147,18 +149,19 @@ pub struct WindowStat {
 }
 
 impl WindowStat {
-    /// The outputs of one solution, integrals times `width` (m; 1 per unit length).
-    pub fn of_solution(sol: &LineSolution, width: f64) -> Self {
+    /// The outputs of one solve's per-width figures, integrals times `width` (m; 1 per unit
+    /// length).
+    pub fn of_figures(f: &SolveFigures, width: f64) -> Self {
         WindowStat {
-            h_central: sol.central_film,
-            h_min: sol.min_film,
-            p_max: sol.peak_pressure,
-            friction: sol.friction_force * width,
-            mu: sol.friction_coefficient,
-            c_m: sol.damping * width,
-            f_s: sol.sliding_friction * width,
-            f_r: sol.rolling_friction * width,
-            contact_load_ratio: sol.contact_load_ratio,
+            h_central: f.h_central,
+            h_min: f.h_min,
+            p_max: f.p_max,
+            friction: f.friction * width,
+            mu: f.mu,
+            c_m: f.c_m * width,
+            f_s: f.f_s * width,
+            f_r: f.f_r * width,
+            contact_load_ratio: f.contact_load_ratio,
         }
     }
 }
@@ -377,7 +380,7 @@ pub(super) fn run_line(
     // Headline outputs: the window means with --transient, else the single solve.
     let head = match &window_out {
         Some(w) => w.mean.clone(),
-        None => WindowStat::of_solution(sol, width),
+        None => WindowStat::of_figures(&sol.figures(), width),
     };
     let t_in = cond.contact.temperature;
     let scuffing = solve.max_contact_temperature.and_then(|t| {
