@@ -35,6 +35,15 @@ pub struct LineTehlOptions {
 }
 
 impl LineTehlOptions {
+    /// The film rheology of these options: Newtonian or Ree–Eyring.
+    pub fn rheology(&self) -> Rheology {
+        if self.newtonian {
+            Rheology::Newtonian
+        } else {
+            Rheology::ReeEyring
+        }
+    }
+
     /// The problem's settings: `[solver] nx`, `[solver] isothermal`, `[solver] newtonian`,
     /// textures on, seed 1 (the `cimt ehl` default).
     pub fn of(problem: &Problem) -> Self {
@@ -125,29 +134,32 @@ pub struct LineTehl {
     profile: Option<FlankProfile>,
 }
 
+/// The line solver settings of a gear contact with `options`: `[solver]` domain, the
+/// rheology, the Couette scheme of a `textured` contact (first order) or a smooth one (second
+/// order), the Newton limit and tolerance (the solver's defaults when not given).
+pub fn line_solver_settings(
+    problem: &Problem,
+    options: &LineTehlOptions,
+    textured: bool,
+) -> LineSolverSettings {
+    let defaults = LineSolverSettings::default();
+    LineSolverSettings {
+        nodes: options.nodes,
+        max_iterations: options.max_iterations.unwrap_or(defaults.max_iterations),
+        tolerance: options.pressure_tolerance.unwrap_or(defaults.tolerance),
+        x_start: -problem.solver.domain_inlet,
+        x_end: problem.solver.domain_outlet,
+        rheology: options.rheology(),
+        couette: CouetteScheme::for_texture(textured),
+        ..defaults
+    }
+}
+
 impl LineTehl {
     /// Builds the model of `problem` (a gear problem) with `options`.
     pub fn new(problem: &Problem, options: LineTehlOptions) -> Result<Self> {
         let textured = !options.smooth && problem.texture.spec != TextureSpec::Smooth;
-        let defaults = LineSolverSettings::default();
-        let settings = LineSolverSettings {
-            nodes: options.nodes,
-            max_iterations: options.max_iterations.unwrap_or(defaults.max_iterations),
-            tolerance: options.pressure_tolerance.unwrap_or(defaults.tolerance),
-            x_start: -problem.solver.domain_inlet,
-            x_end: problem.solver.domain_outlet,
-            rheology: if options.newtonian {
-                Rheology::Newtonian
-            } else {
-                Rheology::ReeEyring
-            },
-            couette: if textured {
-                CouetteScheme::FirstOrder
-            } else {
-                CouetteScheme::SecondOrder
-            },
-            ..defaults
-        };
+        let settings = line_solver_settings(problem, &options, textured);
         settings.validate()?;
         let e_reduced = problem.reduced_modulus()?;
         let profile = if textured {

@@ -28,14 +28,14 @@ pub mod sweep;
 mod tehl;
 
 pub use contact_model::{ContactModel, FixedFriction, PositionInput, PositionOutput, SolveFigures};
-pub use line_tehl::{LineTehl, LineTehlOptions, LineTehlState};
+pub use line_tehl::{LineTehl, LineTehlOptions, LineTehlState, line_solver_settings};
 pub use metrics::{CoupledMetrics, coupled_settings, simulate_problem};
 pub use problem_tehl::{ProblemTehl, ProblemTehlState};
 pub use simulation::{
     CoupledProgress, CoupledResult, CoupledSettings, StageSeconds, WarmStart, damping_limit,
     simulate_coupled,
 };
-pub use strip_tehl::{StripTehl, StripTehlState, strip_period};
+pub use strip_tehl::{StripTehl, StripTehlState, strip_period, strip_solver_settings};
 pub use tehl::{
     THERMAL_MAX_ITERATIONS, THERMAL_RELAXATION, THERMAL_TOLERANCE, TehlSolution, TehlSolve,
     TehlState, thermal_settings,

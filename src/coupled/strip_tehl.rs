@@ -12,7 +12,7 @@ use crate::lubrication::area::{
 use crate::lubrication::area_thermal::solve_thermal_area;
 use crate::lubrication::area_transient::amplitude_ramp;
 use crate::lubrication::thermal::{SolidThermal, ThermalSettings};
-use crate::lubrication::{CouetteScheme, Lubricant, Rheology};
+use crate::lubrication::{CouetteScheme, Lubricant};
 use crate::problem::Problem;
 use crate::texture::TextureSpec;
 
@@ -112,6 +112,30 @@ pub fn strip_period(spec: &TextureSpec) -> Option<f64> {
     }
 }
 
+/// The area solver settings of a gear strip with `options`: `options.nodes` by `[solver] ny`
+/// nodes, the `[solver]` domain and cavitation model, the rheology, the Couette scheme of a
+/// `textured` contact (first order) or a smooth one, the Newton limit and tolerance (the
+/// solver's defaults when not given).
+pub fn strip_solver_settings(
+    problem: &Problem,
+    options: &LineTehlOptions,
+    textured: bool,
+) -> AreaSolverSettings {
+    let defaults = AreaSolverSettings::default();
+    AreaSolverSettings {
+        nx: options.nodes,
+        ny: problem.solver.ny,
+        max_iterations: options.max_iterations.unwrap_or(defaults.max_iterations),
+        tolerance: options.pressure_tolerance.unwrap_or(defaults.tolerance),
+        x_start: -problem.solver.domain_inlet,
+        x_end: problem.solver.domain_outlet,
+        rheology: options.rheology(),
+        couette: CouetteScheme::for_texture(textured),
+        cavitation: problem.solver.cavitation,
+        ..defaults
+    }
+}
+
 /// The warm state of one position of the strip model.
 pub type StripTehlState = TehlState<AreaSolution>;
 
@@ -137,27 +161,7 @@ impl StripTehl {
     pub fn new(problem: &Problem, options: LineTehlOptions) -> Result<Self> {
         let textured = !options.smooth && problem.texture.spec != TextureSpec::Smooth;
         let ny = problem.solver.ny;
-        let defaults = AreaSolverSettings::default();
-        let settings = AreaSolverSettings {
-            nx: options.nodes,
-            max_iterations: options.max_iterations.unwrap_or(defaults.max_iterations),
-            tolerance: options.pressure_tolerance.unwrap_or(defaults.tolerance),
-            ny,
-            x_start: -problem.solver.domain_inlet,
-            x_end: problem.solver.domain_outlet,
-            rheology: if options.newtonian {
-                Rheology::Newtonian
-            } else {
-                Rheology::ReeEyring
-            },
-            couette: if textured {
-                CouetteScheme::FirstOrder
-            } else {
-                CouetteScheme::SecondOrder
-            },
-            cavitation: problem.solver.cavitation,
-            ..defaults
-        };
+        let settings = strip_solver_settings(problem, &options, textured);
         let period = if textured {
             strip_period(&problem.texture.spec).ok_or_else(|| {
                 CimtError::invalid(

@@ -175,6 +175,18 @@ pub enum CouetteScheme {
     SecondOrder,
 }
 
+impl CouetteScheme {
+    /// The scheme of a gear contact: first order when `textured` (robust at texture edges;
+    /// smears the film by about one cell), second order when smooth.
+    pub fn for_texture(textured: bool) -> Self {
+        if textured {
+            CouetteScheme::FirstOrder
+        } else {
+            CouetteScheme::SecondOrder
+        }
+    }
+}
+
 /// How each Newton step's linear system `J s = -F` is solved.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]

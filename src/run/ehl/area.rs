@@ -23,7 +23,8 @@ use std::time::Instant;
 use serde::Serialize;
 
 use crate::coupled::{
-    LineTehlOptions, StripTehl, TehlSolution, TehlSolve, strip_period, thermal_settings,
+    LineTehlOptions, StripTehl, TehlSolution, TehlSolve, strip_period, strip_solver_settings,
+    thermal_settings,
 };
 use crate::error::{CimtError, Result};
 use crate::lubrication::area::{
@@ -37,7 +38,7 @@ use crate::lubrication::area_transient::{
 use crate::lubrication::film_formulas::{hamrock_dowson_point_central, hamrock_dowson_point_min};
 use crate::lubrication::thermal::ThermalSettings;
 use crate::lubrication::transient::{Spread, StepSummary};
-use crate::lubrication::{CouetteScheme, LimitingShear, Rheology};
+use crate::lubrication::{LimitingShear, Rheology};
 use crate::problem::Problem;
 
 use super::super::position::{LoadSource, conditions};
@@ -215,22 +216,6 @@ pub fn area_window(r: &AreaWindowResult, dt: f64, w: f64) -> AreaWindowOut {
     }
 }
 
-fn rheology(newtonian: bool) -> Rheology {
-    if newtonian {
-        Rheology::Newtonian
-    } else {
-        Rheology::ReeEyring
-    }
-}
-
-fn couette(textured: bool) -> CouetteScheme {
-    if textured {
-        CouetteScheme::FirstOrder
-    } else {
-        CouetteScheme::SecondOrder
-    }
-}
-
 /// How the steady composite texture on the solver grid is obtained.
 enum Steady {
     /// The coupled loop's strip model at a gear position (its flank map, its solve).
@@ -278,24 +263,20 @@ pub(super) fn run_point(
     };
     let textured = options.textured(problem);
     let nx = options.nx.unwrap_or(POINT_NODES);
-    let defaults = AreaSolverSettings::default();
+    // The strip's settings with the point contact's grid and y extent.
+    let o = LineTehlOptions {
+        nodes: nx,
+        smooth: options.smooth,
+        isothermal: !options.thermal(problem),
+        newtonian: options.newtonian(problem),
+        seed: options.seed,
+        max_iterations: options.newton_limit(problem),
+        pressure_tolerance: problem.solver.pressure_tolerance,
+    };
     let settings = AreaSolverSettings {
-        nx,
         ny: options.ny.unwrap_or(nx),
-        x_start: -problem.solver.domain_inlet,
-        x_end: problem.solver.domain_outlet,
         y_half: POINT_Y_HALF,
-        rheology: rheology(options.newtonian(problem)),
-        couette: couette(textured),
-        cavitation: problem.solver.cavitation,
-        max_iterations: options
-            .newton_limit(problem)
-            .unwrap_or(defaults.max_iterations),
-        tolerance: problem
-            .solver
-            .pressure_tolerance
-            .unwrap_or(defaults.tolerance),
-        ..defaults
+        ..strip_solver_settings(problem, &o, textured)
     };
     let case = AreaCase {
         contact,
@@ -347,19 +328,7 @@ pub(super) fn run_strip(
     };
     // The settings StripTehl uses at every position (checked here so that a bad grid names
     // its option before the flank map is built).
-    let defaults = AreaSolverSettings::default();
-    let settings = AreaSolverSettings {
-        nx,
-        ny: problem.solver.ny,
-        x_start: -problem.solver.domain_inlet,
-        x_end: problem.solver.domain_outlet,
-        rheology: rheology(o.newtonian),
-        couette: couette(textured),
-        cavitation: problem.solver.cavitation,
-        max_iterations: o.max_iterations.unwrap_or(defaults.max_iterations),
-        tolerance: o.pressure_tolerance.unwrap_or(defaults.tolerance),
-        ..defaults
-    };
+    let settings = strip_solver_settings(problem, &o, textured);
     let probe = AreaGeometry::Strip {
         radius: line.radius,
         width: 1.0,

@@ -7,7 +7,8 @@ use std::time::Instant;
 use serde::Serialize;
 
 use crate::coupled::{
-    LineTehl, LineTehlOptions, SolveFigures, TehlSolution, TehlSolve, thermal_settings,
+    LineTehl, LineTehlOptions, SolveFigures, TehlSolution, TehlSolve, line_solver_settings,
+    thermal_settings,
 };
 use crate::error::{CimtError, Result};
 use crate::lubrication::area::Cavitation;
@@ -16,7 +17,7 @@ use crate::lubrication::thermal::solve_thermal_line_with;
 use crate::lubrication::transient::{
     self, MovingTexture, Spread, WindowResult, WindowSettings, amplitude_ramp,
 };
-use crate::lubrication::{CouetteScheme, FftLineDeformation, LimitingShear, Rheology};
+use crate::lubrication::{FftLineDeformation, LimitingShear};
 use crate::problem::Problem;
 
 use super::super::iso::{IsoNumbers, iso_numbers};
@@ -230,29 +231,6 @@ fn tehl_options(problem: &Problem, options: &EhlOptions, nodes: usize) -> LineTe
     }
 }
 
-/// The solver settings of a line `[contact]` and of the window (those [`LineTehl`] uses).
-fn solver_settings(problem: &Problem, o: &LineTehlOptions, textured: bool) -> LineSolverSettings {
-    let defaults = LineSolverSettings::default();
-    LineSolverSettings {
-        nodes: o.nodes,
-        x_start: -problem.solver.domain_inlet,
-        x_end: problem.solver.domain_outlet,
-        rheology: if o.newtonian {
-            Rheology::Newtonian
-        } else {
-            Rheology::ReeEyring
-        },
-        couette: if textured {
-            CouetteScheme::FirstOrder
-        } else {
-            CouetteScheme::SecondOrder
-        },
-        max_iterations: o.max_iterations.unwrap_or(defaults.max_iterations),
-        tolerance: o.pressure_tolerance.unwrap_or(defaults.tolerance),
-        ..defaults
-    }
-}
-
 /// A steady line `[contact]` (no flank path): the composite texture generated on the solver
 /// grid, reached by continuation in its amplitude, then the thermal coupling with the gear
 /// contacts' settings unless isothermal.
@@ -350,7 +328,7 @@ pub(super) fn run_line(
     let cond = conditions(problem, options.at.as_deref())?;
     let textured = options.textured(problem);
     let o = tehl_options(problem, options, nodes);
-    let settings = solver_settings(problem, &o, textured);
+    let settings = line_solver_settings(problem, &o, textured);
     settings.validate()?;
     cond.contact.validate()?;
     let hertz = cond.contact.hertz()?;
