@@ -11,44 +11,11 @@
 //! The bounds keep every run inside what a workstation (tens of GiB, a few cores) holds and
 //! finishes; each entry says why.
 
-use super::ranges::{FIELD_RANGES, FieldRange};
+use super::ranges::{FIELD_RANGES, FieldRange, closed, count, left_open, open, right_open};
 use crate::error::{CimtError, Result};
 
 /// Largest integer that an `f64` holds exactly (2^53); counts above it are parsed as integers.
 const EXACT_F64_INTEGER: f64 = 9_007_199_254_740_992.0;
-
-const fn range(
-    field: &'static str,
-    (min, min_inclusive): (f64, bool),
-    (max, max_inclusive): (f64, bool),
-    unit: &'static str,
-) -> FieldRange {
-    FieldRange {
-        field,
-        min,
-        min_inclusive,
-        max,
-        max_inclusive,
-        unit,
-        integer: false,
-    }
-}
-
-/// [min, max], integer.
-const fn count(field: &'static str, min: f64, max: f64) -> FieldRange {
-    FieldRange {
-        field,
-        min,
-        min_inclusive: true,
-        max,
-        max_inclusive: true,
-        unit: "1",
-        integer: true,
-    }
-}
-
-const CLOSED: bool = true;
-const OPEN: bool = false;
 
 /// The accepted range of every numeric flag that has no problem-file field (see the module doc).
 ///
@@ -63,28 +30,23 @@ pub const FLAG_RANGES: &[FieldRange] = &[
     count("map.ny", 1.0, crate::texture::MAX_POINTS as f64),
     // Grid spacing: from sub-nanometre AFM scans (1e-10 m is one atomic spacing) to the
     // largest texture length of the table (texture.wavelength <= 1e-2 m).
-    range("map.dx", (1.0e-10, CLOSED), (1.0e-2, CLOSED), "m"),
-    range("map.dy", (1.0e-10, CLOSED), (1.0e-2, CLOSED), "m"),
+    closed("map.dx", 1.0e-10, 1.0e-2, "m"),
+    closed("map.dy", 1.0e-10, 1.0e-2, "m"),
     // `cimt contact`: Young's moduli from soft elastomers (about 1 MPa; 1e5 Pa leaves margin)
     // to diamond (1.1e12 Pa).
-    range(
-        "dry_contact.modulus",
-        (1.0e5, CLOSED),
-        (2.0e12, CLOSED),
-        "Pa",
-    ),
+    closed("dry_contact.modulus", 1.0e5, 2.0e12, "Pa"),
     // Poisson's ratio: the dry-contact solver takes [0, 0.5] and the incompressible limit 0.5
     // has no finite reduced modulus, so [0, 0.5).
-    range("dry_contact.poisson_ratio", (0.0, CLOSED), (0.5, OPEN), "1"),
+    right_open("dry_contact.poisson_ratio", 0.0, 0.5, "1"),
     // Mean nominal pressure over the map: up to 10 GPa, above the hardness of any steel.
-    range("dry_contact.pressure", (0.0, OPEN), (1.0e10, CLOSED), "Pa"),
+    left_open("dry_contact.pressure", 0.0, 1.0e10, "Pa"),
     // Relative complementarity residual, as the solver takes it: (0, 1). A tolerance below
     // round-off (1e-16) is legitimate: the run exhausts its 10000-iteration cap (seconds on a
     // map the generator makes) and reports non-convergence, exit 1.
-    range("dry_contact.tolerance", (0.0, OPEN), (1.0, OPEN), "1"),
+    open("dry_contact.tolerance", 0.0, 1.0, "1"),
     // `cimt dynamics`: a dry Coulomb friction coefficient (0 switches friction off; above 1 is
     // no gear contact).
-    range("dry_dynamics.mu", (0.0, CLOSED), (1.0, CLOSED), "1"),
+    closed("dry_dynamics.mu", 0.0, 1.0, "1"),
     // `cimt mesh --samples`: stiffness samples over one mesh period written to CSV. 1e6 rows
     // are a 100 MB file computed in seconds.
     count("mesh_report.samples", 2.0, 1.0e6),
@@ -96,7 +58,7 @@ pub const FLAG_RANGES: &[FieldRange] = &[
     // `cimt ehl --at S`: a position on the line of action, m from the pitch point. The path
     // of contact is shorter than the centre distance (gear.center_distance <= 10 m); the run
     // checks the problem's own [s_A, s_E].
-    range("gear_position.at", (-10.0, CLOSED), (10.0, CLOSED), "m"),
+    closed("gear_position.at", -10.0, 10.0, "m"),
     // Random-texture seeds: any u64 (the gear flank uses seed + 1, wrapping).
     count("run.seed", 0.0, u64::MAX as f64),
     // Worker threads (`cimt simulate --threads`) and points run at once (`cimt sweep --jobs`):

@@ -68,7 +68,12 @@ fn number(v: f64) -> String {
     }
 }
 
-const fn closed(field: &'static str, min: f64, max: f64, unit: &'static str) -> FieldRange {
+pub(super) const fn closed(
+    field: &'static str,
+    min: f64,
+    max: f64,
+    unit: &'static str,
+) -> FieldRange {
     FieldRange {
         field,
         min,
@@ -81,7 +86,12 @@ const fn closed(field: &'static str, min: f64, max: f64, unit: &'static str) -> 
 }
 
 /// (min, max]
-const fn left_open(field: &'static str, min: f64, max: f64, unit: &'static str) -> FieldRange {
+pub(super) const fn left_open(
+    field: &'static str,
+    min: f64,
+    max: f64,
+    unit: &'static str,
+) -> FieldRange {
     FieldRange {
         field,
         min,
@@ -94,7 +104,12 @@ const fn left_open(field: &'static str, min: f64, max: f64, unit: &'static str) 
 }
 
 /// (min, max)
-const fn open(field: &'static str, min: f64, max: f64, unit: &'static str) -> FieldRange {
+pub(super) const fn open(
+    field: &'static str,
+    min: f64,
+    max: f64,
+    unit: &'static str,
+) -> FieldRange {
     FieldRange {
         field,
         min,
@@ -106,8 +121,26 @@ const fn open(field: &'static str, min: f64, max: f64, unit: &'static str) -> Fi
     }
 }
 
+/// [min, max).
+pub(super) const fn right_open(
+    field: &'static str,
+    min: f64,
+    max: f64,
+    unit: &'static str,
+) -> FieldRange {
+    FieldRange {
+        field,
+        min,
+        min_inclusive: true,
+        max,
+        max_inclusive: false,
+        unit,
+        integer: false,
+    }
+}
+
 /// [min, max], integer.
-const fn count(field: &'static str, min: f64, max: f64) -> FieldRange {
+pub(super) const fn count(field: &'static str, min: f64, max: f64) -> FieldRange {
     FieldRange {
         field,
         min,

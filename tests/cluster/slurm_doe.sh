@@ -71,7 +71,7 @@ fatal() {
 show_logs() {
     [[ -n $TMP && -d $TMP ]] || return 0
     local f
-    for f in "$TMP"/log/*.log "$TMP"/work/*.log; do
+    for f in "$TMP"/log/*.log "$TMP"/submit/*.log; do
         [[ -f $f ]] || continue
         echo "----- ${f#"$TMP"/} (last 25 lines)"
         tail -n 25 "$f"
@@ -139,7 +139,7 @@ if [[ $(id -u) -ne 0 ]]; then
 fi
 
 TMP=$(mktemp -d /tmp/cimt-slurm-doe.XXXXXX)
-mkdir -p "$TMP"/{etc,munge,state,spool,log,run,work}
+mkdir -p "$TMP"/{etc,munge,state,spool,log,run,submit}
 chmod 755 "$TMP/munge" # munged: the socket directory must be searchable
 export PATH="$PATH:/usr/sbin:/sbin"
 
@@ -280,7 +280,7 @@ say "cluster up at $((SECONDS - T0)) s"
 # ---------------------------------------------------------------------------------------------
 # Helpers for jobs and result files.
 
-WORK=$TMP/work # the submit directory: the repository's layout, linked
+WORK=$TMP/submit # the submit directory: the repository's layout, linked
 for d in examples problems tests; do ln -s "$ROOT/$d" "$WORK/$d"; done
 cd "$WORK" || fatal "cd $WORK"
 
