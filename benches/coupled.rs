@@ -1,10 +1,14 @@
 //! Benchmarks of the coupled gear–TEHL simulation: the whole Fig. 3 loop on the paper case
 //! (Case 2 texture and smooth) at the shipped settings (24 positions, 256 nodes, 4000 RK4
 //! steps per mesh period), and one position's thermal mixed EHL solve (cold and warm).
-//! The closing notes report these with the machine's core count.
+//! The closing notes report these with the machine's core count. The `resolution` group times
+//! one textured thermal line position at B (`cimt ehl problems/paper-case.toml --at B --model
+//! line --nx N`, without the error estimate) from 1,024 to 8,192 nodes: the cost of the
+//! resolved grid (docs/model.md §7, the scalable exact-step fallback).
 use cimt::coupled::{ContactModel, LineTehl, LineTehlOptions, PositionInput, simulate_problem};
 use cimt::gear::GearPair;
 use cimt::problem::Problem;
+use cimt::run::ehl::{EhlOptions, run_ehl};
 use cimt::texture::TextureSpec;
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -60,9 +64,32 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
+fn resolution(c: &mut Criterion) {
+    let mut g = c.benchmark_group("resolution");
+    g.sample_size(10);
+    let problem = Problem::paper_case();
+    for n in [1024usize, 2048, 4096, 8192] {
+        let options = EhlOptions {
+            at: Some("B".into()),
+            model: Some("line".into()),
+            nx: Some(n),
+            error_estimate: false,
+            ..EhlOptions::new()
+        };
+        g.bench_function(format!("ehl_line_textured_thermal_B_{n}_nodes"), |b| {
+            b.iter(|| {
+                let run = run_ehl(black_box(&problem), &options).unwrap();
+                assert!(run.failure.is_none());
+                run
+            })
+        });
+    }
+    g.finish();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().without_plots();
-    targets = bench
+    targets = bench, resolution
 }
 criterion_main!(benches);

@@ -63,6 +63,7 @@ fn stribeck_sweep_is_monotone_and_bounded() {
     let mu_b = Lubricant::default().mu_boundary;
     let mut warm: Option<LineSolution> = None;
     let mut rows = Vec::new();
+    let mut wide_band_steps = 0;
     for k in 0..10 {
         let ue = 0.3 * (0.01f64).powf(k as f64 / 9.0);
         let c = pitch_contact(ue);
@@ -80,6 +81,12 @@ fn stribeck_sweep_is_monotone_and_bounded() {
             None => amplitude_ramp(&p, &s, &mut d).unwrap().0,
         };
         assert!(sol.converged(), "u_e {ue}: {:?}", sol.status);
+        if warm.is_some() {
+            // Warm solves run on the 2,049-node grid alone: no step may be a dense LU there
+            // (2,048 unknowns); the exact steps are the wide-band GMRES's.
+            assert_eq!(sol.dense_steps, 0, "u_e {ue}: dense LU at 2049 nodes");
+            wide_band_steps += sol.wide_band_steps;
+        }
         eprintln!(
             "u_e {ue:.4} m/s: Rq/h_c {:.2}, load ratio {:.4}, mu {:.4} (smooth {:.4}), h_min {:.3e} m",
             rq / smooth.central_film,
@@ -96,6 +103,9 @@ fn stribeck_sweep_is_monotone_and_bounded() {
         ));
         warm = Some(sol);
     }
+    // The mixed-regime points need the exact-step retry of a cycling GMRES level (without it
+    // the sweep stalls at u_e = 0.0083 m/s).
+    assert!(wide_band_steps > 0, "the wide-band retry was not exercised");
     for w in rows.windows(2) {
         assert!(w[1].0 > w[0].0, "Rq/h_c must rise along the sweep");
         assert!(w[1].1 >= w[0].1 - 1e-9, "load ratio fell: {w:?}");

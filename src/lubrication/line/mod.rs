@@ -503,6 +503,9 @@ pub struct LineSolution {
     pub linear_iterations: usize,
     /// Newton steps solved by the dense LU (all grid levels).
     pub dense_steps: usize,
+    /// Exact Newton steps solved by wide-band-preconditioned GMRES instead of the dense LU,
+    /// on levels above 520 unknowns (all grid levels).
+    pub wide_band_steps: usize,
     /// Final max |Newton update of P|.
     pub update_norm: f64,
     /// Final residual norm (max over the complementarity rows, in units of P).

@@ -22,6 +22,7 @@ pub(super) struct NewtonOut {
     pub(super) iterations: usize,
     pub(super) linear_iterations: usize,
     pub(super) dense_steps: usize,
+    pub(super) wide_band_steps: usize,
     pub(super) update: f64,
     pub(super) residual: f64,
     pub(super) status: SolveStatus,
@@ -34,8 +35,44 @@ pub(super) const PRECONDITIONER_BAND: usize = 4;
 pub(super) const EW_MIN: f64 = 1e-10;
 /// Krylov basis size before a restart.
 pub(super) const GMRES_RESTART: usize = 40;
-/// GMRES products per Newton step before the step falls back to the dense LU.
+/// GMRES products per Newton step before the step falls back to an exact step.
 pub(super) const GMRES_MAX_PRODUCTS: usize = 200;
+/// Newton iterations over which the merit must move by more than [`STALL_SPREAD`]
+/// (relative), or the solve stops as stalled.
+pub(super) const STALL_WINDOW: usize = 10;
+/// Relative spread of the merit over [`STALL_WINDOW`] iterations that counts as a cycle.
+pub(super) const STALL_SPREAD: f64 = 1e-4;
+/// Largest system (unknowns) whose exact Newton step is a dense LU. Above it the exact step
+/// is the wide-band GMRES of [`wide_band_step`]: a dense LU of 2,048 unknowns costs ~50 ms
+/// and 32 MB, of 8,192 unknowns ~3 s and 0.5 GB, per step.
+pub(super) const DENSE_MAX_UNKNOWNS: usize = 520;
+/// Half-width of the kernel band in the preconditioner of the wide-band exact step (32
+/// halves the cost of 64 per step at 4,096 nodes for a few more products).
+pub(super) const WIDE_BAND: usize = 32;
+/// Krylov basis size of the wide-band exact step.
+pub(super) const WIDE_RESTART: usize = 120;
+/// GMRES products allowed to the wide-band exact step (a rescuing step takes 30 to 60).
+pub(super) const WIDE_MAX_PRODUCTS: usize = 600;
+/// Newton iterations of a level's wide-band retry. Exact steps that rescue a level converge
+/// in 5 or 6 (measured: the mixed-regime Stribeck sweep at 2,049 nodes); a retry that
+/// cycles for 80 iterations at ~1,500 products each took 21–28 s at 1,024 nodes and did not
+/// converge either.
+pub(super) const WIDE_RETRY_ITERATIONS: usize = 15;
+/// Largest final residual of a failed GMRES level that earns the wide-band retry. The levels
+/// exact steps rescued ended at 2e-7 to 1e-6, cycling near the solution; the retries of
+/// levels that ended at 1e-2 to 10 (an amplitude-ramp step too long) never converged.
+pub(super) const WIDE_RETRY_RESIDUAL: f64 = 1e-3;
+/// Relative residual the wide-band exact step aims at (the dense LU's is round-off).
+pub(super) const WIDE_TOLERANCE: f64 = 1e-12;
+
+/// How an exact Newton step was solved.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum ExactStep {
+    /// Dense LU (at most [`DENSE_MAX_UNKNOWNS`] unknowns, or asked for).
+    Dense,
+    /// Wide-band-preconditioned GMRES to [`WIDE_TOLERANCE`].
+    WideBand,
+}
 
 /// The dense-LU Newton step `J s = -F`.
 pub(super) fn dense_step(j: &StructuredJacobian, kernel: &[f64], f: &[f64]) -> Vec<f64> {
@@ -46,6 +83,52 @@ pub(super) fn dense_step(j: &StructuredJacobian, kernel: &[f64], f: &[f64]) -> V
     let mut rhs = Mat::from_fn(nu, 1, |r, _| -f[r]);
     lu_solve(&mut a, &mut rhs);
     (0..nu).map(|r| rhs[(r, 0)]).collect()
+}
+
+/// The wide-band exact step `J s = -F`: GMRES preconditioned by the banded LU of the
+/// Jacobian with [`WIDE_BAND`] kernel diagonals on each side, solved to [`WIDE_TOLERANCE`];
+/// O(N w^2) to factor and O(N log N) per product, so it scales where the dense LU does not.
+/// Returns the step and the products spent; a preconditioner that cannot be factored gives
+/// non-finite entries (the caller's stall test).
+#[allow(clippy::too_many_arguments)]
+pub(super) fn wide_band_step<D: LineDeformation>(
+    j: &StructuredJacobian,
+    def: &mut D,
+    kernel: &[f64],
+    f: &[f64],
+    fbw: &[(f64, f64)],
+    e: &mut [f64],
+    u: &mut [f64],
+) -> (Vec<f64>, usize) {
+    let nu = j.len();
+    let Some(pc) = BandPreconditioner::new(j, kernel, WIDE_BAND.min(nu)) else {
+        return (vec![f64::NAN; nu], 0);
+    };
+    let rhs: Vec<f64> = f.iter().map(|v| -v).collect();
+    let fmerit = f.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let mut step = vec![0.0; nu];
+    let (its, _) = gmres(
+        |v, out| j.apply(def, v, out, e, u),
+        |v| pc.apply(v),
+        &rhs,
+        &mut step,
+        (WIDE_TOLERANCE * fmerit).max(1e-300),
+        WIDE_RESTART,
+        WIDE_MAX_PRODUCTS,
+    );
+    exact_identity_rows(&mut step, f, fbw);
+    (step, its)
+}
+
+/// The rows `P_i = 0` (cavitation) are exact identities: make them exact in the step too, so
+/// that a cavitated node stays at exactly zero pressure.
+fn exact_identity_rows(step: &mut [f64], f: &[f64], fbw: &[(f64, f64)]) {
+    let nu = step.len();
+    for (r, sr) in step[..nu - 1].iter_mut().enumerate() {
+        if fbw[r + 1].1 == 0.0 {
+            *sr = -f[r];
+        }
+    }
 }
 
 /// An accepted line-search point.
@@ -102,13 +185,15 @@ pub(super) fn line_search<D: LineDeformation>(
 }
 
 /// Semismooth Newton from `start` on the grid of `settings` (see the module doc of the line
-/// solver for the step choice).
+/// solver for the step choice); `exact` solves the steps that GMRES does not (all of them
+/// without GMRES).
 pub(super) fn newton<D: LineDeformation>(
     problem: &LineProblem,
     settings: &LineSolverSettings,
     s: &Scales,
     def: &mut D,
     start: Start,
+    exact: ExactStep,
 ) -> Result<NewtonOut> {
     let m = Model::new(problem, settings, *s);
     let n = settings.nodes;
@@ -137,11 +222,13 @@ pub(super) fn newton<D: LineDeformation>(
     let mut iterations = 0;
     let mut linear_iterations = 0;
     let mut dense_steps = 0;
+    let mut wide_band_steps = 0;
     let use_gmres = settings.uses_gmres();
     // Eisenstat–Walker forcing (their choice 2: gamma = 0.9, alpha = 2, with the safeguard).
     let (ew_gamma, ew_max) = (0.9, 0.1);
     let mut eta = ew_max;
     let mut prev_merit = f64::NAN;
+    let mut merits = vec![fmerit];
     let (mut e, mut u) = (vec![0.0; n], vec![0.0; n]);
     for _ in 0..settings.max_iterations {
         iterations += 1;
@@ -175,13 +262,7 @@ pub(super) fn newton<D: LineDeformation>(
                         GMRES_MAX_PRODUCTS,
                     );
                     linear_iterations += its;
-                    // The rows `P_i = 0` (cavitation) are exact identities: make them exact
-                    // in the step too, so that a cavitated node stays at exactly zero pressure.
-                    for (r, sr) in step[..nu - 1].iter_mut().enumerate() {
-                        if fbw[r + 1].1 == 0.0 {
-                            *sr = -f[r];
-                        }
-                    }
+                    exact_identity_rows(&mut step, &f, &fbw);
                     // Accept an inexact step that at least halves the linear model (or meets
                     // its tolerance, at round-off).
                     if (res < 0.5 * fmerit || res <= tol) && step.iter().all(|v| v.is_finite()) {
@@ -201,9 +282,19 @@ pub(super) fn newton<D: LineDeformation>(
             break;
         }
         if accepted.is_none() {
-            // The dense LU step: the only one without GMRES, the fallback with it.
-            dense_steps += 1;
-            let step = dense_step(&jac, &kernel, &f);
+            // The exact step: the only one without GMRES, the fallback with it.
+            let step = match exact {
+                ExactStep::Dense => {
+                    dense_steps += 1;
+                    dense_step(&jac, &kernel, &f)
+                }
+                ExactStep::WideBand => {
+                    wide_band_steps += 1;
+                    let (step, its) = wide_band_step(&jac, def, &kernel, &f, &fbw, &mut e, &mut u);
+                    linear_iterations += its;
+                    step
+                }
+            };
             if step.iter().any(|v| !v.is_finite()) {
                 status = SolveStatus::Stalled;
                 break;
@@ -235,6 +326,24 @@ pub(super) fn newton<D: LineDeformation>(
             status = SolveStatus::Converged;
             break;
         }
+        merits.push(fmerit);
+        if merits.len() > STALL_WINDOW {
+            let last = &merits[merits.len() - STALL_WINDOW - 1..];
+            let hi = last.iter().fold(0.0f64, |a, &v| a.max(v));
+            let lo = last.iter().fold(f64::INFINITY, |a, &v| a.min(v));
+            if hi - lo <= STALL_SPREAD * hi {
+                // A cycle between active sets (measured: 60 iterations within 1.4e-5 of one
+                // merit), not an approach: the merit is not monotone across iterations (the
+                // scaling changes), so a converging solve moves it by percents. At round-off
+                // it is the dense path's own exit.
+                status = if fnorm < 1e-10 {
+                    SolveStatus::Converged
+                } else {
+                    SolveStatus::Stalled
+                };
+                break;
+            }
+        }
     }
     Ok(NewtonOut {
         p,
@@ -243,6 +352,7 @@ pub(super) fn newton<D: LineDeformation>(
         iterations,
         linear_iterations,
         dense_steps,
+        wide_band_steps,
         update,
         residual: fnorm,
         status,

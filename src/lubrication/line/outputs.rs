@@ -104,6 +104,7 @@ pub(super) fn outputs<D: LineDeformation>(
         deformation_evaluations: def.evaluations() + totals.extra_evals,
         linear_iterations: totals.linear_iterations,
         dense_steps: totals.dense_steps,
+        wide_band_steps: totals.wide_band_steps,
         update_norm: out.update,
         residual: out.residual,
         load_error: (load - c.load_per_length).abs() / c.load_per_length,

@@ -3,7 +3,9 @@
 //! the Hertzian start, and the dense-LU retry of a GMRES level that did not converge.
 
 use super::model::{Scales, grid};
-use super::newton::{NewtonOut, newton};
+use super::newton::{
+    DENSE_MAX_UNKNOWNS, ExactStep, NewtonOut, WIDE_RETRY_ITERATIONS, WIDE_RETRY_RESIDUAL, newton,
+};
 use super::outputs::outputs;
 use super::{
     LineProblem, LineSolution, LineSolverSettings, NewtonLinearSolver, SolveStatus, Squeeze,
@@ -187,6 +189,7 @@ pub(super) struct Totals {
     pub(super) extra_evals: usize,
     pub(super) linear_iterations: usize,
     pub(super) dense_steps: usize,
+    pub(super) wide_band_steps: usize,
 }
 
 impl Totals {
@@ -194,6 +197,7 @@ impl Totals {
         self.iterations += out.iterations;
         self.linear_iterations += out.linear_iterations;
         self.dense_steps += out.dense_steps;
+        self.wide_band_steps += out.wide_band_steps;
     }
 }
 
@@ -238,8 +242,14 @@ pub(super) fn resample(v: &[f64], m: usize) -> Vec<f64> {
 }
 
 /// [`newton`]; when a GMRES level does not converge, the level again from the same start with
-/// the dense LU, so the fast path is never less robust than the dense one (semismooth Newton
-/// on a hard textured case can take another path with inexact steps and miss the solution).
+/// exact steps every iteration, so the fast path is never less robust than the exact one
+/// (semismooth Newton on a hard textured case can take another path with inexact steps and
+/// miss the solution). The exact steps of a GMRES solve are dense LU up to
+/// [`DENSE_MAX_UNKNOWNS`] unknowns and wide-band GMRES above, so no path of the default
+/// solver factors a large dense matrix; a wide-band retry is spent only on a level that came
+/// within [`WIDE_RETRY_RESIDUAL`] and cycled there, and gets [`WIDE_RETRY_ITERATIONS`]
+/// iterations. An explicit [`NewtonLinearSolver::DenseLu`] stays
+/// dense at any size (the reference).
 pub(super) fn newton_or_dense<D: LineDeformation>(
     problem: &LineProblem,
     settings: &LineSolverSettings,
@@ -248,20 +258,33 @@ pub(super) fn newton_or_dense<D: LineDeformation>(
     start: Start,
 ) -> Result<NewtonOut> {
     if !settings.uses_gmres() {
-        return newton(problem, settings, s, def, start);
+        return newton(problem, settings, s, def, start, ExactStep::Dense);
     }
-    let out = newton(problem, settings, s, def, start.clone())?;
-    if out.status == SolveStatus::Converged {
+    let exact = if settings.nodes - 1 <= DENSE_MAX_UNKNOWNS {
+        ExactStep::Dense
+    } else {
+        ExactStep::WideBand
+    };
+    let out = newton(problem, settings, s, def, start.clone(), exact)?;
+    if out.status == SolveStatus::Converged
+        || (exact == ExactStep::WideBand
+            && (out.residual.is_nan() || out.residual > WIDE_RETRY_RESIDUAL))
+    {
         return Ok(out);
     }
-    let dense_settings = LineSolverSettings {
+    let exact_settings = LineSolverSettings {
         linear_solver: NewtonLinearSolver::DenseLu,
+        max_iterations: match exact {
+            ExactStep::Dense => settings.max_iterations,
+            ExactStep::WideBand => settings.max_iterations.min(WIDE_RETRY_ITERATIONS),
+        },
         ..settings.clone()
     };
-    let mut again = newton(problem, &dense_settings, s, def, start)?;
+    let mut again = newton(problem, &exact_settings, s, def, start, exact)?;
     again.iterations += out.iterations;
     again.linear_iterations += out.linear_iterations;
     again.dense_steps += out.dense_steps;
+    again.wide_band_steps += out.wide_band_steps;
     Ok(again)
 }
 

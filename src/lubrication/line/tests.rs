@@ -6,7 +6,7 @@ use faer::Mat;
 use super::jacobian::{StructuredJacobian, assemble_jacobian, diagonal};
 use super::linear::{BandLu, BandPreconditioner, gmres, lu_solve};
 use super::model::{Model, Scales, evaluate, grid};
-use super::newton::dense_step;
+use super::newton::{DENSE_MAX_UNKNOWNS, WIDE_BAND, dense_step, wide_band_step};
 use super::sequencing::hertz_start;
 use super::*;
 use crate::lubrication::deformation::{DenseLineDeformation, LineDeformation};
@@ -190,6 +190,38 @@ fn band_preconditioner_and_gmres_solve_the_newton_system() {
     eprintln!("GMRES: {its} products, residual {:.3e} of ||b||", res / bn);
     assert!(res <= 1e-12 * bn, "GMRES residual {res:.3e} after {its}");
     check(&x, 1e-8, "GMRES, band 4, restart 8");
+}
+
+/// The wide-band exact step, the fallback above the dense limit, is the dense LU's step: on
+/// a Newton state larger than the limit and wider than the band (so the band preconditioner
+/// is not exact and GMRES does the rest) they agree to 1e-9 relative, the cavitated rows
+/// exactly.
+#[test]
+fn wide_band_step_equals_the_dense_step() {
+    let n = 801;
+    assert!(n - 1 > DENSE_MAX_UNKNOWNS);
+    assert!(n - 1 > 4 * WIDE_BAND);
+    let (j, kernel, mut def, _) = jacobian_state(n);
+    let nu = n - 1;
+    let f: Vec<f64> = (0..nu).map(|k| (0.013 * k as f64).sin() + 0.2).collect();
+    let w: Vec<(f64, f64)> = (0..n)
+        .map(|i| if i % 3 == 0 { (1.0, 0.0) } else { (0.0, 1.0) })
+        .collect();
+    let exact = dense_step(&j, &kernel, &f);
+    let (e, u) = (&mut vec![0.0; n], &mut vec![0.0; n]);
+    let (step, products) = wide_band_step(&j, &mut def, &kernel, &f, &w, e, u);
+    let scale = exact.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    let err = exact
+        .iter()
+        .zip(&step)
+        .fold(0.0f64, |a, (p, q)| a.max((p - q).abs()))
+        / scale;
+    eprintln!("wide-band step: {products} products, {err:.3e} relative to the dense LU step");
+    assert!(err < 1e-9, "wide-band vs dense step: {err:.3e}");
+    assert!(products > 1, "the band alone is not the exact inverse here");
+    for r in (0..nu - 1).filter(|r| w[r + 1].1 == 0.0) {
+        assert_eq!(step[r], -f[r], "cavitated row {r}");
+    }
 }
 
 /// The banded LU with pivoting equals a dense solve on a random band matrix whose

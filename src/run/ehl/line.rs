@@ -28,6 +28,30 @@ use crate::coupled::moving::{
     MAX_WINDOW_DOUBLINGS, WINDOW_MEAN_TOLERANCE, duration, flank_windows, warmup, window_settings,
 };
 
+/// The linear solvers behind one line EHL solve's Newton steps (all grid levels): GMRES
+/// products of the inexact steps, exact steps by dense LU (levels of at most 520 unknowns)
+/// and exact steps by wide-band GMRES (the scalable fallback above that size).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct LinearSolverUse {
+    /// GMRES products (matrix-free Jacobian applications), inexact and wide-band steps.
+    pub krylov_products: usize,
+    /// Newton steps solved by a dense LU.
+    pub dense_lu_steps: usize,
+    /// Exact Newton steps solved by wide-band-preconditioned GMRES.
+    pub wide_band_steps: usize,
+}
+
+impl LinearSolverUse {
+    /// The counters of `sol`.
+    pub fn of(sol: &LineSolution) -> Self {
+        LinearSolverUse {
+            krylov_products: sol.linear_iterations,
+            dense_lu_steps: sol.dense_steps,
+            wide_band_steps: sol.wide_band_steps,
+        }
+    }
+}
+
 /// The JSON result of `cimt ehl` with the line model. Forces are for the whole tooth pair at a
 /// gear position (per-width results times the face width), per unit length for a
 /// `[contact]`.
@@ -37,6 +61,8 @@ pub struct LineReport {
     pub converged: bool,
     /// Newton iterations of the last EHL solve.
     pub iterations: usize,
+    /// Which linear solvers the last EHL solve's Newton steps used.
+    pub linear_solver: LinearSolverUse,
     /// Central film thickness (x = 0), m.
     pub h_central: f64,
     /// Minimum film thickness, m.
@@ -451,6 +477,7 @@ pub(super) fn run_line(
     let report = LineReport {
         converged: solve.converged,
         iterations: sol.iterations,
+        linear_solver: LinearSolverUse::of(sol),
         h_central: head.h_central,
         h_min: head.h_min,
         p_max: head.p_max,
