@@ -711,10 +711,27 @@ fn steady_results_report_their_discretization_and_error_estimate() {
     assert!((e - reported).abs() < 1e-12, "{e} vs {reported}");
     assert!(reported < 0.02);
 
+    // The default grid follows the texture: at least 32 nodes per wavelength at B (the
+    // rule's widest contact is at least as wide as B's).
+    let default = run_ok(&[
+        problem("paper-case.toml").to_str().unwrap(),
+        "--at",
+        "B",
+        "--no-error-estimate",
+        "--json",
+    ]);
+    let d = &default["discretization"];
+    let per = d["nodes_per_wavelength"].as_f64().unwrap();
+    assert!((per - 20e-6 / d["dx"].as_f64().unwrap()).abs() < 1e-9);
+    assert!((32.0..40.0).contains(&per), "{per}");
+    assert_eq!(d["nodes"].as_u64().unwrap() % 256, 0);
+    // The old default of 256 nodes, stated: under 8 nodes per wavelength is never resolved.
     let textured = run_ok(&[
         problem("paper-case.toml").to_str().unwrap(),
         "--at",
         "B",
+        "--nx",
+        "256",
         "--json",
     ]);
     let d = &textured["discretization"];

@@ -14,7 +14,7 @@ fn small_problem(texture: TextureSpec) -> Problem {
     let mut p = Problem::paper_case();
     p.texture.spec = texture;
     p.solver.steps_per_mesh_period = 1000;
-    p.solver.nx = 192;
+    p.solver.nx = Some(192);
     p
 }
 
@@ -172,7 +172,7 @@ fn textured_cases_carry_more_asperity_load_than_smooth() {
     let solve = |spec: TextureSpec| {
         let mut pr = base.clone();
         pr.texture.spec = spec;
-        pr.solver.nx = 256;
+        pr.solver.nx = Some(256);
         let m = LineTehl::new(&pr, LineTehlOptions::of(&pr)).unwrap();
         m.solve(&input, None).unwrap().0
     };
@@ -231,7 +231,7 @@ fn strip_model_of_a_profile_texture_equals_the_line_model() {
         rq: 1.0e-6,
         wavelength: 20e-6,
     });
-    problem.solver.nx = 129;
+    problem.solver.nx = Some(129);
     problem.solver.ny = 4;
     problem.solver.isothermal = true;
     let model = dynamics(&problem);

@@ -29,7 +29,9 @@ doubled until the window means change by at most 0.5 % ([solver] time_scheme = \
 \"implicit_euler\" gives the first round's window); strip and point: implicit Euler over one \
 window, no warm-up. The headline outputs are the window means and \"window\" holds the \
 steps, duration, warm-up, doublings, mean, min, max, std. Textured contacts are solved by \
-continuation in the texture amplitude; they need about 50 nodes per texture wavelength.
+continuation in the texture amplitude. Without [solver] nx or --nx the line grid follows \
+the texture: 32 nodes per shortest feature at the widest contact of the path (at least 256, \
+at most 16384); smooth contacts and the strip model take 256.
 ISO/TS 6336-20 (gear problems; null for a [contact]): \"iso_flash_temperature\" at the same \
 position (Blok's method as the standard states it, its mu_m and load sharing 1/3..2/3 in A-B and \
 D-E, 1 in B-D), \"iso_contact_temperature_max\" along the path (K) and \"iso_scuffing_safety\"; \
@@ -101,7 +103,8 @@ pub struct EhlArgs {
     /// Newtonian film (no Ree–Eyring shear thinning).
     #[arg(long)]
     pub newtonian: bool,
-    /// Grid nodes along x (overrides `[solver] nx`; point contact: default 129).
+    /// Grid nodes along x (overrides `[solver] nx`; default: the line model's texture rule,
+    /// 256 smooth and strip, 129 point contact).
     #[arg(long, allow_hyphen_values = true, value_parser = super::flags::solver_nx)]
     pub nx: Option<usize>,
     /// Grid nodes along y of the strip (overrides `[solver] ny`; at least 4) or the point

@@ -58,7 +58,7 @@ impl LineTehlOptions {
     /// textures on, seed 1 (the `cimt ehl` default).
     pub fn of(problem: &Problem) -> Self {
         LineTehlOptions {
-            nodes: problem.solver.nx,
+            nodes: problem.solver_nodes(problem.solver.model, true),
             smooth: false,
             isothermal: problem.solver.isothermal,
             newtonian: problem.solver.newtonian,

@@ -270,7 +270,7 @@ impl SweepPlan {
         })?;
         let mut problem = Problem::from_toml_str(&text)?;
         if let Some(nx) = self.nx {
-            problem.solver.nx = nx;
+            problem.solver.nx = Some(nx);
         }
         Ok(problem)
     }

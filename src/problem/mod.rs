@@ -27,6 +27,7 @@
 
 mod flags;
 mod involute;
+mod line_grid;
 pub mod overrides;
 mod per_gear;
 mod ranges;
@@ -43,6 +44,10 @@ use serde::{Deserialize, Serialize};
 use crate::error::{CimtError, Result};
 
 pub use flags::{FLAG_RANGES, check_flag, check_flag_count, flag_range, flag_ranges_markdown};
+pub use line_grid::{
+    LineGrid, MAX_NODES, NODE_QUANTUM, NODES_PER_FEATURE, PATH_SAMPLES, SMOOTH_NODES,
+    shortest_feature,
+};
 pub use per_gear::PerGear;
 pub use ranges::{FIELD_RANGES, FieldRange, field_range, ranges_markdown};
 pub use sections::{

@@ -245,8 +245,11 @@ pub enum Model {
 pub struct SolverSection {
     /// TEHL fidelity. Default `"line"`.
     pub model: Model,
-    /// Grid points along x (rolling direction) over the domain. Default 256.
-    pub nx: usize,
+    /// Grid points along x (rolling direction) over the domain. Absent: chosen from the
+    /// texture for the line model (32 nodes per shortest feature at the largest Hertz width,
+    /// at least 256; `Problem::line_grid`), 256 for a smooth contact and the strip model.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub nx: Option<usize>,
     /// Grid points along y for the strip model (the line model uses 1). Default 32.
     pub ny: usize,
     /// Domain start upstream of the contact centre, in Hertz half-widths. Default 4.
@@ -339,7 +342,7 @@ impl Default for SolverSection {
     fn default() -> Self {
         SolverSection {
             model: Model::Line,
-            nx: 256,
+            nx: None,
             ny: 32,
             domain_inlet: 4.0,
             domain_outlet: 2.0,

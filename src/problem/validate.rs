@@ -488,7 +488,9 @@ fn texture(t: &TextureSection) -> Result<()> {
 
 fn solver(s: &SolverSection) -> Result<()> {
     let n = |v: usize| v as f64;
-    check("solver.nx", n(s.nx))?;
+    if let Some(nx) = s.nx {
+        check("solver.nx", n(nx))?;
+    }
     check("solver.ny", n(s.ny))?;
     check("solver.domain_inlet", s.domain_inlet)?;
     check("solver.domain_outlet", s.domain_outlet)?;

@@ -107,7 +107,10 @@ pub fn run_simulate(
              ehl)",
         ));
     }
-    let nodes = options.nx.unwrap_or(problem.solver.nx);
+    let textured = !options.smooth && problem.texture.spec != crate::texture::TextureSpec::Smooth;
+    let nodes = options
+        .nx
+        .unwrap_or_else(|| problem.solver_nodes(problem.solver.model, textured));
     if nodes < 16 {
         return Err(CimtError::invalid("nx", nodes, "must be >= 16"));
     }
@@ -188,6 +191,9 @@ pub fn run_simulate(
         summary.seconds = summary.stage_seconds.total;
     }
     summary.warnings.extend(discretization.warning());
+    summary
+        .warnings
+        .extend(grid_cap_warning(problem, options.nx, textured));
     summary.discretization = discretization;
     let failure = (!summary.converged).then(|| {
         let why = if !result.residual_converged {
@@ -470,5 +476,26 @@ fn pair_damping(r: &CoupledResult) -> [Vec<f64>; 2] {
             .zip(&t.force[j])
             .map(|(&s, &f)| if f > 0.0 { r.table.eval(s).0 } else { 0.0 })
             .collect()
+    })
+}
+
+/// The warning of a default line grid that the texture would need finer than the range
+/// allows (None when `nx` was given, by flag or file, or the grid is within the range).
+pub fn grid_cap_warning(
+    problem: &Problem,
+    flag_nx: Option<usize>,
+    textured: bool,
+) -> Option<String> {
+    if flag_nx.is_some() || !textured || problem.solver.model != crate::problem::Model::Line {
+        return None;
+    }
+    let grid = problem.line_grid();
+    grid.capped().then(|| {
+        format!(
+            "the texture needs {} nodes for {} per shortest feature; the default grid is capped              at {}: the result is not resolved",
+            grid.needed.unwrap_or(0),
+            crate::problem::NODES_PER_FEATURE,
+            grid.nodes
+        )
     })
 }

@@ -319,7 +319,9 @@ pub(super) fn run_strip(
         problem.solver.ny = ny;
     }
     let problem = &problem;
-    let nx = options.nx.unwrap_or(problem.solver.nx);
+    let nx = options
+        .nx
+        .unwrap_or_else(|| problem.solver_nodes(crate::problem::Model::Strip, false));
     let cond = conditions(problem, options.at.as_deref())?;
     let line = cond.contact.clone();
     line.validate()?;

@@ -23,23 +23,7 @@ pub const RESOLVED_TOLERANCE: f64 = 0.02;
 /// per diameter change by only 2 % at 2.7).
 pub const MIN_NODES_PER_FEATURE: f64 = 8.0;
 
-/// The shortest length a pattern needs resolved, m: the profile wavelength, the dimple
-/// diameter (minor axis), the groove or chevron width, the fractal's shortest wavelength
-/// where it states one; None for a smooth surface or a pattern without one.
-pub fn shortest_feature(spec: &TextureSpec) -> Option<f64> {
-    match *spec {
-        TextureSpec::Smooth => None,
-        TextureSpec::Random { wavelength, .. }
-        | TextureSpec::Sine { wavelength, .. }
-        | TextureSpec::SemiEllipse { wavelength, .. } => Some(wavelength),
-        TextureSpec::Dimples { diameter, .. } => Some(diameter),
-        TextureSpec::EllipticDimples { minor, major, .. } => Some(minor.min(major)),
-        TextureSpec::Grooves { width, .. } | TextureSpec::Chevrons { width, .. } => Some(width),
-        TextureSpec::FractalWm { wavelength, .. } => wavelength,
-        TextureSpec::SelfAffine { short_cutoff, .. } => short_cutoff,
-        TextureSpec::Sierpinski { .. } => None,
-    }
-}
+pub use crate::problem::shortest_feature;
 
 /// The resolution rule of every result: at least [`MIN_NODES_PER_FEATURE`] nodes per
 /// shortest texture feature (`nodes_per_wavelength`; None: no feature) and a largest relative

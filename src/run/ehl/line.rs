@@ -18,7 +18,7 @@ use crate::lubrication::transient::{
     self, MovingTexture, Spread, WindowResult, WindowSettings, amplitude_ramp,
 };
 use crate::lubrication::{FftLineDeformation, LimitingShear};
-use crate::problem::Problem;
+use crate::problem::{Model, Problem};
 
 use super::super::iso::{IsoNumbers, iso_numbers};
 use super::super::position::{Conditions, LoadSource, conditions};
@@ -391,7 +391,9 @@ pub(super) fn run_line(
              = \"reynolds\"",
         ));
     }
-    let nodes = options.nx.unwrap_or(problem.solver.nx);
+    let nodes = options
+        .nx
+        .unwrap_or_else(|| problem.solver_nodes(Model::Line, options.textured(problem)));
     if nodes < 16 {
         return Err(CimtError::invalid("nx", nodes, "must be >= 16"));
     }
@@ -444,6 +446,11 @@ pub(super) fn run_line(
     let mut warnings = result_warnings(h_min_worst, head.c_m, cond.contact.u1, cond.contact.u2);
     warnings.extend(iso_warning);
     warnings.extend(problem.deprecations());
+    warnings.extend(crate::run::simulate::grid_cap_warning(
+        problem,
+        options.nx,
+        options.textured(problem),
+    ));
     if let Some(change) = window_out
         .as_ref()
         .and_then(|w| w.mean_change)

@@ -1,0 +1,164 @@
+//! The default grid of the line model: chosen from the texture, so that a textured result is
+//! resolved without the user picking `nx` (docs/model.md §11).
+//!
+//! The line model's domain at each position spans `domain_inlet + domain_outlet` Hertz
+//! half-widths `b` of that position, so its spacing grows with the load. The rule takes the
+//! largest `b` along the path of contact under the static load rule (the static tooth load
+//! `T / r_b1` on the pairs in contact, sampled at [`PATH_SAMPLES`] points from A to E; the
+//! `[contact]`'s own `b` for a contact problem) and asks for [`NODES_PER_FEATURE`] nodes per
+//! shortest texture feature there:
+//!
+//! `nodes = 1 + ceil(NODES_PER_FEATURE (domain_inlet + domain_outlet) b_max / feature)`,
+//!
+//! rounded up to a multiple of [`NODE_QUANTUM`], never fewer than [`SMOOTH_NODES`] (what the
+//! smooth contact needs) and never more than [`MAX_NODES`]. A stated `[solver] nx` or `--nx`
+//! overrides the rule. The dynamic mesh force can exceed the static one, so the coarsest
+//! position of a coupled run may see somewhat fewer nodes per feature; `summary.json`
+//! `discretization.nodes_per_wavelength` reports the value actually reached.
+
+use crate::gear::GearPair;
+use crate::problem::Problem;
+use crate::problem::sections::Model;
+use crate::texture::TextureSpec;
+
+/// Nodes per shortest texture feature the default grid aims at. The textured thermal line
+/// contact of the paper case at B (first-order Couette, `cimt ehl --at B --nx N`) changes its
+/// friction coefficient by 5.5 %, 1.8 % and 0.7 % from 22 to 44, 88 and 176 nodes per
+/// wavelength: 32 puts the result within about 4 % of the finest, and the coupled paper case
+/// at 1,792 nodes runs in about 20 s on 2 cores.
+pub const NODES_PER_FEATURE: f64 = 32.0;
+/// Nodes of the default grid of a smooth line contact (and the fewest of a textured one).
+pub const SMOOTH_NODES: usize = 256;
+/// The default grid's node count is a multiple of this.
+pub const NODE_QUANTUM: usize = 256;
+/// Most nodes the default grid takes (the range of `solver.nx`); a texture that needs more is
+/// reported as not resolved.
+pub const MAX_NODES: usize = 16_384;
+/// Points along the path of contact at which the rule evaluates the Hertz half-width.
+pub const PATH_SAMPLES: usize = 65;
+
+/// The shortest length a pattern needs resolved, m: the profile wavelength, the dimple
+/// diameter (minor axis), the groove or chevron width, the fractal's shortest wavelength
+/// where it states one; None for a smooth surface or a pattern without one.
+pub fn shortest_feature(spec: &TextureSpec) -> Option<f64> {
+    match *spec {
+        TextureSpec::Smooth => None,
+        TextureSpec::Random { wavelength, .. }
+        | TextureSpec::Sine { wavelength, .. }
+        | TextureSpec::SemiEllipse { wavelength, .. } => Some(wavelength),
+        TextureSpec::Dimples { diameter, .. } => Some(diameter),
+        TextureSpec::EllipticDimples { minor, major, .. } => Some(minor.min(major)),
+        TextureSpec::Grooves { width, .. } | TextureSpec::Chevrons { width, .. } => Some(width),
+        TextureSpec::FractalWm { wavelength, .. } => wavelength,
+        TextureSpec::SelfAffine { short_cutoff, .. } => short_cutoff,
+        TextureSpec::Sierpinski { .. } => None,
+    }
+}
+
+/// How the line model's grid of a problem was chosen.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LineGrid {
+    /// Grid nodes along x.
+    pub nodes: usize,
+    /// True when `[solver] nx` set them; false when the texture rule chose them.
+    pub stated: bool,
+    /// Nodes the rule asked for before rounding and the bounds (None: stated, smooth, or a
+    /// texture without a feature length).
+    pub needed: Option<usize>,
+    /// Largest static Hertz half-width along the path, m (None: stated or smooth).
+    pub b_max: Option<f64>,
+}
+
+impl LineGrid {
+    /// True when the rule wanted more than [`MAX_NODES`] nodes.
+    pub fn capped(&self) -> bool {
+        self.needed.is_some_and(|n| n > MAX_NODES)
+    }
+}
+
+impl Problem {
+    /// The line model's grid nodes: `[solver] nx` when stated, else the texture rule of this
+    /// module.
+    pub fn line_nodes(&self) -> usize {
+        self.line_grid().nodes
+    }
+
+    /// Grid nodes along x of a run with `model` (`textured`: the texture is on): `[solver]
+    /// nx` when stated; else the texture rule for a textured line model, [`SMOOTH_NODES`]
+    /// otherwise (the strip model's grid is two-dimensional and keeps its fixed default).
+    pub fn solver_nodes(&self, model: Model, textured: bool) -> usize {
+        match self.solver.nx {
+            Some(n) => n,
+            None if model == Model::Line && textured => self.line_nodes(),
+            None => SMOOTH_NODES,
+        }
+    }
+
+    /// The line model's grid and how it was chosen (see the module doc).
+    pub fn line_grid(&self) -> LineGrid {
+        if let Some(nodes) = self.solver.nx {
+            return LineGrid {
+                nodes,
+                stated: true,
+                needed: None,
+                b_max: None,
+            };
+        }
+        let smooth = LineGrid {
+            nodes: SMOOTH_NODES,
+            stated: false,
+            needed: None,
+            b_max: None,
+        };
+        let (Some(feature), Some(b_max)) = (shortest_feature(&self.texture.spec), self.b_max())
+        else {
+            return smooth;
+        };
+        let span = self.solver.domain_inlet + self.solver.domain_outlet;
+        let cells = (NODES_PER_FEATURE * span * b_max / feature).ceil();
+        let needed = if cells.is_finite() && cells < 1e9 {
+            1 + cells as usize
+        } else {
+            usize::MAX
+        };
+        let nodes = needed
+            .div_ceil(NODE_QUANTUM)
+            .saturating_mul(NODE_QUANTUM)
+            .clamp(SMOOTH_NODES, MAX_NODES);
+        LineGrid {
+            nodes,
+            stated: false,
+            needed: Some(needed),
+            b_max: Some(b_max),
+        }
+    }
+
+    /// The largest static Hertz half-width of the line contact, m (None when the geometry
+    /// or materials do not give one: validation reports those).
+    fn b_max(&self) -> Option<f64> {
+        let e = self.reduced_modulus().ok()?;
+        let half_width = |load_per_length: f64, radius: f64| {
+            (8.0 * load_per_length * radius / (std::f64::consts::PI * e)).sqrt()
+        };
+        if let Some(c) = &self.contact {
+            return Some(half_width(c.load, c.radius)).filter(|b| b.is_finite() && *b > 0.0);
+        }
+        let pair = GearPair::new(self.gear_pair_spec().ok()?).ok()?;
+        let op = self.operating().ok()?;
+        let tooth_load = op.torque / pair.base_radius[0];
+        let (s_a, s_e) = (pair.s_a, pair.s_e);
+        (0..PATH_SAMPLES)
+            .map(|k| {
+                let s = s_a + (s_e - s_a) * k as f64 / (PATH_SAMPLES - 1) as f64;
+                let p = pair.point(s, op.speed_rpm);
+                let pairs = if s < pair.s_b || s > pair.s_d {
+                    2.0
+                } else {
+                    1.0
+                };
+                half_width(tooth_load / pairs / pair.spec.face_width, p.reduced_radius)
+            })
+            .filter(|b| b.is_finite() && *b > 0.0)
+            .reduce(f64::max)
+    }
+}
