@@ -693,6 +693,7 @@ fn steady_results_report_their_discretization_and_error_estimate() {
     ]);
     let d = &smooth["discretization"];
     assert_eq!(d["nodes"].as_u64(), Some(256));
+    assert_eq!(d["grid_rule"], "default");
     assert_eq!(d["coarse_nodes"].as_u64(), Some(128));
     assert!(d["nodes_per_wavelength"].is_null());
     assert_eq!(d["resolved"], true, "{d}");
@@ -725,6 +726,7 @@ fn steady_results_report_their_discretization_and_error_estimate() {
     assert!((per - 20e-6 / d["dx"].as_f64().unwrap()).abs() < 1e-9);
     assert!((32.0..40.0).contains(&per), "{per}");
     assert_eq!(d["nodes"].as_u64().unwrap() % 256, 0);
+    assert_eq!(d["grid_rule"], "texture");
     // The old default of 256 nodes, stated: under 8 nodes per wavelength is never resolved.
     let textured = run_ok(&[
         problem("paper-case.toml").to_str().unwrap(),
@@ -735,6 +737,7 @@ fn steady_results_report_their_discretization_and_error_estimate() {
         "--json",
     ]);
     let d = &textured["discretization"];
+    assert_eq!(d["grid_rule"], "stated");
     let per = d["nodes_per_wavelength"].as_f64().unwrap();
     assert!((per - 20e-6 / d["dx"].as_f64().unwrap()).abs() < 1e-9);
     assert!(per < 8.0, "{per}");

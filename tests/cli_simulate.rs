@@ -86,6 +86,7 @@ fn smooth_paper_case_writes_the_contract_outputs() {
     let d = &v["discretization"];
     assert_eq!(d["nodes"], 160);
     assert_eq!(d["coarse_nodes"], 80);
+    assert_eq!(d["grid_rule"], "stated", "--nx 160");
     assert!(d["nodes_per_wavelength"].is_null(), "{d}");
     let (dx, dx_min) = (d["dx"].as_f64().unwrap(), d["dx_min"].as_f64().unwrap());
     assert!(dx >= dx_min && dx_min > 0.0, "{d}");

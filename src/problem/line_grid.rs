@@ -55,6 +55,18 @@ pub fn shortest_feature(spec: &TextureSpec) -> Option<f64> {
     }
 }
 
+/// Where a run's grid along x came from (`grid_rule` in the `discretization` objects).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GridRule {
+    /// `--nx` or `[solver] nx`.
+    Stated,
+    /// The line model's texture rule ([`NODES_PER_FEATURE`] nodes per shortest feature).
+    Texture,
+    /// The fixed default of a smooth contact or the strip model ([`SMOOTH_NODES`]).
+    Default,
+}
+
 /// How the line model's grid of a problem was chosen.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LineGrid {
@@ -91,6 +103,18 @@ impl Problem {
             Some(n) => n,
             None if model == Model::Line && textured => self.line_nodes(),
             None => SMOOTH_NODES,
+        }
+    }
+
+    /// Where the x grid of a run with `model` comes from (`flag_nx`: `--nx`; `textured`: the
+    /// texture is on): the rule behind [`Problem::solver_nodes`].
+    pub fn grid_rule(&self, model: Model, textured: bool, flag_nx: Option<usize>) -> GridRule {
+        if flag_nx.is_some() || self.solver.nx.is_some() {
+            GridRule::Stated
+        } else if model == Model::Line && textured && self.line_grid().needed.is_some() {
+            GridRule::Texture
+        } else {
+            GridRule::Default
         }
     }
 

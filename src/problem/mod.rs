@@ -45,7 +45,7 @@ use crate::error::{CimtError, Result};
 
 pub use flags::{FLAG_RANGES, check_flag, check_flag_count, flag_range, flag_ranges_markdown};
 pub use line_grid::{
-    LineGrid, MAX_NODES, NODE_QUANTUM, NODES_PER_FEATURE, PATH_SAMPLES, SMOOTH_NODES,
+    GridRule, LineGrid, MAX_NODES, NODE_QUANTUM, NODES_PER_FEATURE, PATH_SAMPLES, SMOOTH_NODES,
     shortest_feature,
 };
 pub use per_gear::PerGear;

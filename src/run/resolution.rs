@@ -10,6 +10,7 @@
 //! [`RESOLVED_TOLERANCE`] and the coarsest position has at least [`MIN_NODES_PER_FEATURE`]
 //! nodes per feature (the rules of `cimt ehl`, [`crate::run::ehl::discretization`]).
 
+use crate::problem::GridRule;
 use serde::Serialize;
 
 use crate::coupled::PositionOutput;
@@ -54,6 +55,9 @@ pub struct RunDiscretization {
     pub nodes: usize,
     /// Grid nodes along y (1 for the line model).
     pub nodes_y: usize,
+    /// Where `nodes` came from: `"stated"` (`--nx`, `[solver] nx`), `"texture"` (the line
+    /// model's rule, 32 nodes per shortest feature) or `"default"` (256: smooth, strip).
+    pub grid_rule: GridRule,
     /// Largest grid spacing along x over the loaded positions, m (the coarsest position).
     pub dx: f64,
     /// Smallest grid spacing along x over the loaded positions, m.
@@ -100,6 +104,7 @@ impl RunDiscretization {
         RunDiscretization {
             nodes,
             nodes_y,
+            grid_rule: GridRule::Stated,
             dx,
             dx_min,
             nodes_per_wavelength: spec

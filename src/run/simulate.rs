@@ -194,6 +194,7 @@ pub fn run_simulate(
     summary
         .warnings
         .extend(grid_cap_warning(problem, options.nx, textured));
+    discretization.grid_rule = problem.grid_rule(problem.solver.model, textured, options.nx);
     summary.discretization = discretization;
     let failure = (!summary.converged).then(|| {
         let why = if !result.residual_converged {

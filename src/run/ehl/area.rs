@@ -631,6 +631,14 @@ fn solve_and_report(
         },
         discretization: Discretization {
             dt: window.as_ref().map(|w| w.dt),
+            // The strip reads [solver] nx; the point contact only --nx.
+            grid_rule: if options.nx.is_some()
+                || (case.model == "strip" && problem.solver.nx.is_some())
+            {
+                crate::problem::GridRule::Stated
+            } else {
+                crate::problem::GridRule::Default
+            },
             ..Discretization::grid(
                 nodes_x,
                 nodes_y,

@@ -23,6 +23,7 @@ pub const RESOLVED_TOLERANCE: f64 = 0.02;
 /// per diameter change by only 2 % at 2.7).
 pub const MIN_NODES_PER_FEATURE: f64 = 8.0;
 
+use crate::problem::GridRule;
 pub use crate::problem::shortest_feature;
 
 /// The resolution rule of every result: at least [`MIN_NODES_PER_FEATURE`] nodes per
@@ -75,6 +76,9 @@ pub struct Discretization {
     pub nodes: usize,
     /// Grid nodes along y (1 for the line model).
     pub nodes_y: usize,
+    /// Where `nodes` came from: `"stated"` (`--nx`, `[solver] nx`), `"texture"` (the line
+    /// model's rule) or `"default"` (256 smooth and strip, 129 point).
+    pub grid_rule: GridRule,
     /// Grid spacing along x, m.
     pub dx: f64,
     /// Nodes per shortest texture feature ([`shortest_feature`] / dx; None when smooth or
@@ -98,6 +102,7 @@ impl Discretization {
         Discretization {
             nodes,
             nodes_y,
+            grid_rule: GridRule::Stated,
             dx,
             nodes_per_wavelength: spec.and_then(shortest_feature).map(|l| l / dx),
             dt: None,

@@ -530,6 +530,7 @@ pub(super) fn run_line(
         },
         discretization: Discretization {
             dt: window.as_ref().map(|w| w.dt),
+            grid_rule: problem.grid_rule(Model::Line, textured, options.nx),
             ..Discretization::grid(
                 nodes,
                 1,
