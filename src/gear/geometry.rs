@@ -338,6 +338,12 @@ impl GearPair {
         )
     }
 
+    /// Tooth pairs in contact at LOA position `s` (m) in the static sense: 2 in the
+    /// double-contact zones A–B and D–E, 1 in the single-contact zone B–D.
+    pub fn static_pairs_in_contact(&self, s: f64) -> usize {
+        if s < self.s_b || s > self.s_d { 2 } else { 1 }
+    }
+
     /// Curvature and kinematics at LOA position `s` (m) for a pinion speed (rev/min).
     pub fn point(&self, s: f64, pinion_rpm: f64) -> LoaPoint {
         let (rho1, rho2) = self.curvature_radii(s);

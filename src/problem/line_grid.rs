@@ -17,6 +17,7 @@
 //! `discretization.nodes_per_wavelength` reports the value actually reached.
 
 use crate::gear::GearPair;
+use crate::lubrication::film_formulas::hertz_line;
 use crate::problem::Problem;
 use crate::problem::sections::Model;
 use crate::texture::TextureSpec;
@@ -161,25 +162,24 @@ impl Problem {
     /// or materials do not give one: validation reports those).
     fn b_max(&self) -> Option<f64> {
         let e = self.reduced_modulus().ok()?;
+        // None for an invalid load or radius (validation names the field).
         let half_width = |load_per_length: f64, radius: f64| {
-            (8.0 * load_per_length * radius / (std::f64::consts::PI * e)).sqrt()
+            hertz_line(load_per_length, radius, e)
+                .ok()
+                .map(|h| h.half_width)
         };
         if let Some(c) = &self.contact {
-            return Some(half_width(c.load, c.radius)).filter(|b| b.is_finite() && *b > 0.0);
+            return half_width(c.load, c.radius).filter(|b| b.is_finite() && *b > 0.0);
         }
         let pair = GearPair::new(self.gear_pair_spec().ok()?).ok()?;
         let op = self.operating().ok()?;
         let tooth_load = op.torque / pair.base_radius[0];
         let (s_a, s_e) = (pair.s_a, pair.s_e);
         (0..PATH_SAMPLES)
-            .map(|k| {
+            .filter_map(|k| {
                 let s = s_a + (s_e - s_a) * k as f64 / (PATH_SAMPLES - 1) as f64;
                 let p = pair.point(s, op.speed_rpm);
-                let pairs = if s < pair.s_b || s > pair.s_d {
-                    2.0
-                } else {
-                    1.0
-                };
+                let pairs = pair.static_pairs_in_contact(s) as f64;
                 half_width(tooth_load / pairs / pair.spec.face_width, p.reduced_radius)
             })
             .filter(|b| b.is_finite() && *b > 0.0)

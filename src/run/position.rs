@@ -75,7 +75,7 @@ pub fn static_position(problem: &Problem, s: f64) -> Result<StaticPosition> {
     let op = problem.operating()?;
     let p = pair.point(s, op.speed_rpm);
     let tooth_load = op.torque / pair.base_radius[0];
-    let pairs = if s < pair.s_b || s > pair.s_d { 2 } else { 1 };
+    let pairs = pair.static_pairs_in_contact(s);
     let face_width = pair.spec.face_width;
     let (u1, u2) = if s == 0.0 {
         (p.entrainment_speed, p.entrainment_speed)
