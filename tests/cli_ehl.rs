@@ -57,6 +57,16 @@ fn run_ok(args: &[&str]) -> serde_json::Value {
     json.expect("one JSON object on stdout")
 }
 
+/// The `warnings` array of a JSON result.
+fn warnings(v: &serde_json::Value) -> Vec<String> {
+    v["warnings"]
+        .as_array()
+        .expect("warnings array")
+        .iter()
+        .map(|w| w.as_str().unwrap().to_string())
+        .collect()
+}
+
 fn num(v: &serde_json::Value, key: &str) -> f64 {
     v[key]
         .as_f64()
@@ -465,14 +475,6 @@ fn non_convergence_reports_json_and_exit_1() {
 fn untrustworthy_results_carry_warnings_and_sound_ones_do_not() {
     let path = problem("paper-case.toml");
     let p = path.to_str().unwrap();
-    let warnings = |v: &serde_json::Value| -> Vec<String> {
-        v["warnings"]
-            .as_array()
-            .expect("warnings array")
-            .iter()
-            .map(|w| w.as_str().unwrap().to_string())
-            .collect()
-    };
     // Smooth flank at B: a sound full film (h_min about 0.93 µm), no warning.
     let (out, json) = run(&[p, "--at", "B", "--smooth", "--nx", "256", "--json"]);
     assert!(out.status.success());
@@ -750,4 +752,44 @@ fn steady_results_report_their_discretization_and_error_estimate() {
             .any(|w| w.as_str().unwrap().contains("not resolved")),
         "{textured}"
     );
+}
+
+/// `--transient` on the shipped paper case at B, on its default (texture-following) grid:
+/// both flanks' 1 µm sines slide past each other on a film of about 0.3 µm, so the ridges
+/// touch. The window converges in every step (some through the shifted-texture retry, which
+/// this case exercises), no film is below round-off, asperity contact carries load, and the
+/// headline outputs are the window means. Measured: 2,027 steps, 21 rescued, load ratio up to
+/// 0.49, mean mu 0.163, 24 s (release, 2 cores).
+#[test]
+fn paper_case_window_in_contact_converges_with_non_negative_films() {
+    let p = problem("paper-case.toml");
+    let j = run_ok(&[p.to_str().unwrap(), "--at", "B", "--transient", "--json"]);
+    assert_eq!(j["texture_motion"], "moving");
+    assert_eq!(j["converged"], true);
+    let w = &j["window"];
+    assert_eq!(w["converged_all"], true);
+    assert_eq!(w["unconverged_steps"], 0);
+    let rescued = w["rescued_steps"].as_u64().unwrap();
+    eprintln!(
+        "paper case at B, moving: {} steps, {rescued} rescued, h_min {:.3e} m, load ratio max \
+         {:.3}, mean mu {:.4}",
+        w["steps"],
+        num(&w["min"], "h_min"),
+        num(&w["max"], "contact_load_ratio"),
+        num(&w["mean"], "mu")
+    );
+    assert!(
+        rescued >= 1,
+        "the retry is exercised here (if every step now converges directly, move this check)"
+    );
+    assert!(num(&w["min"], "h_min") >= -line::FILM_ROUND_OFF);
+    assert!(num(&w["max"], "contact_load_ratio") > 0.1);
+    assert!(
+        !warnings(&j)
+            .iter()
+            .any(|w| w.contains("negative minimum film")),
+        "{:?}",
+        warnings(&j)
+    );
+    assert_eq!(num(&j, "mu"), num(&w["mean"], "mu"));
 }

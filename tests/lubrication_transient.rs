@@ -451,3 +451,61 @@ fn ripple_fit(srr: f64) -> (f64, f64, f64) {
         explained_variance(&zone, &[lambda, lambda * lambda / complementary]),
     )
 }
+
+/// The mixed regime of a moving window: both flanks carry a sine of Rq = 0.3 µm and period
+/// 30 µm (32 cells at 1,024 nodes), 20 % slide-to-roll, about the smooth film's size, so the
+/// composite ridges touch as the flanks slide. With the contact constraint (the window
+/// default) no film of any step is below round-off and every step converges; without it the
+/// same window has interpenetrating films. The load balance holds in every step.
+#[test]
+fn moving_window_in_contact_keeps_the_film_non_negative() {
+    let c = contact(0.2);
+    let s = settings(1024);
+    let b = c.hertz().unwrap().half_width;
+    let dx = s.dx() * b;
+    let cells = 32;
+    let textures = [sine(0.8e-6, cells, dx, c.u1), sine(0.8e-6, cells, dx, c.u2)];
+    let dt = dx / c.entrainment_speed();
+    let run = |contact_constraint: bool| {
+        let mut d = cimt::lubrication::FftLineDeformation::hertzian(s.nodes, s.dx()).unwrap();
+        let w = WindowSettings {
+            duration: Some(160.0 * dt),
+            contact_constraint,
+            ..Default::default()
+        };
+        solve_window(&c, &s, &textures, &w, &mut d).unwrap()
+    };
+    let with = run(true);
+    let without = run(false);
+    for (label, r) in [("with", &with), ("without", &without)] {
+        eprintln!(
+            "{label} the constraint: h_min {:.3e} m, load ratio max {:.3}, mean mu {:.4}, \
+             converged {}, rescued {}",
+            r.h_min.min, r.contact_load_ratio.max, r.mu.mean, r.converged_all, r.rescued_steps
+        );
+    }
+    assert!(
+        with.converged_all,
+        "every step converges with the constraint"
+    );
+    assert!(
+        with.h_min.min >= -line::FILM_ROUND_OFF,
+        "film {:.3e} m",
+        with.h_min.min
+    );
+    assert!(
+        with.contact_load_ratio.max > 0.01,
+        "the ridges touch: load ratio {:.3e}",
+        with.contact_load_ratio.max
+    );
+    assert!(
+        without.h_min.min < -1e-9,
+        "without the constraint the films interpenetrate: {:.3e} m",
+        without.h_min.min
+    );
+    assert!(
+        with.last.load_error < 1e-6,
+        "load {:.2e}",
+        with.last.load_error
+    );
+}

@@ -164,7 +164,7 @@ impl PositionOutput {
                     ""
                 }
             )
-        } else if f.h_min < 0.0 {
+        } else if f.h_min < -crate::lubrication::line::FILM_ROUND_OFF {
             format!(
                 "negative minimum film {:.3e} m: mixed regime not resolved at this grid",
                 f.h_min

@@ -134,6 +134,13 @@ pub struct WindowSettings {
     pub doubling_tolerance: Option<f64>,
     /// Most doublings of the window (default 3: at most 8 times the nominal window).
     pub max_doublings: usize,
+    /// The contact constraint `H >= 0` in the time steps
+    /// ([`LineSolverSettings::contact_constraint`]; default true). Moving textures of the
+    /// size of the film make the surfaces touch: without it the paper case's window at B
+    /// (1,536 nodes) had films down to -0.18 µm and 68 of 2,027 steps unconverged, with it
+    /// none below -2 nm, 21 unconverged and a third of the time, the same window means to
+    /// 0.5 %.
+    pub contact_constraint: bool,
 }
 
 impl Default for WindowSettings {
@@ -146,6 +153,7 @@ impl Default for WindowSettings {
             scheme: TimeScheme::Characteristic,
             doubling_tolerance: None,
             max_doublings: 3,
+            contact_constraint: true,
         }
     }
 }
@@ -276,6 +284,9 @@ pub struct WindowResult {
     pub converged_all: bool,
     /// Max over the window's steps of the relative mass-balance error ([`step_mass_balance`]).
     pub mass_balance_error: f64,
+    /// Steps (warm-up included) whose direct solve failed and that converged when reached
+    /// through intermediate texture positions ([`shifted_retry`]).
+    pub rescued_steps: usize,
     /// With [`WindowSettings::doubling_tolerance`]: the largest relative change of the window
     /// means of the central film, the friction and C_m between the window's first half and
     /// the whole window at the last doubling (NaN without doubling).
@@ -435,6 +446,42 @@ pub fn step_mass_balance(
     (transport + poiseuille(k) - poiseuille(0)).abs() / inflow.abs()
 }
 
+/// Texture shifts per step of the retries of [`shifted_retry`], in order.
+pub const RETRY_SHIFTS: [usize; 2] = [2, 4];
+
+/// The retry of a time step whose solve from the previous step failed: a homotopy in the
+/// texture position, the same step (its squeeze term fixed) solved with the textures at
+/// `t0 + dt j / m`, `j = 1..=m`, each warm-started from the last, for `m` in
+/// [`RETRY_SHIFTS`]. The last solve is the step itself, so a converged retry is the step's
+/// solution, not an approximation of it. Measured: the failures are active-set cycles
+/// where a texture ridge enters contact within one step; `None` when no retry converges.
+fn shifted_retry<D: LineDeformation>(
+    t0: f64,
+    dt: f64,
+    problem_at: &dyn Fn(f64) -> LineProblem,
+    settings: &LineSolverSettings,
+    deformation: &mut D,
+    prev: &LineSolution,
+) -> Result<Option<LineSolution>> {
+    'shifts: for m in RETRY_SHIFTS {
+        let mut warm = prev.clone();
+        for j in 1..=m {
+            let sol = line::solve(
+                &problem_at(t0 + dt * j as f64 / m as f64),
+                settings,
+                deformation,
+                Some(&warm),
+            )?;
+            if !sol.converged() {
+                continue 'shifts;
+            }
+            warm = sol;
+        }
+        return Ok(Some(warm));
+    }
+    Ok(None)
+}
+
 /// Time marching of a line contact whose flanks carry moving textures (module doc).
 ///
 /// `textures` are the flanks' textures (any number; usually one per flank, with
@@ -572,6 +619,11 @@ pub fn solve_window_from<D: LineDeformation>(
         Some(s) => (s, 0),
         None => amplitude_ramp(&problem_at(0.0), settings, deformation)?,
     };
+    let mut rescued_steps = 0;
+    let step_settings = LineSolverSettings {
+        contact_constraint: window.contact_constraint,
+        ..settings.clone()
+    };
     let mut steps = Vec::with_capacity(nsteps);
     let mut prev = initial.clone();
     let mut older: Vec<f64> = Vec::new();
@@ -594,7 +646,20 @@ pub fn solve_window_from<D: LineDeformation>(
                     squeeze: Some(squeeze),
                     ..problem_at(t)
                 };
-                let sol = line::solve(&p, settings, deformation, Some(&prev))?;
+                let mut sol = line::solve(&p, &step_settings, deformation, Some(&prev))?;
+                if !sol.converged() {
+                    // The same step again, reached through intermediate texture positions.
+                    let shifted = |tj: f64| LineProblem {
+                        squeeze: p.squeeze.clone(),
+                        ..problem_at(tj)
+                    };
+                    if let Some(r) =
+                        shifted_retry(t - dt, dt, &shifted, &step_settings, deformation, &prev)?
+                    {
+                        sol = r;
+                        rescued_steps += 1;
+                    }
+                }
                 let step = p.squeeze.as_ref().expect("the step's squeeze");
                 let err = step_mass_balance(contact, settings, step, &sol);
                 converged_all &= sol.converged();
@@ -638,6 +703,7 @@ pub fn solve_window_from<D: LineDeformation>(
         f_r: col(|s| s.f_r),
         contact_load_ratio: col(|s| s.contact_load_ratio),
         converged_all: converged_all && !steps.is_empty(),
+        rescued_steps,
         mean_change,
         doublings,
         mass_balance_error: steps

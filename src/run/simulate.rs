@@ -383,7 +383,7 @@ fn summarize(
     let mut warnings = Vec::new();
     let negative = pos
         .iter()
-        .filter(|p| p.force > 0.0 && p.h_min < 0.0)
+        .filter(|p| p.force > 0.0 && p.h_min < -crate::lubrication::line::FILM_ROUND_OFF)
         .count();
     if negative > 0 {
         warnings.push(format!(

@@ -1,6 +1,6 @@
-//! The complementarity form `min(P_i, -R_i/d_i) = 0` of the cavitation condition, its row
-//! scaling `d_i`, and the structured Jacobian `[A + B K | c ; l 1^T | 0]` of the Newton system
-//! (matrix-free product, dense form, banded pressure block).
+//! The complementarity form `min(P_i, -R_i/d_i, c H_i) = 0` of the cavitation and contact
+//! conditions, its row scaling `d_i`, and the structured Jacobian `[A + B K | c ; l 1^T | 0]`
+//! of the Newton system (matrix-free product, dense form, banded pressure block).
 
 use std::f64::consts::PI;
 
@@ -8,33 +8,62 @@ use super::linear::BandLu;
 use super::model::{Evaluation, Model};
 use crate::lubrication::deformation::LineDeformation;
 
+/// The branch of the complementarity function a node's row takes at a Newton iterate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Row {
+    /// `P_i = 0`: the film ruptured (cavitation), an identity row.
+    Cavitated,
+    /// `-R_i/d_i = 0`: the Reynolds equation.
+    Reynolds,
+    /// `c H_i = 0`: the surfaces touch; the node's pressure is the contact pressure that
+    /// keeps the film at zero (the mixed regime's asperity contact).
+    Contact,
+}
+
+/// The scaling `c = 1/|K_0|` of the contact rows `c H_i`: the elastic self-influence
+/// `dH_i/dP_i` inverted, so that `c H_i` is the pressure change that closes the film locally,
+/// in units of P like the other two branches.
+pub(super) fn contact_scale<D: LineDeformation>(def: &D) -> f64 {
+    1.0 / def.diagonal().abs().max(1e-300)
+}
+
 /// The complementarity residual F (n - 1 entries: interior nodes, then load) in the min form
-/// `phi(a, b) = min(a, b)`, `a = P_i`, `b = -R_i/d_i`, and the (generalized) partial
-/// derivatives (dphi/da, dphi/db) per node.
+/// `phi = min(P_i, -R_i/d_i, c H_i)` (the last only with `contact = Some(c)`), and the branch
+/// each node's row takes. Its zeros are the cavitated nodes (`P = 0`, `R <= 0`, `H >= 0`),
+/// the lubricated ones (`R = 0`, `P >= 0`, `H >= 0`) and the touching ones (`H = 0`,
+/// `P >= 0`, `R <= 0`: the film's mass arriving there is no more than the pressure drives
+/// away), so no film is negative.
 pub(super) fn complementarity(
     ev: &Evaluation,
     p: &[f64],
     diag: &[f64],
     dx: f64,
     load_target: f64,
-) -> (Vec<f64>, Vec<(f64, f64)>) {
+    contact: Option<f64>,
+) -> (Vec<f64>, Vec<Row>) {
     let n = p.len();
     let mut f = vec![0.0; n - 1];
-    let mut w = vec![(1.0, 0.0); n];
+    let mut rows = vec![Row::Cavitated; n];
     for i in 1..n - 1 {
         let a = p[i];
         let b = -ev.r[i] / diag[i];
-        if a <= b {
-            f[i - 1] = a;
-            w[i] = (1.0, 0.0);
+        let (mut v, mut row) = if a <= b {
+            (a, Row::Cavitated)
         } else {
-            f[i - 1] = b;
-            w[i] = (0.0, 1.0);
+            (b, Row::Reynolds)
+        };
+        if let Some(c) = contact {
+            let h = c * ev.h[i];
+            if h < v {
+                (v, row) = (h, Row::Contact);
+            }
         }
+        f[i - 1] = v;
+        rows[i] = row;
     }
     let load: f64 = p.iter().sum::<f64>() * dx;
     f[n - 2] = (load - load_target) / load_target;
-    (f, w)
+    (f, rows)
 }
 
 /// The positive scaling `d_i` of the complementarity rows: the Poiseuille diagonal plus the
@@ -71,7 +100,8 @@ pub(super) fn diagonal<D: LineDeformation>(
 /// `J = [A + B K_int | c ; l 1^T | 0]`, with `A` the direct pressure derivatives (band offsets
 /// -2..=1, the `dphi/da` weight on the diagonal), `B` the film derivatives (row `r` couples the
 /// films of nodes `r-1..=r+2`), `K_int` the interior columns of the elastic kernel, `c = B 1`
-/// the film constant column and `l = dX/(pi/2)` the load row.
+/// the film constant column and `l = dX/(pi/2)` the load row. A contact row is `c H_i`: no
+/// direct pressure part, the film of its own node with weight `c`.
 pub(super) struct StructuredJacobian {
     /// Per row: coefficients of the columns `r + o - 2`, `o = 0..4`.
     pub(super) a: Vec<[f64; 4]>,
@@ -89,7 +119,8 @@ impl StructuredJacobian {
         ev: &Evaluation,
         p: &[f64],
         diag: &[f64],
-        fbw: &[(f64, f64)],
+        rows: &[Row],
+        contact_scale: f64,
     ) -> Self {
         let settings = m.settings;
         let n = p.len();
@@ -100,10 +131,18 @@ impl StructuredJacobian {
         let mut c = vec![0.0f64; n - 2];
         for i in 1..n - 1 {
             let r = i - 1;
-            let (wa, wb) = fbw[i];
-            a[r][2] = wa;
-            if wb == 0.0 {
-                continue;
+            match rows[i] {
+                Row::Cavitated => {
+                    a[r][2] = 1.0;
+                    continue;
+                }
+                Row::Contact => {
+                    // Film of node i (offset 2) and the H0 column.
+                    b[r][2] = contact_scale;
+                    c[r] = contact_scale;
+                    continue;
+                }
+                Row::Reynolds => {}
             }
             let l = &ev.locals;
             let (c0, c1, c2) = m.couette_coefficients(i);
@@ -129,7 +168,7 @@ impl StructuredJacobian {
             if c2 != 0.0 {
                 dh[0] = -c2 * l[i - 2].rho;
             }
-            let scale = -wb / diag[i];
+            let scale = -1.0 / diag[i];
             for (o, &d) in dp.iter().enumerate() {
                 let node = i + o;
                 if (2..n + 1).contains(&node) {
@@ -256,18 +295,4 @@ impl StructuredJacobian {
         lu.factor();
         lu
     }
-}
-
-/// Assembles the dense Jacobian of F (row-major, rows = equations, cols = P_1..P_{n-2}, H0).
-#[cfg(test)]
-pub(super) fn assemble_jacobian(
-    m: &Model,
-    ev: &Evaluation,
-    p: &[f64],
-    diag: &[f64],
-    fbw: &[(f64, f64)],
-    kernel: &[f64],
-    jac: &mut [f64],
-) {
-    StructuredJacobian::new(m, ev, p, diag, fbw).dense(kernel, jac);
 }

@@ -206,6 +206,11 @@ pub enum NewtonLinearSolver {
     Gmres,
 }
 
+/// Magnitude below which a negative film is round-off, m: where the contact constraint is
+/// active the film is zero to about 1e-20 m; a film below `-FILM_ROUND_OFF` means the
+/// surfaces interpenetrate.
+pub const FILM_ROUND_OFF: f64 = 1e-12;
+
 /// Grid size from which [`NewtonLinearSolver::Auto`] uses GMRES. Below it the dense LU costs
 /// under a millisecond per step, and the coarsest cascade level (64 nodes, where a texture is
 /// barely resolved) then follows exactly the dense path.
@@ -237,6 +242,15 @@ pub struct LineSolverSettings {
     pub grid_sequencing: bool,
     /// Linear solver of the Newton steps (default [`NewtonLinearSolver::Auto`]).
     pub linear_solver: NewtonLinearSolver,
+    /// The contact constraint of the mixed regime: the film may not be negative, `H >= 0`,
+    /// and a node where it is active carries the contact pressure that keeps the surfaces
+    /// apart (through the same elastic operator). Default false: steady solves use the
+    /// unified equation alone, whose films in the dry limit stay within about 1 nm of zero
+    /// (validated against the dry contact solver) while the constraint made its lowest-speed
+    /// solves stop converging; moving-texture windows switch it on
+    /// ([`crate::lubrication::transient::WindowSettings::contact_constraint`]), where
+    /// without it films of -0.18 µm appeared.
+    pub contact_constraint: bool,
 }
 
 impl Default for LineSolverSettings {
@@ -252,6 +266,7 @@ impl Default for LineSolverSettings {
             contact_film: 5e-9,
             grid_sequencing: true,
             linear_solver: NewtonLinearSolver::Auto,
+            contact_constraint: false,
         }
     }
 }

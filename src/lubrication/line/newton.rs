@@ -6,7 +6,7 @@ use std::f64::consts::PI;
 
 use faer::Mat;
 
-use super::jacobian::{StructuredJacobian, complementarity, diagonal};
+use super::jacobian::{Row, StructuredJacobian, complementarity, contact_scale, diagonal};
 use super::linear::{BandPreconditioner, gmres, lu_solve};
 use super::model::{Evaluation, Model, Scales, evaluate, grid};
 use super::sequencing::Start;
@@ -96,7 +96,7 @@ pub(super) fn wide_band_step<D: LineDeformation>(
     def: &mut D,
     kernel: &[f64],
     f: &[f64],
-    fbw: &[(f64, f64)],
+    rows: &[Row],
     e: &mut [f64],
     u: &mut [f64],
 ) -> (Vec<f64>, usize) {
@@ -116,16 +116,16 @@ pub(super) fn wide_band_step<D: LineDeformation>(
         WIDE_RESTART,
         WIDE_MAX_PRODUCTS,
     );
-    exact_identity_rows(&mut step, f, fbw);
+    exact_identity_rows(&mut step, f, rows);
     (step, its)
 }
 
 /// The rows `P_i = 0` (cavitation) are exact identities: make them exact in the step too, so
 /// that a cavitated node stays at exactly zero pressure.
-fn exact_identity_rows(step: &mut [f64], f: &[f64], fbw: &[(f64, f64)]) {
+fn exact_identity_rows(step: &mut [f64], f: &[f64], rows: &[Row]) {
     let nu = step.len();
     for (r, sr) in step[..nu - 1].iter_mut().enumerate() {
-        if fbw[r + 1].1 == 0.0 {
+        if rows[r + 1] == Row::Cavitated {
             *sr = -f[r];
         }
     }
@@ -150,6 +150,7 @@ pub(super) fn line_search<D: LineDeformation>(
     h0: f64,
     step: &[f64],
     diag: &[f64],
+    contact: Option<f64>,
     fmerit: f64,
     kp: &mut [f64],
 ) -> Option<Accepted> {
@@ -166,7 +167,7 @@ pub(super) fn line_search<D: LineDeformation>(
         }
         let h0t = h0 + t * step[nu - 1];
         let evt = evaluate(m, def, x, &pt, h0t, kp);
-        let (ft, _) = complementarity(&evt, &pt, diag, dx, load_target);
+        let (ft, _) = complementarity(&evt, &pt, diag, dx, load_target, contact);
         let fn_t = ft.iter().fold(0.0f64, |a, v| a.max(v.abs()));
         let fm_t = ft.iter().map(|v| v * v).sum::<f64>().sqrt();
         // Armijo on the L2 merit (scaling frozen within the line search).
@@ -202,6 +203,8 @@ pub(super) fn newton<D: LineDeformation>(
     let x = grid(settings);
     let load_target = 0.5 * PI;
     let kernel: Vec<f64> = (0..n).map(|k| def.coefficient(k as isize)).collect();
+    let c_contact = contact_scale(def);
+    let contact = settings.contact_constraint.then_some(c_contact);
     let mut p = start.p;
     p[0] = 0.0;
     p[n - 1] = 0.0;
@@ -212,7 +215,7 @@ pub(super) fn newton<D: LineDeformation>(
     let mut kp = vec![0.0; n];
     let mut ev = evaluate(&m, def, &x, &p, h0, &mut kp);
     let mut diag = diagonal(&m, def, &ev, &p);
-    let (mut f, mut fbw) = complementarity(&ev, &p, &diag, dx, load_target);
+    let (mut f, mut rows) = complementarity(&ev, &p, &diag, dx, load_target, contact);
     let norm = |f: &[f64]| f.iter().fold(0.0f64, |a, v| a.max(v.abs()));
     let merit = |f: &[f64]| f.iter().map(|v| v * v).sum::<f64>().sqrt();
     let mut fnorm = norm(&f);
@@ -232,7 +235,7 @@ pub(super) fn newton<D: LineDeformation>(
     let (mut e, mut u) = (vec![0.0; n], vec![0.0; n]);
     for _ in 0..settings.max_iterations {
         iterations += 1;
-        let jac = StructuredJacobian::new(&m, &ev, &p, &diag, &fbw);
+        let jac = StructuredJacobian::new(&m, &ev, &p, &diag, &rows, c_contact);
         let rhs: Vec<f64> = f.iter().map(|v| -v).collect();
         let mut accepted = None;
         let mut tight_rejected = false;
@@ -262,11 +265,13 @@ pub(super) fn newton<D: LineDeformation>(
                         GMRES_MAX_PRODUCTS,
                     );
                     linear_iterations += its;
-                    exact_identity_rows(&mut step, &f, &fbw);
+                    exact_identity_rows(&mut step, &f, &rows);
                     // Accept an inexact step that at least halves the linear model (or meets
                     // its tolerance, at round-off).
                     if (res < 0.5 * fmerit || res <= tol) && step.iter().all(|v| v.is_finite()) {
-                        accepted = line_search(&m, def, &x, &p, h0, &step, &diag, fmerit, &mut kp);
+                        accepted = line_search(
+                            &m, def, &x, &p, h0, &step, &diag, contact, fmerit, &mut kp,
+                        );
                         if accepted.is_some() {
                             break;
                         }
@@ -290,7 +295,7 @@ pub(super) fn newton<D: LineDeformation>(
                 }
                 ExactStep::WideBand => {
                     wide_band_steps += 1;
-                    let (step, its) = wide_band_step(&jac, def, &kernel, &f, &fbw, &mut e, &mut u);
+                    let (step, its) = wide_band_step(&jac, def, &kernel, &f, &rows, &mut e, &mut u);
                     linear_iterations += its;
                     step
                 }
@@ -299,7 +304,7 @@ pub(super) fn newton<D: LineDeformation>(
                 status = SolveStatus::Stalled;
                 break;
             }
-            accepted = line_search(&m, def, &x, &p, h0, &step, &diag, fmerit, &mut kp);
+            accepted = line_search(&m, def, &x, &p, h0, &step, &diag, contact, fmerit, &mut kp);
         }
         let Some(acc) = accepted else {
             // Converged to round-off if the residual is already tiny.
@@ -316,9 +321,9 @@ pub(super) fn newton<D: LineDeformation>(
         ev = acc.ev;
         // New scaling at the accepted point.
         diag = diagonal(&m, def, &ev, &p);
-        let (fnew, wnew) = complementarity(&ev, &p, &diag, dx, load_target);
+        let (fnew, rnew) = complementarity(&ev, &p, &diag, dx, load_target, contact);
         f = fnew;
-        fbw = wnew;
+        rows = rnew;
         fnorm = norm(&f);
         prev_merit = fmerit;
         fmerit = merit(&f);

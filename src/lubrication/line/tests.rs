@@ -3,7 +3,7 @@
 
 use faer::Mat;
 
-use super::jacobian::{StructuredJacobian, assemble_jacobian, diagonal};
+use super::jacobian::{Row, StructuredJacobian, contact_scale, diagonal};
 use super::linear::{BandLu, BandPreconditioner, gmres, lu_solve};
 use super::model::{Model, Scales, evaluate, grid};
 use super::newton::{DENSE_MAX_UNKNOWNS, WIDE_BAND, dense_step, wide_band_step};
@@ -52,11 +52,11 @@ fn check_jacobian(rheology: Rheology, scheme: CouetteScheme) {
     let h0 = start.h0;
     let mut kp = vec![0.0; n];
     let ev = evaluate(&m, &mut def, &x, &p, h0, &mut kp);
-    // All Reynolds rows (w = (0, 1)) with unit scaling, to test dR/du itself.
+    // All Reynolds rows with unit scaling, to test dR/du itself.
     let diag = vec![1.0; n];
-    let w = vec![(0.0, 1.0); n];
+    let w = vec![Row::Reynolds; n];
     let mut jac = vec![0.0; nu * nu];
-    assemble_jacobian(&m, &ev, &p, &diag, &w, &kernel, &mut jac);
+    StructuredJacobian::new(&m, &ev, &p, &diag, &w, 1.0).dense(&kernel, &mut jac);
     let mut worst = 0.0f64;
     for k in 0..nu {
         let hstep = 1e-6;
@@ -107,14 +107,75 @@ fn jacobian_state(n: usize) -> (StructuredJacobian, Vec<f64>, DenseLineDeformati
     let mut kp = vec![0.0; n];
     let ev = evaluate(&m, &mut def, &x, &p, start.h0, &mut kp);
     let diag = diagonal(&m, &def, &ev, &p);
-    // Every third node on the cavitation row, the rest on the Reynolds row.
-    let w: Vec<(f64, f64)> = (0..n)
-        .map(|i| if i % 3 == 0 { (1.0, 0.0) } else { (0.0, 1.0) })
-        .collect();
-    let j = StructuredJacobian::new(&m, &ev, &p, &diag, &w);
+    let w = mixed_rows(n);
+    let j = StructuredJacobian::new(&m, &ev, &p, &diag, &w, contact_scale(&def));
     let mut dense = vec![0.0; (n - 1) * (n - 1)];
     j.dense(&kernel, &mut dense);
     (j, kernel, def, dense)
+}
+
+/// The rows of the test states: every third node cavitated, every seventh (not cavitated) in
+/// contact, the rest Reynolds rows.
+fn mixed_rows(n: usize) -> Vec<Row> {
+    (0..n)
+        .map(|i| match (i % 3, i % 7) {
+            (0, _) => Row::Cavitated,
+            (_, 0) => Row::Contact,
+            _ => Row::Reynolds,
+        })
+        .collect()
+}
+
+/// A contact row of the Jacobian is the derivative of `c H_i`: against a central finite
+/// difference of the film of `evaluate` in every pressure and in `H0`, to 1e-7 relative.
+#[test]
+fn contact_rows_are_the_film_derivative() {
+    let n = 41;
+    let problem = LineProblem::smooth(contact(1.34));
+    let settings = LineSolverSettings {
+        nodes: n,
+        ..Default::default()
+    };
+    let s = Scales::new(&problem.contact).unwrap();
+    let m = Model::new(&problem, &settings, s);
+    let nu = n - 1;
+    let x = grid(&settings);
+    let mut def = DenseLineDeformation::hertzian(n, settings.dx());
+    let kernel: Vec<f64> = (0..n).map(|k| def.coefficient(k as isize)).collect();
+    let start = hertz_start(&settings, &s, &mut def, &problem);
+    let p = start.p.clone();
+    let mut kp = vec![0.0; n];
+    let ev = evaluate(&m, &mut def, &x, &p, start.h0, &mut kp);
+    let diag = diagonal(&m, &def, &ev, &p);
+    let c = contact_scale(&def);
+    assert!(c > 0.0 && c.is_finite());
+    let rows = vec![Row::Contact; n];
+    let mut jac = vec![0.0; nu * nu];
+    StructuredJacobian::new(&m, &ev, &p, &diag, &rows, c).dense(&kernel, &mut jac);
+    let mut worst = 0.0f64;
+    for k in 0..nu {
+        let step = 1e-6;
+        let (mut pp, mut pm) = (p.clone(), p.clone());
+        let (mut h0p, mut h0m) = (start.h0, start.h0);
+        if k < nu - 1 {
+            pp[k + 1] += step;
+            pm[k + 1] -= step;
+        } else {
+            h0p += step;
+            h0m -= step;
+        }
+        let hp = evaluate(&m, &mut def, &x, &pp, h0p, &mut kp).h;
+        let hm = evaluate(&m, &mut def, &x, &pm, h0m, &mut kp).h;
+        for i in 1..n - 1 {
+            let fd = c * (hp[i] - hm[i]) / (2.0 * step);
+            let an = jac[(i - 1) * nu + k];
+            worst = worst.max((an - fd).abs() / (1.0 + fd.abs()));
+        }
+    }
+    eprintln!("contact rows vs finite differences: {worst:.3e}");
+    assert!(worst < 1e-7, "contact-row Jacobian error {worst:.3e}");
+    // The own-node entry is 1 by the choice of c (the scaled self-influence).
+    assert!((jac[(n / 2 - 1) * nu + n / 2 - 1] - 1.0).abs() < 1e-12);
 }
 
 fn dense_mul(a: &[f64], v: &[f64]) -> Vec<f64> {
@@ -204,9 +265,7 @@ fn wide_band_step_equals_the_dense_step() {
     let (j, kernel, mut def, _) = jacobian_state(n);
     let nu = n - 1;
     let f: Vec<f64> = (0..nu).map(|k| (0.013 * k as f64).sin() + 0.2).collect();
-    let w: Vec<(f64, f64)> = (0..n)
-        .map(|i| if i % 3 == 0 { (1.0, 0.0) } else { (0.0, 1.0) })
-        .collect();
+    let w = mixed_rows(n);
     let exact = dense_step(&j, &kernel, &f);
     let (e, u) = (&mut vec![0.0; n], &mut vec![0.0; n]);
     let (step, products) = wide_band_step(&j, &mut def, &kernel, &f, &w, e, u);
@@ -219,7 +278,7 @@ fn wide_band_step_equals_the_dense_step() {
     eprintln!("wide-band step: {products} products, {err:.3e} relative to the dense LU step");
     assert!(err < 1e-9, "wide-band vs dense step: {err:.3e}");
     assert!(products > 1, "the band alone is not the exact inverse here");
-    for r in (0..nu - 1).filter(|r| w[r + 1].1 == 0.0) {
+    for r in (0..nu - 1).filter(|r| w[r + 1] == Row::Cavitated) {
         assert_eq!(step[r], -f[r], "cavitated row {r}");
     }
 }

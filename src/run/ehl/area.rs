@@ -216,6 +216,9 @@ pub fn area_window(r: &AreaWindowResult, dt: f64, w: f64) -> AreaWindowOut {
         doublings: 0,
         mean_change: None,
         converged_all: r.converged_all,
+        // The area window stops at its first unconverged step, and has no retry.
+        unconverged_steps: usize::from(!r.converged_all),
+        rescued_steps: 0,
         mass_balance_error: r.mass_balance_error,
         mean: stat(|s| s.mean),
         min: stat(|s| s.min),

@@ -217,6 +217,11 @@ pub struct WindowOut {
     pub mean_change: Option<f64>,
     /// Every step converged.
     pub converged_all: bool,
+    /// Steps of the window (warm-up excluded) whose solve did not converge.
+    pub unconverged_steps: usize,
+    /// Steps (warm-up included) that converged only when reached through intermediate
+    /// texture positions (model §7).
+    pub rescued_steps: usize,
     /// Max relative discrete mass-balance error of a step.
     pub mass_balance_error: f64,
     /// Means over the window.
@@ -253,6 +258,8 @@ impl WindowOut {
             doublings: r.doublings,
             mean_change: r.mean_change.is_finite().then_some(r.mean_change),
             converged_all: r.converged_all,
+            unconverged_steps: r.steps.iter().filter(|s| !s.converged).count(),
+            rescued_steps: r.rescued_steps,
             mass_balance_error: r.mass_balance_error,
             mean: stat(|s| s.mean),
             min: stat(|s| s.min),

@@ -242,7 +242,7 @@ pub const C_M_IMPLAUSIBLE: f64 = 1e8;
 /// damping, a damping `c_m` (N s/m) above [`C_M_IMPLAUSIBLE`].
 pub fn result_warnings(h_min: f64, c_m: f64, u1: f64, u2: f64) -> Vec<String> {
     let mut w = Vec::new();
-    if h_min < 0.0 {
+    if h_min < -crate::lubrication::line::FILM_ROUND_OFF {
         w.push(format!(
             "negative minimum film ({h_min:.3e} m): the surfaces interpenetrate; the asperity \
              contact of the mixed regime is not resolved at this grid, so film, pressure and \
