@@ -56,6 +56,8 @@ fn torque_sweep_writes_one_converged_row_per_point() {
     assert_eq!(rows[1][col("operating.torque")], "600.0");
     for r in &rows {
         assert_eq!(r[col("converged")], "true");
+        // The point's grid: here the stated `[solver] nx`.
+        assert_eq!(r[col("nodes")], "128");
     }
     let f = |k: usize| rows[k][col("dmf_mean")].parse::<f64>().unwrap();
     assert!((f(1) / f(0) - 1.5).abs() < 0.03, "{} {}", f(0), f(1));

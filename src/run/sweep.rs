@@ -55,14 +55,12 @@ pub fn run_sweep(
                 let started = std::time::Instant::now();
                 let mut row = vec![i.to_string()];
                 row.extend(p.iter().map(|(_, v)| field_cell(v)));
+                let mut nodes = None;
                 let outcome = plan.problem_at(p).and_then(|problem| {
                     let pair = GearPair::new(problem.gear_pair_spec()?)?;
-                    let r = simulate_problem(
-                        &problem,
-                        LineTehlOptions::of(&problem),
-                        plan.positions,
-                        &|_| {},
-                    )?;
+                    let options = LineTehlOptions::of(&problem);
+                    nodes = Some(options.nodes);
+                    let r = simulate_problem(&problem, options, plan.positions, &|_| {})?;
                     Ok(CoupledMetrics::of(
                         &r,
                         &pair,
@@ -74,6 +72,7 @@ pub fn run_sweep(
                     Ok(m) => row.extend(metric_cells(m)),
                     Err(_) => row.extend(failed_cells()),
                 }
+                row.push(nodes.map(|n| n.to_string()).unwrap_or_default());
                 row.push(started.elapsed().as_secs_f64().to_string());
                 row.push(
                     outcome

@@ -85,6 +85,8 @@ pub fn header(plan: &SweepPlan) -> Vec<String> {
     let mut header = vec!["index".to_string()];
     header.extend(plan.fields.iter().map(|f| f.name.clone()));
     header.extend(METRICS.iter().map(|s| s.to_string()));
+    // The grid of the point (texture-following unless `[solver] nx` is stated).
+    header.push("nodes".into());
     header.push("seconds".into());
     header.push("error".into());
     header
