@@ -106,8 +106,18 @@ def main(out, target):
             "A, B, D, E range {:.0f}-{:.0f} N s/m".format(dmin, dmax),
         ))
     p12 = os.path.join(out, "fig12", "results.csv")
-    if os.path.exists(p12):
-        f12 = rows(p12)
+    f12 = rows(p12) if os.path.exists(p12) else []
+    if not f12:
+        lines += ["## Fig. 12: mean friction over the wavelength L", ""]
+        lines += [
+            "Not regenerated in this run: `fig12/results.csv` of the study has no rows (the sweep was stopped or",
+            "failed). On the texture-following grid the short wavelengths need many nodes (about",
+            "3,840 at L = 8 um), and the first point, Case 1 at L = 8 um, had not finished after",
+            "20 minutes on 2 cores when the 2026-12-20 run was stopped. The previous record of",
+            "this section, at 256 nodes for every L, is in the history of this file.",
+            "",
+        ]
+    else:
         lines += ["## Fig. 12: mean friction over the wavelength L", ""]
         lines += ["| L (um) | " + " | ".join(cases) + " |", "|---|---|---|---|"]
         ls = sorted({num(r, "texture.wavelength") for r in f12})
