@@ -137,9 +137,10 @@ pub struct WindowSettings {
     /// The contact constraint `H >= 0` in the time steps
     /// ([`LineSolverSettings::contact_constraint`]; default true). Moving textures of the
     /// size of the film make the surfaces touch: without it the paper case's window at B
-    /// (1,536 nodes) had films down to -0.18 µm and 68 of 2,027 steps unconverged, with it
-    /// none below -2 nm, 21 unconverged and a third of the time, the same window means to
-    /// 0.5 %.
+    /// (1,536 nodes) had films down to -0.18 µm and 68 of 2,027 steps unconverged; with it
+    /// (and the retry of `shifted_retry`) every step converged, the films are zero to
+    /// round-off where the surfaces touch, the run took a quarter of the time, and the
+    /// window means moved by 0.5 %.
     pub contact_constraint: bool,
 }
 
@@ -285,7 +286,7 @@ pub struct WindowResult {
     /// Max over the window's steps of the relative mass-balance error ([`step_mass_balance`]).
     pub mass_balance_error: f64,
     /// Steps (warm-up included) whose direct solve failed and that converged when reached
-    /// through intermediate texture positions ([`shifted_retry`]).
+    /// through intermediate texture positions (`shifted_retry`).
     pub rescued_steps: usize,
     /// With [`WindowSettings::doubling_tolerance`]: the largest relative change of the window
     /// means of the central film, the friction and C_m between the window's first half and
@@ -446,7 +447,7 @@ pub fn step_mass_balance(
     (transport + poiseuille(k) - poiseuille(0)).abs() / inflow.abs()
 }
 
-/// Texture shifts per step of the retries of [`shifted_retry`], in order.
+/// Texture shifts per step of the retries of `shifted_retry`, in order.
 pub const RETRY_SHIFTS: [usize; 2] = [2, 4];
 
 /// The retry of a time step whose solve from the previous step failed: a homotopy in the

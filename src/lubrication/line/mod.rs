@@ -45,8 +45,11 @@
 //! Cavitation `P >= 0` is the complementarity `P >= 0, R <= 0, P R = 0`, handled as a
 //! semismooth Newton method on `min(P_i, -R_i/d_i) = 0` (`d_i = -dR_i/dP_i > 0`): each step
 //! chooses per node the row `P_i = 0` (when a local Newton update would give `P_i <= 0`, the
-//! Christopherson condition) or the Reynolds row. A backtracking line search on the residual
-//! norm globalizes the iteration.
+//! Christopherson condition) or the Reynolds row. With
+//! [`LineSolverSettings::contact_constraint`] (moving-texture windows) a third branch
+//! `c H_i` joins the minimum, so a node whose film would close carries the contact pressure
+//! that keeps it at zero. A backtracking line search on the residual norm globalizes the
+//! iteration.
 //!
 //! References: Hu & Zhu, Tribol. Trans. 43 (2000) 443–452; Venner & Lubrecht, *Multilevel
 //! methods in lubrication* (2000); Wang et al., Materials 15 (2022) 2075, Eqs. 14–25.
