@@ -26,6 +26,39 @@ fn contact(dh_b: f64) -> LineContact {
     }
 }
 
+/// Largest relative difference `|J - FD| / (1 + max(|J|, |FD|))` between the dense Jacobian
+/// `jac` of the interior rows (columns `P_1..P_{n-2}`, `H0`) and central differences (step
+/// 1e-6) of `rows(P, H0)`, the per-node row values whose derivative `jac` holds.
+fn worst_against_finite_differences(
+    jac: &[f64],
+    p: &[f64],
+    h0: f64,
+    mut rows: impl FnMut(&[f64], f64) -> Vec<f64>,
+) -> f64 {
+    let n = p.len();
+    let nu = n - 1;
+    let step = 1e-6;
+    let mut worst = 0.0f64;
+    for k in 0..nu {
+        let (mut pp, mut pm) = (p.to_vec(), p.to_vec());
+        let (mut h0p, mut h0m) = (h0, h0);
+        if k < nu - 1 {
+            pp[k + 1] += step;
+            pm[k + 1] -= step;
+        } else {
+            h0p += step;
+            h0m -= step;
+        }
+        let (fp, fm) = (rows(&pp, h0p), rows(&pm, h0m));
+        for i in 1..n - 1 {
+            let fd = (fp[i] - fm[i]) / (2.0 * step);
+            let an = jac[(i - 1) * nu + k];
+            worst = worst.max((an - fd).abs() / (1.0 + an.abs().max(fd.abs())));
+        }
+    }
+    worst
+}
+
 /// The analytic Jacobian of the Reynolds rows equals a central finite difference.
 fn check_jacobian(rheology: Rheology, scheme: CouetteScheme) {
     let problem = LineProblem::smooth(contact(1.34));
@@ -57,27 +90,10 @@ fn check_jacobian(rheology: Rheology, scheme: CouetteScheme) {
     let w = vec![Row::Reynolds; n];
     let mut jac = vec![0.0; nu * nu];
     StructuredJacobian::new(&m, &ev, &p, &diag, &w, 1.0).dense(&kernel, &mut jac);
-    let mut worst = 0.0f64;
-    for k in 0..nu {
-        let hstep = 1e-6;
-        let (mut pp, mut pm) = (p.clone(), p.clone());
-        let (mut h0p, mut h0m) = (h0, h0);
-        if k < nu - 1 {
-            pp[k + 1] += hstep;
-            pm[k + 1] -= hstep;
-        } else {
-            h0p += hstep;
-            h0m -= hstep;
-        }
-        let rp = evaluate(&m, &mut def, &x, &pp, h0p, &mut kp).r;
-        let rm = evaluate(&m, &mut def, &x, &pm, h0m, &mut kp).r;
-        for i in 1..n - 1 {
-            let fd = -(rp[i] - rm[i]) / (2.0 * hstep);
-            let an = jac[(i - 1) * nu + k];
-            let scale = 1.0 + an.abs().max(fd.abs());
-            worst = worst.max((an - fd).abs() / scale);
-        }
-    }
+    let worst = worst_against_finite_differences(&jac, &p, h0, |pt, h0t| {
+        let r = evaluate(&m, &mut def, &x, pt, h0t, &mut kp).r;
+        r.iter().map(|v| -v).collect()
+    });
     assert!(
         worst < 1e-5,
         "{rheology:?} {scheme:?}: worst relative Jacobian error {worst:.3e}"
@@ -152,26 +168,10 @@ fn contact_rows_are_the_film_derivative() {
     let rows = vec![Row::Contact; n];
     let mut jac = vec![0.0; nu * nu];
     StructuredJacobian::new(&m, &ev, &p, &diag, &rows, c).dense(&kernel, &mut jac);
-    let mut worst = 0.0f64;
-    for k in 0..nu {
-        let step = 1e-6;
-        let (mut pp, mut pm) = (p.clone(), p.clone());
-        let (mut h0p, mut h0m) = (start.h0, start.h0);
-        if k < nu - 1 {
-            pp[k + 1] += step;
-            pm[k + 1] -= step;
-        } else {
-            h0p += step;
-            h0m -= step;
-        }
-        let hp = evaluate(&m, &mut def, &x, &pp, h0p, &mut kp).h;
-        let hm = evaluate(&m, &mut def, &x, &pm, h0m, &mut kp).h;
-        for i in 1..n - 1 {
-            let fd = c * (hp[i] - hm[i]) / (2.0 * step);
-            let an = jac[(i - 1) * nu + k];
-            worst = worst.max((an - fd).abs() / (1.0 + fd.abs()));
-        }
-    }
+    let worst = worst_against_finite_differences(&jac, &p, start.h0, |pt, h0t| {
+        let h = evaluate(&m, &mut def, &x, pt, h0t, &mut kp).h;
+        h.iter().map(|v| c * v).collect()
+    });
     eprintln!("contact rows vs finite differences: {worst:.3e}");
     assert!(worst < 1e-7, "contact-row Jacobian error {worst:.3e}");
     // The own-node entry is 1 by the choice of c (the scaled self-influence).
