@@ -98,8 +98,20 @@ fn optimize_the_constrained_analytic_plan() {
         !confirmed.is_empty() && confirmed.len() <= 3,
         "{confirmed:?}"
     );
-    // 1e-3 of 0.5 is 0.2 %: within the 2 % tolerance, no warning.
-    assert_eq!(j["warnings"], serde_json::json!([]));
+    // The line bias is a model error the search's grid estimate cannot see (an analytic
+    // function has no grid: estimate 0), so the one warning says the objective moved by
+    // 1e-3, more than the search's own error estimate.
+    let warnings = j["warnings"].as_array().unwrap();
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    assert!(
+        warnings[0]
+            .as_str()
+            .unwrap()
+            .starts_with("the best design's objective moved by 1.000e-3"),
+        "{warnings:?}"
+    );
+    assert_eq!(c["error_estimate"], 0.0, "{c}");
+    assert_eq!(c["within_estimate"], false, "{c}");
     let n = j["evaluations"].as_u64().unwrap() as usize;
     assert!(n <= 200);
     let best: serde_json::Value =
@@ -498,6 +510,7 @@ min_scuffing_safety = 1.2
 [optimizer]
 budget = 4
 surrogate = false
+confirm_top = 1
 "#,
             base_path.display()
         ),
@@ -510,6 +523,33 @@ surrogate = false
     let best: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out_dir.join("best.json")).unwrap()).unwrap();
     assert_eq!(best["feasible"], true, "{best}\n{stderr}");
+    // The best is the confirmation on twice the search's 128 nodes, judged against the
+    // search's own error estimate from 64 nodes.
+    let c = &best["confirmation"];
+    assert_eq!(c["nodes_search"], 128, "{c}");
+    assert_eq!(c["nodes"], 256, "{c}");
+    assert_eq!(best["nodes"], 256, "{best}");
+    assert_eq!(best["objective"], c["objective"], "{best}");
+    let f = |k: &str| c[k].as_f64().unwrap();
+    let estimate = (f("objective_search") - f("objective_coarse")).abs();
+    assert!(
+        (f("error_estimate") - estimate).abs() <= 1e-12 * estimate,
+        "{c}"
+    );
+    let history = std::fs::read_to_string(out_dir.join("history.csv")).unwrap();
+    assert!(
+        history.contains(",estimate,line,0.5,64,"),
+        "the estimate's row on half the grid:\n{history}"
+    );
+    // 128 nodes do not resolve the 1 um sine (the estimate is about 17 % of the objective):
+    // best.json says so.
+    let warnings = best["warnings"].as_array().unwrap();
+    assert!(
+        warnings
+            .iter()
+            .any(|w| w.as_str().unwrap().contains("does not resolve")),
+        "{warnings:?}"
+    );
     assert!(out.status.success(), "{stderr}");
     let mu = best["objective"].as_f64().unwrap();
     assert!((0.01..=0.3).contains(&mu), "{best}");
@@ -553,7 +593,7 @@ weights = { mean_friction = 1.0 }
         let out = dir.path().join(model);
         std::fs::create_dir(&out).unwrap();
         let flanks =
-            cimt::run::optimize::export_best_texture(&out, &plan, &base_path, &design, fidelity)
+            cimt::run::optimize::export_best_texture(&out, &plan, &base_path, &design, fidelity, 0)
                 .unwrap();
         // The scored surfaces: the model the evaluator builds for this design.
         let base: toml::Table =

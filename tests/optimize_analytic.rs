@@ -45,6 +45,9 @@ upper = 2.0
 method = "nelder-mead"
 budget = 300
 seed = 3
+search_fidelity = "line"
+confirm_fidelity = "strip"
+confirm_top = 3
 "#;
 
 /// f = (x0 - 1)^2 + (x1 - 2)^2 with x0 + x1 <= 2: optimum (0.5, 1.5), f = 0.5, the constraint
@@ -71,7 +74,8 @@ fn constrained_quadratic_reaches_the_projection_of_the_free_optimum() {
         "f = {}",
         best.objective
     );
-    // Pinned work: 66 evaluations when written (63 search + surrogate, 3 confirmations).
+    // Pinned work: 69 evaluations when written (63 search + surrogate, 3 confirmations and
+    // their 3 error estimates on half the grid).
     assert!(r.evaluations() <= 100, "evaluations: {}", r.evaluations());
     assert!(r.converged, "stopped by the tolerance, not the budget");
     assert!(r.surrogate.steps > 0, "surrogate used");
@@ -194,6 +198,7 @@ weights = { f = 1.0 }
 method = "multi-start"
 starts = 3
 budget = 300
+confirm_fidelity = "strip"
 "#,
     );
     let r = run(&p);
@@ -238,7 +243,10 @@ budget = 400
     let mut inside = 0;
     for (k, h) in r.history.iter().enumerate() {
         let x = h.design.value("x0").unwrap();
-        if (0.0..=1.0).contains(&x) && h.fidelity == cimt::optimize::Fidelity::Line {
+        // The front is made of the search's evaluations (the confirmations' and error
+        // estimates' evaluations are not candidates).
+        let searched = h.fidelity == cimt::optimize::Fidelity::Line && h.level == 0;
+        if (0.0..=1.0).contains(&x) && searched {
             inside += 1;
             assert!(
                 r.pareto.contains(&k),
@@ -412,7 +420,10 @@ fn design_problem_applies_pattern_fixed_fields_and_values() {
 /// the budget spent.
 #[test]
 fn budget_smaller_than_the_simplex_ends_the_search_cleanly() {
-    let text = CONSTRAINED.replace("budget = 300", "budget = 4");
+    // One confirmed leader (2 calls) leaves 2 search calls for a 3-vertex simplex.
+    let text = CONSTRAINED
+        .replace("budget = 300", "budget = 4")
+        .replace("confirm_top = 3", "confirm_top = 1");
     let p = plan(&text);
     let r = run(&p);
     assert!(
@@ -474,4 +485,118 @@ fn unconverged_confirmations_are_reported_not_dropped() {
     let json: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out.join("best.json")).unwrap()).unwrap();
     assert_eq!(json["confirmation"]["converged"], false);
+}
+
+/// A sphere `f = (x0 - 0.3)^2` with a first-order discretization error: on the grid of
+/// level `l` (2^l times the search grid, 64 nodes at level 0) the value is
+/// `f + TILT x0 / 2^l`, so the search (level 0) is biased towards small x0 and every
+/// refinement halves the bias.
+struct GriddedSphere(cimt::optimize::evaluator::AnalyticEvaluator);
+
+const TILT: f64 = 0.05;
+
+impl cimt::optimize::Evaluator for GriddedSphere {
+    fn evaluate(
+        &self,
+        design: &cimt::optimize::Design,
+        fidelity: cimt::optimize::Fidelity,
+    ) -> cimt::error::Result<cimt::optimize::evaluator::Evaluation> {
+        self.evaluate_refined(design, fidelity, 0)
+    }
+
+    fn evaluate_refined(
+        &self,
+        design: &cimt::optimize::Design,
+        fidelity: cimt::optimize::Fidelity,
+        level: i32,
+    ) -> cimt::error::Result<cimt::optimize::evaluator::Evaluation> {
+        let mut e = self.0.evaluate(design, fidelity)?;
+        let x = design.value("x0").unwrap();
+        let f = self.0.value(design) + TILT * x / 2f64.powi(level);
+        e.objectives.insert("f".into(), f);
+        e.nodes = Some(((64.0 * 2f64.powi(level)) as usize).max(16));
+        Ok(e)
+    }
+}
+
+const GRIDDED: &str = r#"
+[problem]
+analytic = "sphere"
+center = { x0 = 0.3 }
+[space]
+variables = [ { name = "x0", lower = 0.0, upper = 1.0 } ]
+[objectives]
+weights = { f = 1.0 }
+[optimizer]
+budget = 60
+surrogate = false
+confirm_top = 4
+"#;
+
+/// Confirmation at refinement: the leaders are re-run on twice the search grid and on half
+/// of it. With the first-order error of [`GriddedSphere`] every number is known: the
+/// confirmed objective is `f + TILT x / 2`, the search's error estimate `|J(N) - J(N/2)| =
+/// TILT x`, so each confirmation lies within its estimate. The refined model moves the
+/// optimum from `0.3 - TILT/2` to `0.3 - TILT/4`, so a leader with a larger x0 than the
+/// search's best wins the confirmation: it is promoted, and `best.json` says so.
+#[test]
+fn confirmation_at_refinement_promotes_the_runner_up_that_wins() {
+    let p = plan(GRIDDED);
+    let eval = GriddedSphere(p.analytic_evaluator().unwrap());
+    let dir = tempfile::tempdir().unwrap();
+    let plan_path = dir.path().join("plan.toml");
+    std::fs::write(&plan_path, GRIDDED).unwrap();
+    let out = dir.path().join("out");
+    std::fs::create_dir(&out).unwrap();
+    let run = cimt::run::run_optimize(&p, &plan_path, &eval, &out, false).unwrap();
+    let r = &run.result;
+    assert_eq!(r.confirmations.len(), 4);
+    for c in &r.confirmations {
+        let x = c.design.value("x0").unwrap();
+        let f = (x - 0.3).powi(2);
+        assert!((c.objective_search - (f + TILT * x)).abs() < 1e-12, "{c:?}");
+        assert!(
+            (c.objective.unwrap() - (f + 0.5 * TILT * x)).abs() < 1e-12,
+            "{c:?}"
+        );
+        assert!(
+            (c.error_estimate.unwrap() - TILT * x).abs() < 1e-12,
+            "{c:?}"
+        );
+        assert_eq!(c.within_estimate, Some(true));
+        assert_eq!((c.nodes, c.nodes_search), (Some(128), Some(64)));
+    }
+    // The best is the confirmation with the lowest confirmed objective, not the search's
+    // best: the runner-up was promoted.
+    let best = r.best.as_ref().unwrap();
+    let winner = r
+        .confirmations
+        .iter()
+        .min_by(|a, b| a.objective.unwrap().total_cmp(&b.objective.unwrap()))
+        .unwrap();
+    assert_eq!(best.design, winner.design);
+    assert_eq!(best.objective, winner.objective.unwrap());
+    assert_eq!((best.level, best.nodes), (1, Some(128)));
+    assert_ne!(best.design, r.confirmations[0].design, "a runner-up won");
+    assert!(
+        run.best
+            .warnings
+            .iter()
+            .any(|w| w.starts_with("the confirmation promoted a runner-up")),
+        "{:?}",
+        run.best.warnings
+    );
+    assert!(
+        !run.best.warnings.iter().any(|w| w.contains("moved by")),
+        "within the estimate: {:?}",
+        run.best.warnings
+    );
+    let phase = |ph: cimt::optimize::Phase| r.history.iter().filter(|h| h.phase == ph).count();
+    assert_eq!(phase(cimt::optimize::Phase::Confirm), 4);
+    assert_eq!(phase(cimt::optimize::Phase::Estimate), 4);
+    assert!(
+        r.evaluations() <= 60,
+        "within the budget: {}",
+        r.evaluations()
+    );
 }

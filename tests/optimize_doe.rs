@@ -213,6 +213,7 @@ impl cimt::optimize::Evaluator for Patchy {
             samples: Vec::new(),
             converged: x > 0.1,
             seconds: 0.0,
+            nodes: None,
         })
     }
 }

@@ -50,6 +50,10 @@ pub struct Evaluation {
     pub converged: bool,
     /// Wall-clock time of the evaluation, s.
     pub seconds: f64,
+    /// Grid nodes along x the model ran on (None: the evaluator has no grid, e.g. an
+    /// analytic function).
+    #[serde(default)]
+    pub nodes: Option<usize>,
 }
 
 /// Computes objectives and constraint margins of a design. Must be callable from several
@@ -59,6 +63,28 @@ pub trait Evaluator: Sync {
     /// take at all (invalid problem fields); a run that merely did not converge returns
     /// `converged = false`.
     fn evaluate(&self, design: &Design, fidelity: Fidelity) -> Result<Evaluation>;
+
+    /// Evaluates `design` with the model `fidelity` on the search grid refined `2^level`
+    /// times in every direction (`level` 0: the grid [`Evaluator::evaluate`] uses; -1: half
+    /// the nodes, the coarser grid of an error estimate; 1: twice the nodes, a confirmation
+    /// at refinement). The default is for evaluators without a grid (analytic functions),
+    /// whose value does not depend on a resolution: it ignores `level`. An evaluator with a
+    /// grid must override it.
+    fn evaluate_refined(
+        &self,
+        design: &Design,
+        fidelity: Fidelity,
+        level: i32,
+    ) -> Result<Evaluation> {
+        let _ = level;
+        self.evaluate(design, fidelity)
+    }
+}
+
+/// The grid refinement factor `2^level` of an evaluation at `level` (see
+/// [`Evaluator::evaluate_refined`]).
+pub fn refinement_factor(level: i32) -> f64 {
+    2f64.powi(level)
 }
 
 /// Known bias of the line fidelity of the analytic functions: `f_line = f + LINE_BIAS`, so a
@@ -188,6 +214,7 @@ impl Evaluator for AnalyticEvaluator {
             samples: Vec::new(),
             converged: f.is_finite(),
             seconds: started.elapsed().as_secs_f64(),
+            nodes: None,
         })
     }
 }

@@ -29,7 +29,8 @@
 //! method = "nelder-mead"               # "particle-swarm", "multi-start"
 //! budget = 200                         # evaluator calls, confirmations included
 //! tolerance = 1e-8  seed = 1  surrogate = true
-//! screen_fidelity = "line"  confirm_fidelity = "strip"  confirm_top = 3
+//! search_fidelity = "strip"           # default: strip for patterns that vary across the face
+//! confirm_fidelity = "strip"  confirm_refinement = 2  confirm_top = 2
 //! realizations = 3                     # seeds per design (default: 3 stochastic, 1 other)
 //!
 //! [doe]
@@ -189,11 +190,20 @@ pub struct OptimizerSection {
     pub seed: u64,
     /// Take quadratic-surrogate trust-region steps between local iterations.
     pub surrogate: bool,
-    /// Fidelity of the search.
-    pub screen_fidelity: Fidelity,
-    /// Fidelity of the confirmation of the leaders.
-    pub confirm_fidelity: Fidelity,
-    /// Number of leaders confirmed (0: none).
+    /// Fidelity of the search (`search_fidelity`, or its older name `screen_fidelity`).
+    /// None in the file: the strip model when a pattern of the plan varies across the face
+    /// ([`DesignSpace::varies_across_face`]), else the line model; [`Plan::from_toml_str`]
+    /// sets it, so a loaded plan always has one.
+    #[serde(alias = "search_fidelity")]
+    pub screen_fidelity: Option<Fidelity>,
+    /// Fidelity of the confirmation of the leaders (None: the search fidelity).
+    pub confirm_fidelity: Option<Fidelity>,
+    /// Grid refinement of the confirmation: the leaders are re-run on a grid this many times
+    /// finer in every direction than the search's (1, 2 or 4; 1 confirms on the search grid,
+    /// which only means something with another confirm fidelity).
+    pub confirm_refinement: usize,
+    /// Number of leaders confirmed (0: none); each costs two evaluations, the confirmation
+    /// and the search's error estimate on half the grid.
     pub confirm_top: usize,
     /// Texture realizations each design is scored over (pinion seeds 1, 3, 5, ..., the gear
     /// seed + 1); the objective is their mean. None: 3 for the stochastic patterns
@@ -213,12 +223,46 @@ impl Default for OptimizerSection {
             tolerance: 1e-10,
             seed: 1,
             surrogate: true,
-            screen_fidelity: Fidelity::Line,
-            confirm_fidelity: Fidelity::Strip,
-            confirm_top: 3,
+            screen_fidelity: None,
+            confirm_fidelity: None,
+            confirm_refinement: 2,
+            confirm_top: 2,
             realizations: None,
             particles: 12,
             starts: 4,
+        }
+    }
+}
+
+/// Accepted values of `[optimizer] confirm_refinement`.
+pub const CONFIRM_REFINEMENTS: [usize; 3] = [1, 2, 4];
+
+impl OptimizerSection {
+    /// The fidelity of the search (the line model when not set: see
+    /// [`OptimizerSection::screen_fidelity`]).
+    pub fn search_fidelity(&self) -> Fidelity {
+        self.screen_fidelity.unwrap_or_default()
+    }
+
+    /// The fidelity of the confirmation (the search's when not set).
+    pub fn confirmation_fidelity(&self) -> Fidelity {
+        self.confirm_fidelity
+            .unwrap_or_else(|| self.search_fidelity())
+    }
+
+    /// The grid level of the confirmation: `log2(confirm_refinement)`.
+    pub fn confirm_level(&self) -> i32 {
+        self.confirm_refinement.max(1).ilog2() as i32
+    }
+
+    /// Evaluations reserved for the confirmation: two per confirmed leader (the confirmation
+    /// and the search's error estimate) when it confirms anything (another fidelity or a
+    /// finer grid), else 0.
+    pub fn confirmation_calls(&self) -> usize {
+        if self.confirmation_fidelity() != self.search_fidelity() || self.confirm_level() > 0 {
+            2 * self.confirm_top
+        } else {
+            0
         }
     }
 }
@@ -312,6 +356,9 @@ impl Plan {
             message: e.to_string(),
         })?;
         plan.base_dir = base_dir.to_path_buf();
+        if plan.optimizer.screen_fidelity.is_none() {
+            plan.optimizer.screen_fidelity = Some(plan.default_search_fidelity());
+        }
         plan.validate()?;
         Ok(plan)
     }
@@ -327,6 +374,36 @@ impl Plan {
             },
             other => other,
         })
+    }
+
+    /// The search fidelity of a plan that does not set one: the strip model when one of its
+    /// patterns varies across the face, else the line model. The patterns are the space's;
+    /// a plan without patterns has the `[texture] pattern` of its problem file (an unreadable
+    /// file gives the line model here and its error later, from the evaluator).
+    pub fn default_search_fidelity(&self) -> Fidelity {
+        let space = self.design_space();
+        let patterns: Vec<String> = if space.patterns.is_empty() {
+            self.base_pattern().into_iter().collect()
+        } else {
+            space.patterns.clone()
+        };
+        if patterns.iter().any(|p| space.varies_across_face(p)) {
+            Fidelity::Strip
+        } else {
+            Fidelity::Line
+        }
+    }
+
+    /// The `[texture] pattern` of the plan's problem file (None: analytic, unreadable or
+    /// smooth by omission).
+    fn base_pattern(&self) -> Option<String> {
+        let file = self.problem.file.as_ref()?;
+        let text = std::fs::read_to_string(self.base_dir.join(file)).ok()?;
+        let doc: toml::Table = toml::from_str(&text).ok()?;
+        doc.get("texture")?
+            .get("pattern")?
+            .as_str()
+            .map(str::to_string)
     }
 
     /// The analytic function, if the plan is analytic.
@@ -666,12 +743,15 @@ impl Plan {
                 format!("in [1, {MAX_REALIZATIONS}]"),
             ));
         }
+        if !CONFIRM_REFINEMENTS.contains(&o.confirm_refinement) {
+            return Err(CimtError::invalid(
+                "optimizer.confirm_refinement",
+                o.confirm_refinement,
+                "1, 2 or 4 (the confirmation grid over the search grid)",
+            ));
+        }
         let levels = space.pattern_levels().len();
-        let confirm = if o.confirm_fidelity != o.screen_fidelity {
-            o.confirm_top
-        } else {
-            0
-        };
+        let confirm = o.confirmation_calls();
         if o.budget < levels + confirm {
             return Err(CimtError::invalid(
                 "optimizer.budget",
@@ -756,6 +836,57 @@ upper = 2.0
         assert_eq!(p.optimizer.budget, 200);
         assert_eq!(p.linear_constraints()[0].name, "linear_1");
         assert_eq!(p.constraint_names(), vec!["linear_1".to_string()]);
+    }
+
+    /// The search fidelity follows the patterns when the plan does not set it: the strip
+    /// model for a pattern that varies across the face, the line model for profiles; the
+    /// confirmation defaults to the search's fidelity on twice its grid.
+    #[test]
+    fn search_fidelity_defaults_to_the_strip_for_two_dimensional_patterns() {
+        let with = |patterns: &str, extra: &str| {
+            let text = format!(
+                "[problem]\nanalytic = \"sphere\"\n[space]\npatterns = [{patterns}]\n\
+                 variables = [ {{ name = \"texture.depth\", lower = 1e-6, upper = 2e-6 }} ]\n\
+                 fixed = {{ {extra} }}\n[objectives]\nweights = {{ f = 1.0 }}\n"
+            );
+            Plan::from_toml_str(&text, Path::new("."))
+                .unwrap()
+                .optimizer
+        };
+        let dimples = with("\"dimples\"", "\"texture.density\" = 0.2");
+        assert_eq!(dimples.search_fidelity(), Fidelity::Strip);
+        assert_eq!(dimples.confirmation_fidelity(), Fidelity::Strip);
+        assert_eq!(
+            (dimples.confirm_level(), dimples.confirmation_calls()),
+            (1, 4)
+        );
+        assert_eq!(with("\"grooves\"", "").search_fidelity(), Fidelity::Line);
+        assert_eq!(
+            with("\"grooves\"", "\"texture.angle_deg\" = 30.0").search_fidelity(),
+            Fidelity::Strip
+        );
+        assert_eq!(
+            with("\"grooves\", \"chevrons\"", "").search_fidelity(),
+            Fidelity::Strip,
+            "one two-dimensional pattern decides"
+        );
+        let set = Plan::from_toml_str(
+            &format!("{GOOD}[optimizer]\nsearch_fidelity = \"strip\"\nconfirm_refinement = 1\n"),
+            Path::new("."),
+        )
+        .unwrap()
+        .optimizer;
+        assert_eq!(set.search_fidelity(), Fidelity::Strip);
+        assert_eq!(
+            set.confirmation_calls(),
+            0,
+            "same fidelity, same grid: nothing to confirm"
+        );
+        let e = err(&format!("{GOOD}[optimizer]\nconfirm_refinement = 3\n"));
+        assert!(
+            e.contains("optimizer.confirm_refinement") && e.contains("1, 2 or 4"),
+            "{e}"
+        );
     }
 
     #[test]

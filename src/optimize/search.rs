@@ -48,23 +48,50 @@ pub struct Best {
     pub margins: Vec<(String, f64)>,
     /// Fidelity of the evaluation.
     pub fidelity: Fidelity,
+    /// Grid level of the evaluation: the search grid refined `2^level` times (0: the search
+    /// grid; the confirmation's level when the best is confirmed).
+    pub level: i32,
+    /// Grid nodes along x of the evaluation (None: the evaluator has no grid).
+    pub nodes: Option<usize>,
     /// 1-based evaluation number in the history.
     pub evaluation: usize,
 }
 
-/// The confirmation of one screened leader at the confirm fidelity: reported whether it
-/// succeeded or not, never dropped.
+/// The confirmation of one leader of the search at the confirm fidelity on the refined grid,
+/// with the search's own error estimate for it: reported whether it succeeded or not, never
+/// dropped.
+///
+/// The error estimate is the change of the search's objective on half the search grid (one
+/// coarser grid: `|J(N) - J(N/2)|`, the Richardson estimate of a first-order scheme), plus
+/// twice its standard error over the texture realizations when there are several. A
+/// confirmation whose objective differs from the search's by more than that estimate shows
+/// that the search ranked designs with a model less accurate than it claimed.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Confirmation {
     /// The design.
     pub design: Design,
     /// Fidelity of the confirmation.
     pub fidelity: Fidelity,
-    /// Its weighted objective at the screening fidelity (the search's value).
+    /// Grid refinement of the confirmation over the search grid (`[optimizer]
+    /// confirm_refinement`).
+    pub refinement: usize,
+    /// Grid nodes along x of the confirmation (None: the evaluator has no grid).
+    pub nodes: Option<usize>,
+    /// Grid nodes along x of the search's evaluation.
+    pub nodes_search: Option<usize>,
+    /// Its weighted objective at the search fidelity on the search grid (the search's
+    /// value).
     pub objective_search: f64,
-    /// Its weighted objective at the confirm fidelity (None when the evaluation failed or
-    /// returned no finite objective).
+    /// The search's objective on half the search grid (None when that run failed).
+    pub objective_coarse: Option<f64>,
+    /// The search's error estimate of `objective_search` (see the type's documentation;
+    /// None without `objective_coarse`).
+    pub error_estimate: Option<f64>,
+    /// Its weighted objective at the confirm fidelity on the refined grid (None when the
+    /// evaluation failed or returned no finite objective).
     pub objective: Option<f64>,
+    /// `|objective - objective_search| <= error_estimate` (None when either is missing).
+    pub within_estimate: Option<bool>,
     /// The confirming model converged.
     pub converged: bool,
     /// The confirmed design is feasible (constraints met and converged).
@@ -110,8 +137,8 @@ pub struct OptimizeResult {
     pub surrogate: SurrogateStats,
     /// The objective weights of each scalarization searched.
     pub scalarizations: Vec<Vec<(String, f64)>>,
-    /// The confirmations of the screened leaders, best screened first (empty when the
-    /// confirm fidelity is the screening one).
+    /// The confirmations of the search's leaders, best searched first (empty when the plan
+    /// does not confirm).
     pub confirmations: Vec<Confirmation>,
 }
 
@@ -238,12 +265,9 @@ pub fn optimize(
     evaluator: &dyn Evaluator,
     observer: &mut dyn FnMut(&Record),
 ) -> Result<OptimizeResult> {
-    let confirm = if settings.confirm_fidelity != settings.screen_fidelity {
-        settings.confirm_top.min(settings.budget)
-    } else {
-        0
-    };
-    let search_budget = settings.budget - confirm;
+    let search_fidelity = settings.search_fidelity();
+    let confirm_calls = settings.confirmation_calls().min(settings.budget);
+    let search_budget = settings.budget - confirm_calls;
     let local_settings = LocalSettings {
         tolerance: settings.tolerance,
         surrogate: settings.surrogate,
@@ -259,14 +283,8 @@ pub fn optimize(
             ..scoring.clone()
         };
         let share = (search_budget - history.len()) / (weight_sets.len() - s);
-        let mut session = Session::new(
-            evaluator,
-            &sc,
-            share,
-            settings.screen_fidelity,
-            &mut *observer,
-        )
-        .with_offset(history.len());
+        let mut session = Session::new(evaluator, &sc, share, search_fidelity, &mut *observer)
+            .with_offset(history.len());
         let seed = settings.seed.wrapping_add(1000 * s as u64);
         patterns.extend(search_patterns(
             &mut session,
@@ -292,62 +310,25 @@ pub fn optimize(
                 .fold(None, |b: Option<f64>, v| Some(b.map_or(v, |b| b.min(v))));
         }
     }
-    // Confirmation of the leaders (distinct designs).
-    let mut confirmations = Vec::new();
-    if confirm > 0 {
-        let mut leaders: Vec<&Record> = history
-            .iter()
-            .filter(|r| r.score.feasible && r.fidelity == settings.screen_fidelity)
-            .collect();
-        leaders.sort_by(|a, b| {
-            a.score
-                .objective
-                .total_cmp(&b.score.objective)
-                .then(a.number.cmp(&b.number))
-        });
-        leaders.dedup_by(|a, b| a.design == b.design);
-        let picks: Vec<(Option<String>, Vec<f64>, f64)> = leaders
-            .iter()
-            .take(confirm)
-            .map(|r| (r.design.pattern.clone(), r.unit.clone(), r.score.objective))
-            .collect();
-        let mut session = Session::new(
-            evaluator,
+    let confirmations = if confirm_calls > 0 {
+        confirm_leaders(
             scoring,
-            confirm,
-            settings.confirm_fidelity,
-            &mut *observer,
+            settings,
+            evaluator,
+            observer,
+            &mut history,
+            confirm_calls,
         )
-        .with_offset(history.len());
-        let mut confirmed = Vec::new();
-        for (p, u, search) in picks {
-            let k = session.eval_at(p.as_deref(), &u, Phase::Confirm, settings.confirm_fidelity);
-            confirmed.push((k, search));
-        }
-        let records = session.history();
-        for (k, search) in confirmed {
-            // None: the confirmation budget ran out before this leader.
-            let Some(r) = k.map(|k| &records[k]) else {
-                continue;
-            };
-            confirmations.push(Confirmation {
-                design: r.design.clone(),
-                fidelity: r.fidelity,
-                objective_search: search,
-                objective: r.score.objective.is_finite().then_some(r.score.objective),
-                converged: r.evaluation.as_ref().is_some_and(|e| e.converged),
-                feasible: r.score.feasible,
-                error: r.error.clone(),
-                evaluation: r.number,
-            });
-        }
-        history.extend(session.into_history());
-    }
-    let pick = |fid: Fidelity| {
+    } else {
+        Vec::new()
+    };
+    let is_search = |r: &Record| r.fidelity == search_fidelity && r.level == 0;
+    let is_confirmation = |r: &Record| r.phase == Phase::Confirm;
+    let pick = |keep: &dyn Fn(&Record) -> bool| {
         history
             .iter()
             .enumerate()
-            .filter(|(_, r)| r.score.feasible && r.fidelity == fid)
+            .filter(|(_, r)| r.score.feasible && keep(r))
             .min_by(|a, b| {
                 a.1.score
                     .objective
@@ -356,10 +337,10 @@ pub fn optimize(
             })
             .map(|(k, _)| k)
     };
-    let best_k = if confirm > 0 {
-        pick(settings.confirm_fidelity).or_else(|| pick(settings.screen_fidelity))
+    let best_k = if confirm_calls > 0 {
+        pick(&is_confirmation).or_else(|| pick(&is_search))
     } else {
-        pick(settings.screen_fidelity)
+        pick(&is_search)
     };
     let best = best_k.map(|k| {
         let r = &history[k];
@@ -375,6 +356,8 @@ pub fn optimize(
             realizations: r.score.realizations,
             margins: r.score.margins.clone(),
             fidelity: r.fidelity,
+            level: r.level,
+            nodes: r.evaluation.as_ref().and_then(|e| e.nodes),
             evaluation: r.number,
         }
     });
@@ -386,9 +369,7 @@ pub fn optimize(
         .collect();
     let pareto = if scoring.mode == ObjectiveMode::Pareto {
         let cand: Vec<usize> = (0..history.len())
-            .filter(|&k| {
-                history[k].score.feasible && history[k].fidelity == settings.screen_fidelity
-            })
+            .filter(|&k| history[k].score.feasible && is_search(&history[k]))
             .collect();
         let pts: Vec<Vec<f64>> = cand
             .iter()
@@ -427,4 +408,108 @@ pub fn optimize(
         scalarizations: weight_sets,
         confirmations,
     })
+}
+
+/// Confirms the leaders of the search in `history` (its distinct feasible designs on the
+/// search grid, best first, as many as `calls / 2`): each is run at the confirm fidelity on
+/// the refined grid ([`Phase::Confirm`]) and at the search fidelity on half the search grid
+/// ([`Phase::Estimate`], the search's error estimate). The records join `history`; the
+/// confirmations are returned best searched first.
+fn confirm_leaders(
+    scoring: &Scoring,
+    settings: &OptimizerSection,
+    evaluator: &dyn Evaluator,
+    observer: &mut dyn FnMut(&Record),
+    history: &mut Vec<Record>,
+    calls: usize,
+) -> Vec<Confirmation> {
+    let search_fidelity = settings.search_fidelity();
+    let fidelity = settings.confirmation_fidelity();
+    let level = settings.confirm_level();
+    let mut leaders: Vec<&Record> = history
+        .iter()
+        .filter(|r| r.score.feasible && r.fidelity == search_fidelity && r.level == 0)
+        .collect();
+    leaders.sort_by(|a, b| {
+        a.score
+            .objective
+            .total_cmp(&b.score.objective)
+            .then(a.number.cmp(&b.number))
+    });
+    leaders.dedup_by(|a, b| a.design == b.design);
+    struct Pick {
+        pattern: Option<String>,
+        unit: Vec<f64>,
+        objective: f64,
+        std: Option<f64>,
+        nodes: Option<usize>,
+    }
+    let picks: Vec<Pick> = leaders
+        .iter()
+        .take(calls / 2)
+        .map(|r| Pick {
+            pattern: r.design.pattern.clone(),
+            unit: r.unit.clone(),
+            objective: r.score.objective,
+            std: r.score.objective_std,
+            nodes: r.evaluation.as_ref().and_then(|e| e.nodes),
+        })
+        .collect();
+    let mut session = Session::new(evaluator, scoring, calls, fidelity, &mut *observer)
+        .with_offset(history.len());
+    let mut made = Vec::new();
+    for p in picks {
+        let fine = session.eval_at(
+            p.pattern.as_deref(),
+            &p.unit,
+            Phase::Confirm,
+            fidelity,
+            level,
+        );
+        let coarse = session.eval_at(
+            p.pattern.as_deref(),
+            &p.unit,
+            Phase::Estimate,
+            search_fidelity,
+            -1,
+        );
+        made.push((p, fine, coarse));
+    }
+    let records = session.history();
+    let finite = |k: Option<usize>| {
+        k.map(|k| &records[k])
+            .map(|r| r.score.objective)
+            .filter(|v| v.is_finite())
+    };
+    let mut out = Vec::new();
+    for (p, fine, coarse) in made {
+        // None: the confirmation budget ran out before this leader.
+        let Some(r) = fine.map(|k| &records[k]) else {
+            continue;
+        };
+        let objective = finite(fine);
+        let objective_coarse = finite(coarse);
+        let error_estimate =
+            objective_coarse.map(|c| (p.objective - c).abs() + 2.0 * p.std.unwrap_or(0.0));
+        out.push(Confirmation {
+            design: r.design.clone(),
+            fidelity: r.fidelity,
+            refinement: settings.confirm_refinement,
+            nodes: r.evaluation.as_ref().and_then(|e| e.nodes),
+            nodes_search: p.nodes,
+            objective_search: p.objective,
+            objective_coarse,
+            error_estimate,
+            objective,
+            within_estimate: objective
+                .zip(error_estimate)
+                .map(|(v, e)| (v - p.objective).abs() <= e),
+            converged: r.evaluation.as_ref().is_some_and(|e| e.converged),
+            feasible: r.score.feasible,
+            error: r.error.clone(),
+            evaluation: r.number,
+        });
+    }
+    history.extend(session.into_history());
+    out
 }

@@ -22,8 +22,11 @@ pub enum Phase {
     Search,
     /// A quadratic-surrogate trust-region step.
     Surrogate,
-    /// Confirmation of a leader at the confirm fidelity.
+    /// Confirmation of a leader at the confirm fidelity on the refined grid.
     Confirm,
+    /// A leader at the search fidelity on half the search grid: the search's error
+    /// estimate.
+    Estimate,
 }
 
 impl Phase {
@@ -33,6 +36,7 @@ impl Phase {
             Phase::Search => "search",
             Phase::Surrogate => "surrogate",
             Phase::Confirm => "confirm",
+            Phase::Estimate => "estimate",
         }
     }
 }
@@ -46,6 +50,9 @@ pub struct Record {
     pub phase: Phase,
     /// Model fidelity.
     pub fidelity: Fidelity,
+    /// Grid level: the search grid refined `2^level` times (0: the search grid; see
+    /// [`Evaluator::evaluate_refined`]).
+    pub level: i32,
     /// The design.
     pub design: Design,
     /// Unit-cube coordinates of the design's active variables.
@@ -71,7 +78,7 @@ pub struct Session<'a> {
     pub fidelity: Fidelity,
     history: Vec<Record>,
     offset: usize,
-    cache: HashMap<(Option<String>, Vec<u64>, Fidelity), usize>,
+    cache: HashMap<(Option<String>, Vec<u64>, Fidelity, i32), usize>,
 }
 
 impl<'a> Session<'a> {
@@ -132,17 +139,19 @@ impl<'a> Session<'a> {
     /// fidelity: from the cache, or by one evaluator call; `None` when the limit is reached.
     pub fn eval(&mut self, pattern: Option<&str>, u: &[f64], phase: Phase) -> Option<f64> {
         let fidelity = self.fidelity;
-        self.eval_at(pattern, u, phase, fidelity)
+        self.eval_at(pattern, u, phase, fidelity, 0)
             .map(|k| self.history[k].score.cost)
     }
 
-    /// Like [`Session::eval`] with an explicit fidelity; returns the record's position.
+    /// Like [`Session::eval`] with an explicit fidelity and grid level (0: the search grid);
+    /// returns the record's position.
     pub fn eval_at(
         &mut self,
         pattern: Option<&str>,
         u: &[f64],
         phase: Phase,
         fidelity: Fidelity,
+        level: i32,
     ) -> Option<usize> {
         let design = self.scoring.space.design(pattern, u);
         let key = (
@@ -153,6 +162,7 @@ impl<'a> Session<'a> {
                 .map(|(_, v)| v.to_bits())
                 .collect::<Vec<u64>>(),
             fidelity,
+            level,
         );
         if let Some(&k) = self.cache.get(&key) {
             return Some(k);
@@ -161,26 +171,27 @@ impl<'a> Session<'a> {
             return None;
         }
         let unit = self.scoring.space.unit(&design);
-        let (evaluation, error, score) = match self.evaluator.evaluate(&design, fidelity) {
-            Ok(e) => {
-                let s = self.scoring.score(&design, &e);
-                (Some(e), None, s)
-            }
-            Err(err) => (
-                None,
-                Some(err.to_string()),
-                Score {
-                    objective: f64::INFINITY,
-                    margins: vec![],
-                    violation: f64::INFINITY,
-                    linear_violation: 0.0,
-                    cost: FAILED_COST,
-                    feasible: false,
-                    objective_std: None,
-                    realizations: 0,
-                },
-            ),
-        };
+        let (evaluation, error, score) =
+            match self.evaluator.evaluate_refined(&design, fidelity, level) {
+                Ok(e) => {
+                    let s = self.scoring.score(&design, &e);
+                    (Some(e), None, s)
+                }
+                Err(err) => (
+                    None,
+                    Some(err.to_string()),
+                    Score {
+                        objective: f64::INFINITY,
+                        margins: vec![],
+                        violation: f64::INFINITY,
+                        linear_violation: 0.0,
+                        cost: FAILED_COST,
+                        feasible: false,
+                        objective_std: None,
+                        realizations: 0,
+                    },
+                ),
+            };
         let score = if score.cost.is_finite() {
             score
         } else {
@@ -193,6 +204,7 @@ impl<'a> Session<'a> {
             number: self.offset + self.history.len() + 1,
             phase,
             fidelity,
+            level,
             design,
             unit,
             evaluation,
@@ -206,8 +218,8 @@ impl<'a> Session<'a> {
         Some(k)
     }
 
-    /// The record of `pattern` with the lowest search cost at the session fidelity (first on
-    /// ties).
+    /// The record of `pattern` with the lowest search cost at the session fidelity on the
+    /// search grid (first on ties).
     pub fn incumbent(&self, pattern: Option<&str>) -> Option<&Record> {
         let mut best: Option<&Record> = None;
         for r in self.records(pattern) {
@@ -218,12 +230,12 @@ impl<'a> Session<'a> {
         best
     }
 
-    /// The records of `pattern` at the session fidelity.
+    /// The records of `pattern` at the session fidelity on the search grid (level 0).
     pub fn records(&self, pattern: Option<&str>) -> impl Iterator<Item = &Record> {
         let fidelity = self.fidelity;
-        self.history
-            .iter()
-            .filter(move |r| r.design.pattern.as_deref() == pattern && r.fidelity == fidelity)
+        self.history.iter().filter(move |r| {
+            r.design.pattern.as_deref() == pattern && r.fidelity == fidelity && r.level == 0
+        })
     }
 
     /// Up to `n` evaluated points of `pattern` nearest `x` (unit coordinates) with their

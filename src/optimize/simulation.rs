@@ -50,6 +50,35 @@ impl SimulationEvaluator {
         self
     }
 
+    /// The problem a design is evaluated on at `fidelity` and grid `level`, and its grid nodes
+    /// along x: the plan's base problem with the design set ([`DesignSpace::problem`]),
+    /// `[solver] model` from the fidelity (`Strip`: the strip model, else the line model),
+    /// and the grid refined `2^level` times: [`refined_nodes`] along x and, for the strip
+    /// model, `[solver] ny` scaled alike (at least 2 rows). The optimizer's export draws the
+    /// best design's flanks from the same problem, so what is exported is what was scored.
+    pub fn problem_at(
+        &self,
+        design: &Design,
+        fidelity: Fidelity,
+        level: i32,
+    ) -> Result<(crate::problem::Problem, usize)> {
+        let mut problem = self.space.problem(&self.base, design)?;
+        problem.solver.model = match fidelity {
+            Fidelity::Strip => Model::Strip,
+            Fidelity::Line => Model::Line,
+        };
+        if level != 0 && problem.solver.model == Model::Strip {
+            let ny = problem.solver.ny;
+            problem.solver.ny = if level > 0 {
+                ny << level
+            } else {
+                (ny >> level.unsigned_abs()).max(2)
+            };
+        }
+        let nodes = refined_nodes(&problem, level);
+        Ok((problem, nodes))
+    }
+
     /// The realizations a design with texture `spec` is scored over: the set count, else
     /// [`DEFAULT_STOCHASTIC_REALIZATIONS`] for a stochastic pattern and 1 otherwise (a
     /// deterministic pattern is the same for every seed).
@@ -62,17 +91,31 @@ impl SimulationEvaluator {
     }
 }
 
-/// The figures of one coupled run of `problem` with the flank seeds `seed`, `seed + 1`.
+/// The grid nodes along x of `problem`'s runs refined `2^level` times: its own grid
+/// ([`LineTehlOptions::of`]) doubled per level, halved per negative level (at least 16).
+pub fn refined_nodes(problem: &crate::problem::Problem, level: i32) -> usize {
+    let nodes = LineTehlOptions::of(problem).nodes;
+    if level >= 0 {
+        nodes << level
+    } else {
+        (nodes >> level.unsigned_abs()).max(16)
+    }
+}
+
+/// The figures of one coupled run of `problem` on `nodes` grid nodes along x with the flank
+/// seeds `seed`, `seed + 1`.
 fn figures(
     problem: &crate::problem::Problem,
     pair: &GearPair,
     seed: u64,
+    nodes: usize,
     positions: Option<usize>,
 ) -> Result<(BTreeMap<String, f64>, bool)> {
     let r = simulate_problem(
         problem,
         LineTehlOptions {
             seed,
+            nodes,
             ..LineTehlOptions::of(problem)
         },
         positions,
@@ -104,25 +147,34 @@ fn figures(
 }
 
 impl Evaluator for SimulationEvaluator {
+    /// [`SimulationEvaluator::evaluate_refined`] on the problem's own grid (level 0).
+    fn evaluate(&self, design: &Design, fidelity: Fidelity) -> Result<Evaluation> {
+        self.evaluate_refined(design, fidelity, 0)
+    }
+
     /// One coupled run per texture realization (pinion seeds 1, 3, 5, ..., gear seed + 1, so
     /// that no two realizations share a flank); the objectives are the realizations' means
     /// (the scuffing safety their minimum: the worst realization decides a constraint), each
     /// realization's figures in `samples` when there are several.
-    fn evaluate(&self, design: &Design, fidelity: Fidelity) -> Result<Evaluation> {
+    ///
+    /// The problem and its grid are [`SimulationEvaluator::problem_at`]'s. The flanks are
+    /// drawn on the flank grid of that resolution: for a pattern without a period its
+    /// spacing follows the solver grid, so on another level a stochastic texture is another
+    /// realization of the same statistics.
+    fn evaluate_refined(
+        &self,
+        design: &Design,
+        fidelity: Fidelity,
+        level: i32,
+    ) -> Result<Evaluation> {
         let started = Instant::now();
-        let mut problem = self.space.problem(&self.base, design)?;
-        // The fidelity picks the TEHL model: the search runs the line model, the
-        // confirmation of the best designs the strip model.
-        problem.solver.model = match fidelity {
-            Fidelity::Strip => Model::Strip,
-            Fidelity::Line => Model::Line,
-        };
+        let (problem, nodes) = self.problem_at(design, fidelity, level)?;
         let pair = GearPair::new(problem.gear_pair_spec()?)?;
         let n = self.realizations_for(&problem.texture.spec);
         let mut samples = Vec::with_capacity(n);
         let mut converged = true;
         for k in 0..n {
-            let (f, c) = figures(&problem, &pair, 1 + 2 * k as u64, self.positions)?;
+            let (f, c) = figures(&problem, &pair, 1 + 2 * k as u64, nodes, self.positions)?;
             samples.push(f);
             converged &= c;
         }
@@ -141,6 +193,7 @@ impl Evaluator for SimulationEvaluator {
             samples: if n > 1 { samples } else { Vec::new() },
             converged,
             seconds: started.elapsed().as_secs_f64(),
+            nodes: Some(nodes),
             ..Evaluation::default()
         })
     }

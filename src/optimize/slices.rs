@@ -111,7 +111,9 @@ pub fn slices(
     let mut recs: Vec<(f64, Vec<f64>, f64)> = result
         .history
         .iter()
-        .filter(|r| r.design.pattern.as_deref() == pattern && r.fidelity == fidelity)
+        .filter(|r| {
+            r.design.pattern.as_deref() == pattern && r.fidelity == fidelity && r.level == 0
+        })
         .filter(|r| r.evaluation.is_some() && r.score.objective.is_finite())
         .map(|r| (dist(&r.unit, &x0), r.unit.clone(), r.score.objective))
         .collect();

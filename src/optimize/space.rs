@@ -226,6 +226,30 @@ impl DesignSpace {
         }
     }
 
+    /// True when `pattern` varies across the face (along y), so that a line model, which
+    /// sees one profile through the contact centre extruded across the face, mistakes it for
+    /// something else (a row of dimples for grooves): dimples, elliptic dimples, chevrons,
+    /// the two-dimensional random fields (`fractal-wm`, `self-affine`), the Sierpinski
+    /// carpet, and grooves inclined to the rolling direction (a fixed `texture.angle_deg`
+    /// other than 0, or the angle a variable). Profiles (random, sine, semi-ellipse),
+    /// grooves across the rolling direction and a smooth flank do not.
+    pub fn varies_across_face(&self, pattern: &str) -> bool {
+        match pattern {
+            "dimples" | "elliptic-dimples" | "chevrons" | "fractal-wm" | "self-affine"
+            | "sierpinski" => true,
+            "grooves" => {
+                let angle_variable = self.variables.iter().any(|v| v.name == "texture.angle_deg");
+                let fixed_angle = self
+                    .fixed
+                    .get("texture.angle_deg")
+                    .or_else(|| self.fixed.get("texture").and_then(|t| t.get("angle_deg")))
+                    .and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)));
+                angle_variable || fixed_angle.is_some_and(|a| a != 0.0)
+            }
+            _ => false,
+        }
+    }
+
     /// Indices of the variables that apply to `pattern`.
     pub fn active(&self, pattern: Option<&str>) -> Vec<usize> {
         (0..self.variables.len())

@@ -96,6 +96,9 @@ pub struct BestReport {
     pub constraint_margins: Option<BTreeMap<String, f64>>,
     /// Fidelity of its evaluation.
     pub fidelity: Option<&'static str>,
+    /// Grid nodes along x of its evaluation (the confirmation's refined grid when it was
+    /// confirmed; null for an evaluator without a grid).
+    pub nodes: Option<usize>,
     /// Its 1-based evaluation number in `history.csv`.
     pub best_evaluation: Option<usize>,
     /// Per-pattern summaries.
@@ -180,12 +183,14 @@ pub fn run_optimize(
     let slices = crate::optimize::slices::slices(
         &result,
         &scoring,
-        plan.optimizer.screen_fidelity,
+        plan.optimizer.search_fidelity(),
         SLICE_POINTS,
     );
     let slice_plots = write_slice_plots(output, &slices)?;
     let texture_flanks = match (&result.best, &base) {
-        (Some(b), Some(base)) => export_best_texture(output, plan, base, &b.design, b.fidelity)?,
+        (Some(b), Some(base)) => {
+            export_best_texture(output, plan, base, &b.design, b.fidelity, b.level)?
+        }
         _ => vec![],
     };
     let texture_maps: Vec<String> = texture_flanks
@@ -200,7 +205,7 @@ pub fn run_optimize(
             .find(|c| c.design == b.design)
             .cloned()
     });
-    let warnings = confirmation_warnings(&result, plan.optimizer.screen_fidelity);
+    let warnings = confirmation_warnings(&result, plan.optimizer.search_fidelity());
     let report = BestReport {
         plan: plan_path.display().to_string(),
         method: plan.optimizer.method,
@@ -219,6 +224,7 @@ pub fn run_optimize(
         objectives: b.map(|b| b.objectives.clone()),
         constraint_margins: b.map(|b| b.margins.iter().cloned().collect()),
         fidelity: b.map(|b| b.fidelity.name()),
+        nodes: b.and_then(|b| b.nodes),
         best_evaluation: b.map(|b| b.evaluation),
         patterns: result.patterns.clone(),
         surrogate: result.surrogate,
@@ -245,16 +251,12 @@ pub fn run_optimize(
     })
 }
 
-/// Relative change of a confirmed objective from the search's above which `best.json` warns:
-/// the tolerance of a resolved result (2 %), since the screening model's own error is not
-/// estimated per evaluation.
-pub const CONFIRMATION_TOLERANCE: f64 = 0.02;
-
-/// The warnings of the confirmations of `result` (screened at `screen`): each failed or
-/// unconverged confirmation, a best design left at the screening fidelity although leaders
-/// were confirmed, and a confirmed best whose objective moved by more than
-/// [`CONFIRMATION_TOLERANCE`] from the search's.
-fn confirmation_warnings(result: &OptimizeResult, screen: Fidelity) -> Vec<String> {
+/// The warnings of the confirmations of `result` (searched at `search`): each failed or
+/// unconverged confirmation and each missing error estimate; a best design left at the
+/// search's evaluation although leaders were confirmed; the search's runner-up promoted by
+/// the confirmation; and a confirmed best whose objective moved from the search's by more
+/// than the search's own error estimate (see [`Confirmation`]).
+fn confirmation_warnings(result: &OptimizeResult, search: Fidelity) -> Vec<String> {
     let mut out = Vec::new();
     for c in &result.confirmations {
         if let Some(e) = &c.error {
@@ -272,34 +274,73 @@ fn confirmation_warnings(result: &OptimizeResult, screen: Fidelity) -> Vec<Strin
                 c.objective.map_or("(none)".into(), |v| format!("{v:.6e}"))
             ));
         }
+        if c.error_estimate.is_none() {
+            out.push(format!(
+                "the search's error estimate of the design of evaluation {} failed (its run on \
+                 half the search grid gave no objective): its confirmation cannot be judged",
+                c.evaluation
+            ));
+        }
     }
     let Some(b) = &result.best else {
         return out;
     };
-    if !result.confirmations.is_empty() && b.fidelity == screen {
+    let Some(first) = result.confirmations.first() else {
+        return out;
+    };
+    let Some(c) = result
+        .confirmations
+        .iter()
+        .find(|c| c.evaluation == b.evaluation)
+    else {
         out.push(format!(
-            "no leader was confirmed feasible at {}: best.json reports the best design at the \
-             screening fidelity ({}) instead",
-            result.confirmations[0].fidelity.name(),
-            screen.name()
+            "no leader was confirmed feasible at {} on the {}x grid: best.json reports the \
+             search's best design ({}, search grid) instead",
+            first.fidelity.name(),
+            first.refinement,
+            search.name()
+        ));
+        return out;
+    };
+    if c.design != first.design {
+        out.push(format!(
+            "the confirmation promoted a runner-up of the search: the search's best \
+             ({:.6e}) confirmed at {}, this design ({:.6e} in the search) at {}",
+            first.objective_search,
+            first
+                .objective
+                .map_or("(none)".into(), |v| format!("{v:.6e}")),
+            c.objective_search,
+            c.objective.map_or("(none)".into(), |v| format!("{v:.6e}")),
         ));
     }
-    if let Some(c) = result.confirmations.iter().find(|c| c.design == b.design)
-        && let Some(v) = c.objective
+    if let Some(e) = c.error_estimate
+        && e > crate::run::resolution::RESOLVED_TOLERANCE * c.objective_search.abs()
     {
-        let change = (v - c.objective_search).abs() / v.abs().max(f64::MIN_POSITIVE);
-        if change > CONFIRMATION_TOLERANCE {
-            out.push(format!(
-                "the best design's objective moved by {:.1} % from the search ({:.6e}, {}) to \
-                 the confirmation ({v:.6e}, {}): the search ranked designs with a model that \
-                 is {:.1} % off here",
-                100.0 * change,
-                c.objective_search,
-                screen.name(),
-                c.fidelity.name(),
-                100.0 * change
-            ));
-        }
+        out.push(format!(
+            "the search's error estimate of the best design is {:.1} % of its objective \
+             ({e:.3e} of {:.6e}, from half the search grid), above the {:.0} % of a resolved \
+             result: the search's grid does not resolve the designs it ranks",
+            100.0 * e / c.objective_search.abs().max(f64::MIN_POSITIVE),
+            c.objective_search,
+            100.0 * crate::run::resolution::RESOLVED_TOLERANCE,
+        ));
+    }
+    if let (Some(v), Some(e)) = (c.objective, c.error_estimate)
+        && (v - c.objective_search).abs() > e
+    {
+        let grid = c.nodes.map_or(String::new(), |n| {
+            format!(", {n} nodes: {}x the search's grid", c.refinement)
+        });
+        out.push(format!(
+            "the best design's objective moved by {:.3e} from the search ({:.6e}, {}) to the \
+             confirmation ({v:.6e}, {}{grid}), more than the search's own error estimate \
+             {e:.3e}: the search ranked designs with a model less accurate than it claimed",
+            (v - c.objective_search).abs(),
+            c.objective_search,
+            search.name(),
+            c.fidelity.name(),
+        ));
     }
     out
 }
@@ -330,8 +371,9 @@ pub struct FlankExport {
 
 /// Writes the best design's texture into `dir` as `{stem}.{npy,csv,png,x3p}` with sidecars.
 /// For a problem-file plan the exported maps are the flanks the evaluation scored: the
-/// contact model of `fidelity` built for the design draws each textured flank on its flank
-/// grid with its seed (pinion 1, gear 2), and exactly those heights are written, one file set
+/// contact model of `fidelity` built for the design on grid `level` (the problem of
+/// [`SimulationEvaluator::problem_at`]) draws each textured flank on its flank grid with its
+/// seed (pinion 1, gear 2), and exactly those heights are written, one file set
 /// per textured flank. An analytic plan's texture base scores no flank: its map is drawn with
 /// the plan's optimizer seed on [`super::export::export_grid`]. Returns the flanks written
 /// (none for a smooth best design).
@@ -341,9 +383,11 @@ pub fn export_best_texture(
     base_path: &Path,
     design: &Design,
     fidelity: Fidelity,
+    level: i32,
 ) -> Result<Vec<FlankExport>> {
     let base = base_document(base_path)?;
-    let mut problem = plan.design_space().problem(&base, design)?;
+    let evaluator = SimulationEvaluator::new(plan.design_space(), base, None);
+    let (problem, nodes) = evaluator.problem_at(design, fidelity, level)?;
     let spec = problem.texture.spec.clone();
     let maps: Vec<(&'static str, u64, crate::texture::Surface)> = if plan.analytic().is_some() {
         let seed = plan.optimizer.seed;
@@ -352,13 +396,12 @@ pub fn export_best_texture(
             None => vec![],
         }
     } else {
-        problem.solver.model = match fidelity {
-            Fidelity::Strip => crate::problem::Model::Strip,
-            Fidelity::Line => crate::problem::Model::Line,
-        };
         let tehl = crate::coupled::ProblemTehl::new(
             &problem,
-            crate::coupled::LineTehlOptions::of(&problem),
+            crate::coupled::LineTehlOptions {
+                nodes,
+                ..crate::coupled::LineTehlOptions::of(&problem)
+            },
         )?;
         tehl.flank_surfaces(&problem)?
             .into_iter()
@@ -429,6 +472,7 @@ weights = { f = 1.0 }
             &plan.texture_base().unwrap(),
             &design,
             Fidelity::Line,
+            0,
         )
         .unwrap();
         assert_eq!(flanks.len(), 1);

@@ -1,5 +1,5 @@
-//! `history.csv` of `cimt optimize`: one row per evaluation (number, phase, fidelity, the
-//! design and result columns, objective, cost, feasible, converged, seconds, error), written
+//! `history.csv` of `cimt optimize`: one row per evaluation (number, phase, fidelity, grid
+//! refinement over the search grid, grid nodes along x, the design and result columns, objective, cost, feasible, converged, seconds, error), written
 //! and flushed as each evaluation is made, so a killed run keeps its history.
 
 use std::fs::File;
@@ -26,7 +26,13 @@ impl HistoryCsv {
     pub fn create(path: &Path, columns: ResultColumns) -> Result<Self> {
         let fail = |e| csv_error(path, e);
         let mut writer = csv::Writer::from_path(path).map_err(fail)?;
-        let mut header = vec!["evaluation".to_string(), "phase".into(), "fidelity".into()];
+        let mut header = vec![
+            "evaluation".to_string(),
+            "phase".into(),
+            "fidelity".into(),
+            "refinement".into(),
+            "nodes".into(),
+        ];
         header.extend(columns.header());
         header.extend(
             [
@@ -57,6 +63,12 @@ impl HistoryCsv {
             r.number.to_string(),
             r.phase.name().to_string(),
             r.fidelity.name().to_string(),
+            crate::optimize::evaluator::refinement_factor(r.level).to_string(),
+            r.evaluation
+                .as_ref()
+                .and_then(|e| e.nodes)
+                .map(|n| n.to_string())
+                .unwrap_or_default(),
         ];
         row.extend(
             self.columns
