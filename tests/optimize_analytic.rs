@@ -600,3 +600,84 @@ fn confirmation_at_refinement_promotes_the_runner_up_that_wins() {
         r.evaluations()
     );
 }
+
+/// A sphere `f = (x0 - 0.3)^2` scored over three "realizations" whose values carry a rough
+/// noise of amplitude `NOISE` (a different one per realization, varying on a scale of 1e-5 in
+/// x0, as a new texture realization does): the objective is their mean. With `samples` off
+/// the evaluator reports the same means without the realizations, so the search cannot see
+/// the noise.
+struct NoisySphere {
+    inner: cimt::optimize::evaluator::AnalyticEvaluator,
+    samples: bool,
+}
+
+const NOISE: f64 = 1e-3;
+
+impl cimt::optimize::Evaluator for NoisySphere {
+    fn evaluate(
+        &self,
+        design: &cimt::optimize::Design,
+        fidelity: cimt::optimize::Fidelity,
+    ) -> cimt::error::Result<cimt::optimize::evaluator::Evaluation> {
+        let mut e = self
+            .inner
+            .evaluate(design, cimt::optimize::Fidelity::Strip)?;
+        let _ = fidelity;
+        let x = design.value("x0").unwrap();
+        let f = self.inner.value(design);
+        let samples: Vec<std::collections::BTreeMap<String, f64>> = (0..3)
+            .map(|k| {
+                let v = f + NOISE * (1.0e5 * x + 2.1 * k as f64).sin();
+                std::collections::BTreeMap::from([("f".to_string(), v)])
+            })
+            .collect();
+        let mean = samples.iter().map(|s| s["f"]).sum::<f64>() / 3.0;
+        e.objectives.insert("f".into(), mean);
+        e.samples = if self.samples { samples } else { Vec::new() };
+        Ok(e)
+    }
+}
+
+/// The search stops refining differences smaller than the realization noise: with the
+/// realizations visible it spends fewer evaluations than the same search blind to them, and
+/// still ends within the noise of the optimum (`f <= 2 NOISE`, since the mean noise is
+/// at most `NOISE` in size).
+#[test]
+fn search_stops_at_the_realization_noise() {
+    let p = plan(
+        r#"
+[problem]
+analytic = "sphere"
+center = { x0 = 0.3 }
+[space]
+variables = [ { name = "x0", lower = 0.0, upper = 1.0 } ]
+[objectives]
+weights = { f = 1.0 }
+[optimizer]
+budget = 400
+confirm_top = 0
+"#,
+    );
+    let scoring = Scoring::from_plan(&p);
+    let search = |samples: bool| {
+        let eval = NoisySphere {
+            inner: p.analytic_evaluator().unwrap(),
+            samples,
+        };
+        optimize(&scoring, &p.optimizer, &eval, &mut |_| {}).unwrap()
+    };
+    let (aware, blind) = (search(true), search(false));
+    let x = value(&aware, "x0");
+    assert!((x - 0.3).powi(2) <= 2.0 * NOISE, "x0 = {x}");
+    assert!(
+        aware.evaluations() < blind.evaluations(),
+        "noise-aware {} vs blind {} evaluations",
+        aware.evaluations(),
+        blind.evaluations()
+    );
+    eprintln!(
+        "noise-aware {} evaluations (x0 = {x}), blind {}",
+        aware.evaluations(),
+        blind.evaluations()
+    );
+}

@@ -13,6 +13,13 @@
 //! a rejected one). The next simplex size is the distance moved in the round (in
 //! `[sqrt(tolerance), 0.25]`), or a quarter of the size after a round without improvement.
 //! The search has converged when the size falls below `sqrt(tolerance)`.
+//!
+//! Noise: when designs are scored over several texture realizations (the same seeds for
+//! every design), a round's improvement counts only if it exceeds [`NOISE_FACTOR`] standard
+//! errors of the paired difference between the old and the new incumbent; otherwise the
+//! search has converged to the noise and stops (a smaller simplex would only compare designs
+//! whose differences are smaller still), instead of refining differences smaller than the
+//! realization noise.
 
 use std::cell::RefCell;
 
@@ -34,6 +41,11 @@ pub const NM_ITERATIONS_PER_DIMENSION: u64 = 5;
 
 /// Rounds of restarted Nelder–Mead at most.
 pub const MAX_ROUNDS: usize = 200;
+
+/// An improvement of a round counts only if it exceeds this many standard errors of the
+/// difference between the old and the new incumbent over their paired texture realizations
+/// ([`crate::optimize::score::Scoring::difference_std`]; two: about 95 % confidence).
+pub const NOISE_FACTOR: f64 = 2.0;
 
 pub(crate) const BUDGET_EXHAUSTED: &str = "evaluation budget exhausted";
 
@@ -263,9 +275,11 @@ pub fn local_search(
         return Ok(false);
     }
     for _ in 0..MAX_ROUNDS {
-        let before = session
+        let (before, before_eval) = session
             .incumbent(pattern)
-            .map_or(f64::INFINITY, |r| r.score.cost);
+            .map_or((f64::INFINITY, None), |r| {
+                (r.score.cost, r.evaluation.clone())
+            });
         if !nelder_mead(session, pattern, &x, size, settings.tolerance)? {
             return Ok(false);
         }
@@ -294,8 +308,23 @@ pub fn local_search(
         let inc = session.incumbent(pattern).expect("evaluated above");
         let after = inc.score.cost;
         let moved = dist(&inc.unit, &x);
+        // The realization noise of the difference between the old and the new incumbent:
+        // the search does not refine differences it cannot tell from the texture's luck.
+        let noise = match (before_eval.as_ref(), inc.evaluation.as_ref()) {
+            (Some(b), Some(a)) => session
+                .scoring()
+                .difference_std(a, b)
+                .map_or(0.0, |se| NOISE_FACTOR * se),
+            _ => 0.0,
+        };
         x = inc.unit.clone();
-        if before - after > settings.tolerance * (1.0 + after.abs()) {
+        let gain = before - after;
+        if noise > 0.0 && gain <= noise {
+            // Noise-limited: a smaller simplex would only compare designs whose difference
+            // the realizations cannot resolve either.
+            return Ok(true);
+        }
+        if gain > settings.tolerance * (1.0 + after.abs()) {
             size = (0.5 * moved).clamp(min_size, size);
         } else if stationary {
             return Ok(true);

@@ -143,6 +143,27 @@ impl Scoring {
         Some((var / n as f64).sqrt())
     }
 
+    /// The standard error of the difference of the weighted objectives of `a` and `b` over
+    /// their paired texture realizations (the same seeds for every design: common random
+    /// numbers): the sample standard deviation of `J(a_k) - J(b_k)` over sqrt(n). None
+    /// unless both were scored over the same number (>= 2) of realizations.
+    pub fn difference_std(&self, a: &Evaluation, b: &Evaluation) -> Option<f64> {
+        let n = a.samples.len();
+        if n < 2 || b.samples.len() != n {
+            return None;
+        }
+        let d: Vec<f64> = a
+            .samples
+            .iter()
+            .zip(&b.samples)
+            .map(|(x, y)| self.weighted(x) - self.weighted(y))
+            .collect();
+        let mean = d.iter().sum::<f64>() / n as f64;
+        let var = d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
+        let se = (var / n as f64).sqrt();
+        se.is_finite().then_some(se)
+    }
+
     /// Scores an evaluation of `design`.
     pub fn score(&self, design: &Design, e: &Evaluation) -> Score {
         let objective = self.objective(e);
@@ -215,6 +236,31 @@ pub fn pareto_front(points: &[Vec<f64>]) -> Vec<usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The paired standard error by hand: differences 0.5, 1, 1 have mean 5/6, sample
+    /// variance 1/12 and standard error sqrt(1/36) = 1/6.
+    #[test]
+    fn difference_std_is_the_standard_error_of_the_paired_differences() {
+        let scoring = Scoring {
+            space: DesignSpace::default(),
+            weights: vec![("f".into(), 1.0)],
+            mode: ObjectiveMode::Weighted,
+            linear: vec![],
+            min_scuffing_safety: None,
+        };
+        let eval = |v: &[f64]| Evaluation {
+            samples: v
+                .iter()
+                .map(|x| BTreeMap::from([("f".to_string(), *x)]))
+                .collect(),
+            ..Evaluation::default()
+        };
+        let (a, b) = (eval(&[1.0, 2.0, 4.0]), eval(&[0.5, 1.0, 3.0]));
+        let se = scoring.difference_std(&a, &b).unwrap();
+        assert!((se - 1.0 / 6.0).abs() < 1e-15, "{se}");
+        assert_eq!(scoring.difference_std(&a, &eval(&[1.0, 2.0])), None);
+        assert_eq!(scoring.difference_std(&eval(&[1.0]), &eval(&[2.0])), None);
+    }
 
     #[test]
     fn pareto_front_matches_a_brute_force_definition() {
