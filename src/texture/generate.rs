@@ -94,24 +94,57 @@ fn angle_ok(field: &str, v: f64) -> Result<()> {
     }
 }
 
+/// The affine map `h = factor (raw - mean)` (m) the generator applies to a pattern's raw
+/// heights to reach its `rq` ([`TextureSpec::height_scale`]): `mean` is the raw map's mean
+/// and `factor = rq / rms` with `rms` the RMS of the raw map about its mean. Without `rq` it
+/// is the identity (`mean = 0`, `factor = 1`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HeightScale {
+    /// Mean of the raw map, m.
+    pub mean: f64,
+    /// Scale factor, dimensionless.
+    pub factor: f64,
+}
+
+impl HeightScale {
+    /// No scaling.
+    pub const IDENTITY: HeightScale = HeightScale {
+        mean: 0.0,
+        factor: 1.0,
+    };
+
+    /// The scale of the raw heights `h` to RMS `rq` (m) about their mean.
+    ///
+    /// Errors: [`CimtError::InvalidParameter`] on `rq` when `h` is flat (no RMS to scale).
+    fn to_rq(h: &[f64], rq: f64) -> Result<Self> {
+        let n = h.len() as f64;
+        let mean = h.iter().sum::<f64>() / n;
+        let rms = (h.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / n).sqrt();
+        if !(rms.is_finite() && rms > 0.0) {
+            return Err(CimtError::invalid(
+                "rq",
+                rq,
+                "cannot be reached: the generated map is flat on this grid (enlarge the map or refine it)",
+            ));
+        }
+        Ok(HeightScale {
+            mean,
+            factor: rq / rms,
+        })
+    }
+
+    /// The scaled height of the raw height `raw`, m.
+    #[inline]
+    pub fn apply(&self, raw: f64) -> f64 {
+        (raw - self.mean) * self.factor
+    }
+}
+
 /// Shifts `h` to zero mean and scales it to RMS `rq`.
-pub(crate) fn scale_to_rq(h: &mut [f64], rq: f64) -> Result<()> {
-    let n = h.len() as f64;
-    let mean = h.iter().sum::<f64>() / n;
+fn scale_to_rq(h: &mut [f64], rq: f64) -> Result<()> {
+    let scale = HeightScale::to_rq(h, rq)?;
     for v in h.iter_mut() {
-        *v -= mean;
-    }
-    let rms = (h.iter().map(|v| v * v).sum::<f64>() / n).sqrt();
-    if !(rms.is_finite() && rms > 0.0) {
-        return Err(CimtError::invalid(
-            "rq",
-            rq,
-            "cannot be reached: the generated map is flat on this grid (enlarge the map or refine it)",
-        ));
-    }
-    let f = rq / rms;
-    for v in h.iter_mut() {
-        *v *= f;
+        *v = scale.apply(*v);
     }
     Ok(())
 }
@@ -381,8 +414,44 @@ impl TextureSpec {
     /// [`TextureSpec::validate`] first. See the module documentation for the conventions.
     pub fn generate(&self, nx: usize, ny: usize, dx: f64, dy: f64, seed: u64) -> Result<Surface> {
         self.validate(nx, ny, dx, dy)?;
+        let (mut heights, rq) = self.raw_heights(nx, ny, dx, dy, seed);
+        if let Some(rq) = rq {
+            scale_to_rq(&mut heights, rq)?;
+        }
+        Surface::new(nx, ny, dx, dy, heights)
+    }
+
+    /// The scaling [`TextureSpec::generate`] applies to this pattern's raw heights on the
+    /// same grid and seed to reach its `rq` ([`HeightScale::IDENTITY`] without `rq`): a
+    /// parametric pattern's features of depth `depth` are `factor depth` deep below a plateau
+    /// at `apply(0) = -mean factor` in the generated map. Calls [`TextureSpec::validate`].
+    pub fn height_scale(
+        &self,
+        nx: usize,
+        ny: usize,
+        dx: f64,
+        dy: f64,
+        seed: u64,
+    ) -> Result<HeightScale> {
+        self.validate(nx, ny, dx, dy)?;
+        match self.raw_heights(nx, ny, dx, dy, seed) {
+            (h, Some(rq)) => HeightScale::to_rq(&h, rq),
+            (_, None) => Ok(HeightScale::IDENTITY),
+        }
+    }
+
+    /// The pattern's heights before any `rq` scaling, row-major `(ny, nx)`, m, and the `rq`
+    /// to scale them to. The grid must be validated.
+    fn raw_heights(
+        &self,
+        nx: usize,
+        ny: usize,
+        dx: f64,
+        dy: f64,
+        seed: u64,
+    ) -> (Vec<f64>, Option<f64>) {
         let step = if ny > 1 { dx.max(dy) } else { dx };
-        let (heights, rq) = match *self {
+        match *self {
             TextureSpec::Smooth => (vec![0.0; nx * ny], None),
             TextureSpec::Random { rq, wavelength } => (
                 profiles::extrude(&profiles::random_profile(nx, dx, wavelength, seed), ny),
@@ -516,12 +585,7 @@ impl TextureSpec {
             TextureSpec::Sierpinski { level, depth, rq } => {
                 (fractal::sierpinski_map(nx, ny, level, depth), rq)
             }
-        };
-        let mut heights = heights;
-        if let Some(rq) = rq {
-            scale_to_rq(&mut heights, rq)?;
         }
-        Surface::new(nx, ny, dx, dy, heights)
     }
 }
 

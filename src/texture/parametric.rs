@@ -84,6 +84,90 @@ impl Dimple {
     }
 }
 
+/// A dimple lattice (module doc): the site `(r, c)` (row `r`, column `c`, any integers) has
+/// its centre at `x = (c + s_r) a`, `y = r b`, with `a` the spacing, `b` the row pitch (`a`
+/// square, `a sqrt(3) / 2` hexagonal) and `s_r = 1/2`, or `1` on the odd rows of the
+/// hexagonal lattice. The dimple maps of [`crate::texture::TextureSpec::generate`] sample the
+/// dimples at these centres and [`crate::texture::layout`] lists them, so the two cannot
+/// disagree.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Lattice {
+    /// Spacing a (nearest-neighbour centre distance), m.
+    spacing: f64,
+    /// Row pitch along y, m.
+    row: f64,
+    /// True for the hexagonal lattice (odd rows shifted by a / 2).
+    stagger: bool,
+}
+
+impl Lattice {
+    /// The lattice of spacing `spacing` (m, e.g. [`dimple_lattice_spacing`]) on `layout`.
+    pub fn new(spacing: f64, layout: Layout) -> Self {
+        let (row, stagger) = match layout {
+            Layout::Square => (spacing, false),
+            Layout::Hexagonal => (spacing * 3f64.sqrt() / 2.0, true),
+        };
+        Lattice {
+            spacing,
+            row,
+            stagger,
+        }
+    }
+
+    /// The x offset of row `r` in units of the spacing: 1/2, or 1 on odd hexagonal rows.
+    #[inline]
+    fn shift(&self, r: i64) -> f64 {
+        if self.stagger && r.rem_euclid(2) == 1 {
+            1.0
+        } else {
+            0.5
+        }
+    }
+
+    /// Centre `(x, y)` of site `(r, c)`, m.
+    #[inline]
+    pub fn centre(&self, r: i64, c: i64) -> (f64, f64) {
+        (
+            (c as f64 + self.shift(r)) * self.spacing,
+            r as f64 * self.row,
+        )
+    }
+
+    /// The row whose centres lie nearest to `y` (m).
+    #[inline]
+    fn nearest_row(&self, y: f64) -> i64 {
+        (y / self.row).round() as i64
+    }
+
+    /// The column of row `r` whose centre lies nearest to `x` (m).
+    #[inline]
+    fn nearest_column(&self, x: f64, r: i64) -> i64 {
+        (x / self.spacing - self.shift(r)).round() as i64
+    }
+
+    /// Upper bound on the number of centres in `[x0, x1] x [y0, y1]` (m), as a float so that
+    /// it cannot overflow: `(rows + 3) (columns + 3)`.
+    pub fn count_bound(&self, (x0, x1): (f64, f64), (y0, y1): (f64, f64)) -> f64 {
+        ((y1 - y0) / self.row + 3.0) * ((x1 - x0) / self.spacing + 3.0)
+    }
+
+    /// Every centre `(x, y)` (m) in the closed rectangle `[x0, x1] x [y0, y1]`, by rows of
+    /// increasing y, each by increasing x. Check [`Lattice::count_bound`] first: the
+    /// rectangle must hold a bounded number of sites.
+    pub fn centres_in(&self, (x0, x1): (f64, f64), (y0, y1): (f64, f64)) -> Vec<(f64, f64)> {
+        let mut out = Vec::new();
+        for r in self.nearest_row(y0) - 1..=self.nearest_row(y1) + 1 {
+            for c in self.nearest_column(x0, r) - 1..=self.nearest_column(x1, r) + 1 {
+                let (x, y) = self.centre(r, c);
+                if (x0..=x1).contains(&x) && (y0..=y1).contains(&y) {
+                    out.push((x, y));
+                }
+            }
+        }
+        out
+    }
+}
+
 /// A dimple lattice sampled on the grid, heights `<= 0`, row-major `(ny, nx)`.
 pub(crate) fn dimple_map(
     nx: usize,
@@ -94,29 +178,19 @@ pub(crate) fn dimple_map(
     spacing: f64,
     layout: Layout,
 ) -> Vec<f64> {
-    let a = spacing;
-    let (row, stagger) = match layout {
-        Layout::Square => (a, false),
-        Layout::Hexagonal => (a * 3f64.sqrt() / 2.0, true),
-    };
+    let lattice = Lattice::new(spacing, layout);
     let rot = dimple.angle.sin_cos();
     let mut out = vec![0.0; nx * ny];
     for j in 0..ny {
         let y = j as f64 * dy;
-        let r0 = (y / row).round() as i64;
+        let r0 = lattice.nearest_row(y);
         for i in 0..nx {
             let x = i as f64 * dx;
             let mut z = 0.0f64;
             for r in r0 - 1..=r0 + 1 {
-                let shift = if stagger && r.rem_euclid(2) == 1 {
-                    1.0
-                } else {
-                    0.5
-                };
-                let cy = r as f64 * row;
-                let c0 = (x / a - shift).round() as i64;
+                let c0 = lattice.nearest_column(x, r);
                 for c in c0 - 1..=c0 + 1 {
-                    let cx = (c as f64 + shift) * a;
+                    let (cx, cy) = lattice.centre(r, c);
                     if let Some(h) = dimple.height(x - cx, y - cy, rot) {
                         z = z.min(h);
                     }
@@ -141,17 +215,41 @@ pub(crate) struct Groove {
     pub angle: f64,
 }
 
+impl Groove {
+    /// Centreline `k` (any integer) of the grooves, m: `u_k = (k + 1/2) p`, with `u` the
+    /// coordinate across straight grooves ([`groove_map`]) or the arm offset of chevrons
+    /// ([`chevron_map`]).
+    #[inline]
+    pub(crate) fn centreline(&self, k: i64) -> f64 {
+        (k as f64 + 0.5) * self.pitch
+    }
+}
+
+/// The coordinate across straight grooves at `(x, y)` (m), `u = x cos(angle) - y sin(angle)`,
+/// with `(sn, cs)` the sine and cosine of the groove angle.
+#[inline]
+pub(crate) fn across_grooves((sn, cs): (f64, f64), x: f64, y: f64) -> f64 {
+    x * cs - y * sn
+}
+
+/// The line `y_c` (m) the chevron tips lie on in a map of `ny` rows spaced `dy` (m): its
+/// middle row, `(ny - 1) dy / 2` (0 for a profile).
+pub fn chevron_centre_y(ny: usize, dy: f64) -> f64 {
+    (ny as f64 - 1.0) * dy / 2.0
+}
+
 /// Straight grooves of rectangular section: width `w`, depth `h`, pitch `p` (measured across
 /// the grooves), at `angle` (rad) from the y axis. With `u = x cos(angle) - y sin(angle)` the
-/// coordinate across the grooves, groove centrelines lie at `u = (k + 1/2) p`.
+/// coordinate across the grooves ([`across_grooves`]), groove centrelines lie at
+/// `u = (k + 1/2) p` ([`Groove::centreline`]).
 pub(crate) fn groove_map(nx: usize, ny: usize, dx: f64, dy: f64, g: Groove) -> Vec<f64> {
     let (w, h, p) = (g.width, g.depth, g.pitch);
-    let (sn, cs) = g.angle.sin_cos();
+    let rot = g.angle.sin_cos();
     let mut out = vec![0.0; nx * ny];
     for j in 0..ny {
         let y = j as f64 * dy;
         for i in 0..nx {
-            let u = i as f64 * dx * cs - y * sn;
+            let u = across_grooves(rot, i as f64 * dx, y);
             let r = u.rem_euclid(p) - 0.5 * p;
             if r.abs() < 0.5 * w {
                 out[j * nx + i] = -h;
@@ -163,13 +261,13 @@ pub(crate) fn groove_map(nx: usize, ny: usize, dx: f64, dy: f64, g: Groove) -> V
 
 /// Chevrons: V-shaped grooves of rectangular section, width `w` measured across an arm, depth
 /// `h`, pitch `p` along x, arms at the half-angle `angle` (rad) from the y axis, the tips on the
-/// centre line `y_c = (ny - 1) dy / 2` pointing in -x. A grid point is in a groove if
-/// `|r| cos(angle) < w / 2`, with `r` the x distance to the nearest arm centreline
-/// `x = (k + 1/2) p + |y - y_c| tan(angle)`.
+/// centre line `y_c = (ny - 1) dy / 2` ([`chevron_centre_y`]) pointing in -x. A grid point is
+/// in a groove if `|r| cos(angle) < w / 2`, with `r` the x distance to the nearest arm
+/// centreline `x = (k + 1/2) p + |y - y_c| tan(angle)`.
 pub(crate) fn chevron_map(nx: usize, ny: usize, dx: f64, dy: f64, g: Groove) -> Vec<f64> {
     let (w, h, p) = (g.width, g.depth, g.pitch);
     let (tn, cs) = (g.angle.tan(), g.angle.cos());
-    let yc = (ny as f64 - 1.0) * dy / 2.0;
+    let yc = chevron_centre_y(ny, dy);
     let mut out = vec![0.0; nx * ny];
     for j in 0..ny {
         let off = (j as f64 * dy - yc).abs() * tn;
