@@ -4,12 +4,15 @@
 //!   (conventions and defaults: module `generate`; the paper's Cases 1–3: [`profiles`];
 //!   dimples, grooves and chevrons: [`parametric`]; fractal textures: [`fractal`]).
 //! * [`defaults`]: the parameters `cimt texture` uses for flags not given.
+//! * [`layout`]: the features of a dimple or groove texture in real dimensions (what a laser
+//!   marks), listed in a rectangle of the map.
 //! * [`areal_stats`] gives the ISO 25178-2 parameters Sq, Sa, Ssk, Sku, Sp, Sv, Sz, Sdq, Sdr.
 
 pub mod defaults;
 mod fft2;
 pub mod fractal;
 mod generate;
+pub mod layout;
 pub mod parametric;
 pub mod profiles;
 mod spec;
