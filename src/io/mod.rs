@@ -16,12 +16,14 @@
 //!
 //! A [`sidecar::Sidecar`] (`map.npy.json`) records generator, parameters, seed and statistics;
 //! [`table::write_table_csv`] writes numeric tables and [`atomic::write_json_atomic`] JSON.
+//! [`layout`] writes a texture's feature layout for a laser (CSV in m, SVG in mm).
 //! [`report`] writes the result directories of the command-line runs (manifests, histories,
 //! result tables and plots).
 //! This module knows no physics: heights and spacings are metres throughout.
 
 pub mod atomic;
 pub mod csv_grid;
+pub mod layout;
 pub mod npy;
 pub mod plot;
 pub mod png16;
