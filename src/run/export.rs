@@ -1,8 +1,14 @@
-//! The texture map of a design as the optimizer exports it: the grid it is drawn on and the
-//! surface with its sidecar description.
+//! The texture map of a design as the optimizer exports it: the grid it is drawn on, the
+//! surface with its sidecar description, and the feature layout of a dimple or groove design
+//! for a laser.
+
+use std::path::Path;
+
+use serde::Serialize;
 
 use crate::error::Result;
 use crate::io::Sidecar;
+use crate::texture::layout::{LayoutArea, Rect, feature_layout, has_features};
 use crate::texture::{Surface, TextureSpec};
 
 /// Grid of an exported texture map `(nx, ny, dx)`: profile patterns (random, sine,
@@ -40,4 +46,65 @@ pub fn texture_sidecar(surface: &Surface, spec: &TextureSpec, seed: u64) -> Resu
     sidecar.statistics = serde_json::to_value(stats)
         .map_err(|e| crate::CimtError::Numerical(format!("texture statistics as JSON: {e}")))?;
     Ok(sidecar)
+}
+
+/// The feature layout written beside an exported map ([`export_layout`]).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LayoutExport {
+    /// The files written, `{stem}_layout.csv` and `{stem}_layout.svg`.
+    pub files: Vec<String>,
+    /// Features listed (dimples, or groove / chevron-arm segments).
+    pub features: usize,
+    /// Pitch, m: dimple lattice spacing, pitch across straight grooves, chevron pitch along x.
+    pub pitch: f64,
+    /// Depth of the features below the plateau in the exported map, m (after `rq` scaling).
+    pub depth: f64,
+    /// Height of the plateau in the exported map, m (0 without `rq`).
+    pub plateau: f64,
+    /// The rectangle the features are listed in, m, in the map's coordinates.
+    pub area: Rect,
+}
+
+/// Writes the feature layout of `surface` (drawn from `spec` with `seed`) into `dir` as
+/// `{stem}_layout.csv` (m) and `{stem}_layout.svg` (mm), see [`crate::io::layout`]; `None`
+/// (nothing written) for patterns without discrete features.
+///
+/// The rectangle ([`LayoutArea`]): for an areal map (`ny > 1`) the one its grid points cover,
+/// `[0, (nx - 1) dx] x [0, (ny - 1) dy]`; for a profile (`ny = 1`, the line model) with
+/// `face_width` (m) given, `[0, (nx - 1) dx] x [0, face_width]`: the profile is the row
+/// `y = 0` of the texture across the face, which the layout extends over the face width
+/// (without a face width, the profile's row alone). `flank` names the flank in the SVG title.
+pub fn export_layout(
+    dir: &Path,
+    stem: &str,
+    flank: &str,
+    spec: &TextureSpec,
+    surface: &Surface,
+    seed: u64,
+    face_width: Option<f64>,
+) -> Result<Option<LayoutExport>> {
+    if !has_features(spec) {
+        return Ok(None);
+    }
+    let Surface { nx, ny, dx, dy, .. } = *surface;
+    let area = match face_width {
+        Some(b) if ny == 1 => LayoutArea::of_profile(nx, dx, b)?,
+        _ => LayoutArea::of_map(nx, ny, dx, dy),
+    };
+    let scale = spec.height_scale(nx, ny, dx, dy, seed)?;
+    let Some(layout) = feature_layout(spec, &area, scale)? else {
+        return Ok(None);
+    };
+    let (csv, svg) = (format!("{stem}_layout.csv"), format!("{stem}_layout.svg"));
+    crate::io::layout::write_layout_csv(&dir.join(&csv), &layout)?;
+    let title = format!("cimt texture layout: {}, {flank} flank", layout.pattern);
+    crate::io::layout::write_layout_svg(&dir.join(&svg), &layout, &title)?;
+    Ok(Some(LayoutExport {
+        files: vec![csv, svg],
+        features: layout.count(),
+        pitch: layout.pitch,
+        depth: layout.depth,
+        plateau: layout.plateau,
+        area: layout.area,
+    }))
 }

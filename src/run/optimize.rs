@@ -326,6 +326,11 @@ pub struct FlankExport {
     pub files: Vec<String>,
     /// ISO 25178-2 statistics of the exported heights (Sq, Sdq, ... in SI units).
     pub statistics: crate::texture::ArealStats,
+    /// The feature layout written beside the maps for a laser (`{stem}_layout.csv` in m,
+    /// `{stem}_layout.svg` in mm: count, pitch, depth, rectangle and files); absent (not in
+    /// the JSON) for patterns without discrete features.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub layout: Option<super::export::LayoutExport>,
 }
 
 /// Writes the best design's texture into `dir` as `{stem}.{npy,csv,png,x3p}` with sidecars.
@@ -333,8 +338,10 @@ pub struct FlankExport {
 /// contact model of `fidelity` built for the design draws each textured flank on its flank
 /// grid with its seed (pinion 1, gear 2), and exactly those heights are written, one file set
 /// per textured flank. An analytic plan's texture base scores no flank: its map is drawn with
-/// the plan's optimizer seed on [`super::export::export_grid`]. Returns the flanks written
-/// (none for a smooth best design).
+/// the plan's optimizer seed on [`super::export::export_grid`]. For a dimple or groove design
+/// each flank's feature layout is written beside its maps as `{stem}_layout.{csv,svg}`
+/// ([`super::export::export_layout`]; a line-model profile's layout spans the gear's face
+/// width). Returns the flanks written (none for a smooth best design).
 pub fn export_best_texture(
     dir: &Path,
     plan: &Plan,
@@ -345,6 +352,8 @@ pub fn export_best_texture(
     let base = base_document(base_path)?;
     let mut problem = plan.design_space().problem(&base, design)?;
     let spec = problem.texture.spec.clone();
+    // The face a profile's layout spans (the line and strip models need a `[gear]` section).
+    let face_width = problem.gear().ok().map(|g| g.face_width);
     let maps: Vec<(&'static str, u64, crate::texture::Surface)> = if plan.analytic().is_some() {
         let seed = plan.optimizer.seed;
         match super::export::export_texture(&spec, seed)? {
@@ -379,6 +388,8 @@ pub fn export_best_texture(
             crate::io::write_surface_with_sidecar(&dir.join(&name), &surface, &sidecar)?;
             files.push(name);
         }
+        let layout =
+            super::export::export_layout(dir, &stem, flank, &spec, &surface, seed, face_width)?;
         out.push(FlankExport {
             flank,
             seed,
@@ -388,6 +399,7 @@ pub fn export_best_texture(
             dy: surface.dy,
             files,
             statistics: crate::texture::areal_stats(&surface),
+            layout,
         });
     }
     Ok(out)
@@ -445,6 +457,143 @@ weights = { f = 1.0 }
             let side = crate::io::read_sidecar(&path).unwrap().unwrap();
             assert_eq!(side.generator, "semi-ellipse");
             assert_eq!(side.parameters["wavelength"].as_f64(), Some(32e-6));
+        }
+        // A profile pattern has no features: no layout file, no `layout` key.
+        assert!(flanks[0].layout.is_none());
+        assert!(!dir.path().join("best_texture_layout.csv").exists());
+        let json = serde_json::to_value(&flanks[0]).unwrap();
+        assert!(json.get("layout").is_none(), "{json}");
+    }
+
+    /// Dimple sites `((i + 1/2) a, r a)` of the square lattice in `[0, lx] x [0, ly]`.
+    fn square_sites(a: f64, lx: f64, ly: f64) -> usize {
+        let columns = (lx / a - 0.5).floor() as usize + 1;
+        let rows = (ly / a).floor() as usize + 1;
+        columns * rows
+    }
+
+    /// Rows of a layout CSV after its header.
+    fn csv_rows(path: &Path) -> usize {
+        let text = std::fs::read_to_string(path).unwrap();
+        assert!(text.starts_with("kind,x_m,y_m,major_m,minor_m,angle_deg,depth_m\n"));
+        text.lines().count() - 1
+    }
+
+    fn dimple_design() -> Design {
+        Design {
+            pattern: Some("dimples".into()),
+            values: vec![
+                ("texture.diameter".into(), 50e-6),
+                ("texture.depth".into(), 5e-6),
+                ("texture.density".into(), 0.2),
+            ],
+        }
+    }
+
+    const DIMPLE_SPACE: &str = r#"
+[space]
+patterns = ["dimples"]
+variables = [ { name = "texture.diameter", lower = 20e-6, upper = 150e-6 },
+              { name = "texture.depth", lower = 0.5e-6, upper = 10e-6 },
+              { name = "texture.density", lower = 0.05, upper = 0.3 } ]
+"#;
+
+    #[test]
+    fn best_texture_layout_is_written_and_listed_beside_the_maps() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        // Spacing of 50 um dimples at density 0.2 on the square lattice.
+        let a = (std::f64::consts::PI * 50e-6 * 50e-6 / 4.0 / 0.2).sqrt();
+
+        // An analytic plan's texture base: one 512 x 512 map at 1 um, its own rectangle.
+        let plan = Plan::from_toml_str(
+            &format!(
+                "[problem]\nanalytic = \"sphere\"\ntexture_base = \"problems/paper-case.toml\"\n\
+                 {DIMPLE_SPACE}[objectives]\nweights = {{ f = 1.0 }}\n"
+            ),
+            root,
+        )
+        .unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        let flanks = export_best_texture(
+            dir.path(),
+            &plan,
+            &plan.texture_base().unwrap(),
+            &dimple_design(),
+            Fidelity::Line,
+        )
+        .unwrap();
+        assert_eq!(flanks.len(), 1);
+        assert_eq!(
+            flanks[0].files.len(),
+            4,
+            "the maps alone: {:?}",
+            flanks[0].files
+        );
+        let layout = flanks[0]
+            .layout
+            .as_ref()
+            .expect("a dimple design has a layout");
+        assert_eq!(
+            layout.files,
+            ["best_texture_layout.csv", "best_texture_layout.svg"]
+        );
+        assert_eq!((layout.area.x_max, layout.area.y_max), (511e-6, 511e-6));
+        // 5 columns x 6 rows.
+        assert_eq!(layout.features, square_sites(a, 511e-6, 511e-6));
+        assert_eq!(layout.features, 30);
+        assert_eq!(csv_rows(&dir.path().join("best_texture_layout.csv")), 30);
+        let svg = std::fs::read_to_string(dir.path().join("best_texture_layout.svg")).unwrap();
+        assert_eq!(svg.matches("<circle ").count(), 30);
+        assert!((layout.pitch - a).abs() < 1e-15 * a && layout.depth == 5e-6);
+        let json = serde_json::to_value(&flanks[0]).unwrap();
+        assert_eq!(json["layout"]["features"], 30, "{json}");
+        for key in [
+            "flank",
+            "seed",
+            "nx",
+            "ny",
+            "dx",
+            "dy",
+            "files",
+            "statistics",
+        ] {
+            assert!(json.get(key).is_some(), "key {key} kept");
+        }
+
+        // A problem-file plan at the line fidelity: both flanks' profiles, laid out across the
+        // paper case's 45 mm face width.
+        let plan = Plan::from_toml_str(
+            &format!(
+                "[problem]\nfile = \"problems/paper-case.toml\"\n{DIMPLE_SPACE}\
+                 [objectives]\nweights = {{ mean_friction = 1.0 }}\n"
+            ),
+            root,
+        )
+        .unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        let flanks = export_best_texture(
+            dir.path(),
+            &plan,
+            &plan.problem_file().unwrap(),
+            &dimple_design(),
+            Fidelity::Line,
+        )
+        .unwrap();
+        assert_eq!(flanks.len(), 2);
+        for (f, stem) in flanks.iter().zip(["best_texture", "best_texture_gear"]) {
+            assert_eq!(f.ny, 1);
+            let l = f.layout.as_ref().unwrap();
+            assert_eq!(
+                l.files,
+                [format!("{stem}_layout.csv"), format!("{stem}_layout.svg")]
+            );
+            let lx = (f.nx - 1) as f64 * f.dx;
+            assert_eq!((l.area.x_max, l.area.y_max), (lx, 45e-3));
+            let expected = square_sites(a, lx, 45e-3);
+            assert_eq!(l.features, expected, "{stem}: {lx} m x 45 mm");
+            assert!(expected > 1000, "{expected} sites");
+            assert_eq!(csv_rows(&dir.path().join(&l.files[0])), expected);
+            assert!(dir.path().join(&l.files[1]).exists());
         }
     }
 }
