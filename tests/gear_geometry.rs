@@ -224,3 +224,35 @@ fn mesh_report_serializes_with_the_interface_keys() {
     assert!((rows[359].angle - 359.0 / 360.0 * 2.0 * PI / 27.0).abs() < 1e-12);
     assert!((v["points"]["C"]["s"].as_f64().unwrap()).abs() < 1e-15);
 }
+
+/// The active flank lengths against the arc length of the involute curve integrated
+/// numerically: the involute of base radius r_b is (x, y) = r_b (cos t + t sin t,
+/// sin t - t cos t), its points at roll radius rho have t = rho / r_b, and the arc between
+/// the roll radii of A and E is summed over 20,000 chords.
+#[test]
+fn active_flank_length_is_the_involute_arc_between_a_and_e() {
+    let pair = GearPair::new(GearPairSpec::paper_case()).unwrap();
+    let lengths = pair.active_flank_length();
+    let (a1, a2) = pair.curvature_radii(pair.s_a);
+    let (e1, e2) = pair.curvature_radii(pair.s_e);
+    for (k, (ra, re)) in [(a1, e1), (a2, e2)].into_iter().enumerate() {
+        let rb = pair.base_radius[k];
+        let (t0, t1) = (ra.min(re) / rb, ra.max(re) / rb);
+        let point = |t: f64| (rb * (t.cos() + t * t.sin()), rb * (t.sin() - t * t.cos()));
+        let n = 20_000;
+        let mut arc = 0.0;
+        let mut prev = point(t0);
+        for i in 1..=n {
+            let p = point(t0 + (t1 - t0) * i as f64 / n as f64);
+            arc += ((p.0 - prev.0).powi(2) + (p.1 - prev.1).powi(2)).sqrt();
+            prev = p;
+        }
+        assert!(
+            (lengths[k] - arc).abs() < 1e-8 * arc,
+            "flank {k}: {} vs {arc}",
+            lengths[k]
+        );
+        // The paper pair's active profiles are a few millimetres long.
+        assert!((2e-3..2e-2).contains(&lengths[k]), "{}", lengths[k]);
+    }
+}

@@ -323,6 +323,21 @@ impl GearPair {
         })
     }
 
+    /// Length of the active profile of each flank `[pinion, gear]`, m: the involute arc
+    /// between the points of the flank that meet the path of contact at A and at E. An
+    /// involute's arc length from the base circle to roll radius `rho` is `rho^2 / (2 r_b)`,
+    /// so the active length is `|rho(E)^2 - rho(A)^2| / (2 r_b)` with the curvature radii of
+    /// [`GearPair::curvature_radii`].
+    pub fn active_flank_length(&self) -> [f64; 2] {
+        let (a1, a2) = self.curvature_radii(self.s_a);
+        let (e1, e2) = self.curvature_radii(self.s_e);
+        let arc = |a: f64, e: f64, rb: f64| (e * e - a * a).abs() / (2.0 * rb);
+        [
+            arc(a1, e1, self.base_radius[0]),
+            arc(a2, e2, self.base_radius[1]),
+        ]
+    }
+
     /// Curvature radii `(rho1, rho2)` at LOA position `s` (m).
     pub fn curvature_radii(&self, s: f64) -> (f64, f64) {
         let t = self.working_pressure_angle.tan();

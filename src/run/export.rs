@@ -69,11 +69,11 @@ pub struct LayoutExport {
 /// `{stem}_layout.csv` (m) and `{stem}_layout.svg` (mm), see [`crate::io::layout`]; `None`
 /// (nothing written) for patterns without discrete features.
 ///
-/// The rectangle ([`LayoutArea`]): for an areal map (`ny > 1`) the one its grid points cover,
-/// `[0, (nx - 1) dx] x [0, (ny - 1) dy]`; for a profile (`ny = 1`, the line model) with
-/// `face_width` (m) given, `[0, (nx - 1) dx] x [0, face_width]`: the profile is the row
-/// `y = 0` of the texture across the face, which the layout extends over the face width
-/// (without a face width, the profile's row alone). `flank` names the flank in the SVG title.
+/// The rectangle ([`LayoutArea`]): with `flank_area = Some((length, face_width))` (m) the
+/// whole flank, its active profile by the face width ([`LayoutArea::of_flank`]: the map's
+/// periodic lattice continued over the flank, for the line model's profile and the strip
+/// model's map alike); without it, the rectangle the map's grid points cover,
+/// `[0, (nx - 1) dx] x [0, (ny - 1) dy]`. `flank` names the flank in the SVG title.
 pub fn export_layout(
     dir: &Path,
     stem: &str,
@@ -81,15 +81,15 @@ pub fn export_layout(
     spec: &TextureSpec,
     surface: &Surface,
     seed: u64,
-    face_width: Option<f64>,
+    flank_area: Option<(f64, f64)>,
 ) -> Result<Option<LayoutExport>> {
     if !has_features(spec) {
         return Ok(None);
     }
     let Surface { nx, ny, dx, dy, .. } = *surface;
-    let area = match face_width {
-        Some(b) if ny == 1 => LayoutArea::of_profile(nx, dx, b)?,
-        _ => LayoutArea::of_map(nx, ny, dx, dy),
+    let area = match flank_area {
+        Some((length, b)) => LayoutArea::of_flank(length, b, ny, dy)?,
+        None => LayoutArea::of_map(nx, ny, dx, dy),
     };
     let scale = spec.height_scale(nx, ny, dx, dy, seed)?;
     let Some(layout) = feature_layout(spec, &area, scale)? else {

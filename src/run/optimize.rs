@@ -382,8 +382,8 @@ pub struct FlankExport {
 /// per textured flank. An analytic plan's texture base scores no flank: its map is drawn with
 /// the plan's optimizer seed on [`super::export::export_grid`]. For a dimple or groove design
 /// each flank's feature layout is written beside its maps as `{stem}_layout.{csv,svg}`
-/// ([`super::export::export_layout`]; a line-model profile's layout spans the gear's face
-/// width). Returns the flanks written (none for a smooth best design).
+/// ([`super::export::export_layout`]; a scored flank's layout spans the whole flank, its
+/// active profile by the face width). Returns the flanks written (none for a smooth best design).
 pub fn export_best_texture(
     dir: &Path,
     plan: &Plan,
@@ -396,8 +396,14 @@ pub fn export_best_texture(
     let evaluator = SimulationEvaluator::new(plan.design_space(), base, None);
     let (problem, nodes) = evaluator.problem_at(design, fidelity, level)?;
     let spec = problem.texture.spec.clone();
-    // The face a profile's layout spans (the line and strip models need a `[gear]` section).
-    let face_width = problem.gear().ok().map(|g| g.face_width);
+    // A scored flank's layout spans the whole flank: its active profile by the face width.
+    let flank_lengths = match plan.analytic() {
+        Some(_) => None,
+        None => {
+            let pair = crate::gear::GearPair::new(problem.gear_pair_spec()?)?;
+            Some((pair.active_flank_length(), pair.spec.face_width))
+        }
+    };
     let maps: Vec<(&'static str, u64, crate::texture::Surface)> = if plan.analytic().is_some() {
         let seed = plan.optimizer.seed;
         match super::export::export_texture(&spec, seed)? {
@@ -431,8 +437,16 @@ pub fn export_best_texture(
             crate::io::write_surface_with_sidecar(&dir.join(&name), &surface, &sidecar)?;
             files.push(name);
         }
+        let flank_area = flank_lengths.map(|(lengths, b)| {
+            let length = if flank == "gear" {
+                lengths[1]
+            } else {
+                lengths[0]
+            };
+            (length, b)
+        });
         let layout =
-            super::export::export_layout(dir, &stem, flank, &spec, &surface, seed, face_width)?;
+            super::export::export_layout(dir, &stem, flank, &spec, &surface, seed, flank_area)?;
         out.push(FlankExport {
             flank,
             seed,
@@ -605,8 +619,8 @@ variables = [ { name = "texture.diameter", lower = 20e-6, upper = 150e-6 },
             assert!(json.get(key).is_some(), "key {key} kept");
         }
 
-        // A problem-file plan at the line fidelity: both flanks' profiles, laid out across the
-        // paper case's 45 mm face width.
+        // A problem-file plan at the line fidelity: both flanks' profiles, laid out over each
+        // flank's active profile and the paper case's 45 mm face width.
         let plan = Plan::from_toml_str(
             &format!(
                 "[problem]\nfile = \"problems/paper-case.toml\"\n{DIMPLE_SPACE}\
@@ -633,7 +647,8 @@ variables = [ { name = "texture.diameter", lower = 20e-6, upper = 150e-6 },
                 l.files,
                 [format!("{stem}_layout.csv"), format!("{stem}_layout.svg")]
             );
-            let lx = (f.nx - 1) as f64 * f.dx;
+            let pair = crate::gear::GearPair::new(crate::gear::GearPairSpec::paper_case()).unwrap();
+            let lx = pair.active_flank_length()[usize::from(stem == "best_texture_gear")];
             assert_eq!((l.area.x_max, l.area.y_max), (lx, 45e-3));
             let expected = square_sites(a, lx, 45e-3);
             assert_eq!(l.features, expected, "{stem}: {lx} m x 45 mm");

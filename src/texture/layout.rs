@@ -104,6 +104,41 @@ impl LayoutArea {
     }
 }
 
+impl LayoutArea {
+    /// The area of a whole flank: its active profile of length `length` (m, along the
+    /// rolling direction x, from the start of the active profile) by the face width
+    /// `face_width` (m), `[0, length] x [0, face_width]`, for a texture drawn as a map of
+    /// `ny` rows spaced `dy` (m; `ny = 1` for the line model's profile): the lattice of the
+    /// map, which is periodic, continued over the flank, with the chevron tips on the map's
+    /// centre line ([`chevron_centre_y`]).
+    ///
+    /// Errors: [`CimtError::InvalidParameter`] on `gear.face_width` (or the active profile
+    /// length) unless finite and > 0.
+    pub fn of_flank(length: f64, face_width: f64, ny: usize, dy: f64) -> Result<Self> {
+        for (field, v) in [
+            ("gear.face_width", face_width),
+            ("active profile length", length),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(CimtError::invalid(
+                    field,
+                    v,
+                    "must be finite and > 0 m for the layout of a flank",
+                ));
+            }
+        }
+        Ok(LayoutArea {
+            rect: Rect {
+                x_min: 0.0,
+                x_max: length,
+                y_min: 0.0,
+                y_max: face_width,
+            },
+            chevron_centre_y: chevron_centre_y(ny.max(1), dy),
+        })
+    }
+}
+
 /// A straight segment of a groove centreline, m.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Segment {
