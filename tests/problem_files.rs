@@ -317,6 +317,10 @@ fn base_for(field: &str) -> Table {
                  long_cutoff = 2e-4\nshort_cutoff = 4e-6"
             }
             "level" => "pattern = 'sierpinski'\nlevel = 3\ndepth = 2e-6",
+            "radius" | "center_x" | "center_y" => {
+                "pattern = 'mourier-dimple'\nradius = 1.55e-5\ndepth = 1.75e-7\n\
+                 center_x = -4e-4\ncenter_y = 0.0"
+            }
             other => panic!("no texture base for texture.{other}"),
         };
         let mut table: Table = tex.parse().unwrap();
@@ -461,6 +465,7 @@ fn no_numeric_field_escapes_the_range_table() {
         "texture.gamma",
         "texture.hurst",
         "texture.level",
+        "texture.radius",
         "contact.radius",
     ] {
         let mut t = base_for(tex_field);

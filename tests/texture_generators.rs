@@ -114,7 +114,7 @@ fn every_generator_with_rq_hits_it_exactly() {
             | TextureSpec::Grooves { rq, .. }
             | TextureSpec::Chevrons { rq, .. }
             | TextureSpec::Sierpinski { rq, .. } => rq.unwrap(),
-            TextureSpec::Smooth => unreachable!(),
+            TextureSpec::Smooth | TextureSpec::MourierDimple { .. } => unreachable!(),
         };
         for &(nx, ny) in &[(162usize, 81usize), (243, 1)] {
             let s = spec.generate(nx, ny, 0.5e-6, 0.5e-6, 42).unwrap();

@@ -5,11 +5,13 @@
 use crate::error::Result;
 use crate::lubrication::line::{CouetteScheme, LineSolverSettings};
 use crate::problem::Problem;
+use crate::texture::TextureSpec;
 
 /// Window duration, s: the time the slowest textured flank needs to carry one profile period
 /// past the contact (a flank at rest is floored at 1e-3 `u_e`), or one transit of the domain
 /// of length `domain` (m) at the entrainment speed `u_e` (m/s) for dimples, other patterns
-/// and smooth pairs. `u` are the surface speeds of the pinion and the gear, m/s.
+/// and smooth pairs; for a single feature (`mourier-dimple`) one transit of the domain at the
+/// slowest textured flank's speed. `u` are the surface speeds of the pinion and the gear, m/s.
 pub(crate) fn duration(
     problem: &Problem,
     textured: bool,
@@ -19,6 +21,15 @@ pub(crate) fn duration(
 ) -> f64 {
     let (p_on, g_on) = problem.textured_flanks();
     let pass = |len: f64, u: f64| len / u.abs().max(1e-3 * ue);
+    if textured && matches!(problem.texture.spec, TextureSpec::MourierDimple { .. }) {
+        // A single feature: until a point of the slowest textured flank has crossed the
+        // domain (a dimple started at the inlet has then left it).
+        return [(p_on, u[0]), (g_on, u[1])]
+            .iter()
+            .filter(|f| f.0)
+            .map(|f| pass(domain, f.1))
+            .fold(0.0, f64::max);
+    }
     match problem.texture.spec.profile_period().filter(|_| textured) {
         Some(l) => [(p_on, u[0]), (g_on, u[1])]
             .iter()
@@ -79,7 +90,14 @@ pub(crate) fn flank_windows(
         let hi = x1 - (speed * duration).min(0.0);
         let i0 = (lo / dx).floor() as i64 - 2;
         let len = ((hi - lo) / dx).ceil() as usize + 5;
-        let surf = problem.texture.spec.generate(len, ny, dx, dy, sd)?;
+        // The map's column m lands at flank coordinate (m + i0) dx and its row k at
+        // y = (k + j0) dy: generated there, a pattern placed in contact coordinates (a single
+        // dimple) sits where its parameters put it at t = 0.
+        let origin = [i0 as f64 * dx, j0 as f64 * dy];
+        let surf = problem
+            .texture
+            .spec
+            .generate_at(len, ny, dx, dy, sd, origin)?;
         let mut heights = vec![0.0; len * ny];
         for k in 0..ny {
             let row = (k as i64 + j0).rem_euclid(ny as i64) as usize;

@@ -72,11 +72,7 @@ pub fn contact(u_mean: f64, srr: f64) -> AreaContact {
 /// it the expression leaves a raised rim of up to 0.01735 d at r = 1.44 R (the reproduction's
 /// form).
 pub fn dimple(r: f64, radius: f64, depth: f64, cut: bool) -> f64 {
-    let s = r / (1.2 * radius);
-    if cut && s >= 1.0 {
-        return 0.0;
-    }
-    depth * (std::f64::consts::FRAC_PI_2 * s).cos() * (-2.0 * s * s).exp()
+    crate::texture::parametric::mourier_dimple_depth(r, radius, depth, cut)
 }
 
 /// One snapshot of a group: the dimple position to compare at and the digitised files.

@@ -236,7 +236,7 @@ impl DesignSpace {
     pub fn varies_across_face(&self, pattern: &str) -> bool {
         match pattern {
             "dimples" | "elliptic-dimples" | "chevrons" | "fractal-wm" | "self-affine"
-            | "sierpinski" => true,
+            | "sierpinski" | "mourier-dimple" => true,
             "grooves" => {
                 let angle_variable = self.variables.iter().any(|v| v.name == "texture.angle_deg");
                 let fixed_angle = self

@@ -39,7 +39,7 @@ pub const MAX_NODES: usize = 16_384;
 pub const PATH_SAMPLES: usize = 65;
 
 /// The shortest length a pattern needs resolved, m: the profile wavelength, the dimple
-/// diameter (minor axis), the groove or chevron width, the fractal's shortest wavelength
+/// diameter (minor axis; `2 R` for the Mourier dimple), the groove or chevron width, the fractal's shortest wavelength
 /// where it states one; None for a smooth surface or a pattern without one.
 pub fn shortest_feature(spec: &TextureSpec) -> Option<f64> {
     match *spec {
@@ -53,6 +53,7 @@ pub fn shortest_feature(spec: &TextureSpec) -> Option<f64> {
         TextureSpec::FractalWm { wavelength, .. } => wavelength,
         TextureSpec::SelfAffine { short_cutoff, .. } => short_cutoff,
         TextureSpec::Sierpinski { .. } => None,
+        TextureSpec::MourierDimple { radius, .. } => Some(2.0 * radius),
     }
 }
 

@@ -222,6 +222,9 @@ pub const FIELD_RANGES: &[FieldRange] = &[
     closed("texture.long_cutoff", 1.0e-8, 1.0, "m"),
     closed("texture.short_cutoff", 1.0e-8, 1.0, "m"),
     count("texture.level", 1.0, 6.0),
+    closed("texture.radius", 1.0e-7, 1.0e-2, "m"),
+    closed("texture.center_x", -1.0, 1.0, "m"),
+    closed("texture.center_y", -1.0, 1.0, "m"),
     // [solver]
     count("solver.nx", 16.0, 16384.0),
     count("solver.ny", 1.0, 4096.0),

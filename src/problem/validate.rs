@@ -373,6 +373,18 @@ fn texture(t: &TextureSection) -> Result<()> {
     };
     match &t.spec {
         T::Smooth => Ok(()),
+        T::MourierDimple {
+            radius,
+            depth,
+            center_x,
+            center_y,
+            ..
+        } => {
+            check("texture.radius", *radius)?;
+            check("texture.depth", *depth)?;
+            check("texture.center_x", *center_x)?;
+            check("texture.center_y", *center_y)
+        }
         T::Random { rq, wavelength }
         | T::Sine { rq, wavelength }
         | T::SemiEllipse { rq, wavelength } => {

@@ -189,6 +189,7 @@ impl TextureSpec {
             TextureSpec::FractalWm { .. } => "fractal-wm",
             TextureSpec::SelfAffine { .. } => "self-affine",
             TextureSpec::Sierpinski { .. } => "sierpinski",
+            TextureSpec::MourierDimple { .. } => "mourier-dimple",
         }
     }
 
@@ -406,6 +407,23 @@ impl TextureSpec {
                 finite_positive("depth", depth, "m")?;
                 optional_rq(rq)
             }
+            TextureSpec::MourierDimple {
+                radius,
+                depth,
+                center_x,
+                center_y,
+                ..
+            } => {
+                // The recess spans 2.4 R: resolved at two grid steps across its radius.
+                resolved("radius", radius, step)?;
+                finite_positive("depth", depth, "m")?;
+                for (field, v) in [("center_x", center_x), ("center_y", center_y)] {
+                    if !v.is_finite() {
+                        return Err(CimtError::invalid(field, v, "must be finite (m)"));
+                    }
+                }
+                Ok(())
+            }
         }
     }
 
@@ -413,8 +431,25 @@ impl TextureSpec {
     /// `random`, `fractal-wm` and `self-affine`; the others are deterministic). Calls
     /// [`TextureSpec::validate`] first. See the module documentation for the conventions.
     pub fn generate(&self, nx: usize, ny: usize, dx: f64, dy: f64, seed: u64) -> Result<Surface> {
+        self.generate_at(nx, ny, dx, dy, seed, [0.0; 2])
+    }
+
+    /// [`TextureSpec::generate`] with the map's first point at `origin` = `[x, y]` (m) in the
+    /// coordinates the pattern's positions are given in: the map samples
+    /// `x = origin[0] + i dx`, `y = origin[1] + j dy`. Only a pattern placed in those
+    /// coordinates (`mourier-dimple`, its `center_x`, `center_y`) reads it; the periodic
+    /// patterns are anchored at the map's first point whatever the origin.
+    pub fn generate_at(
+        &self,
+        nx: usize,
+        ny: usize,
+        dx: f64,
+        dy: f64,
+        seed: u64,
+        origin: [f64; 2],
+    ) -> Result<Surface> {
         self.validate(nx, ny, dx, dy)?;
-        let (mut heights, rq) = self.raw_heights(nx, ny, dx, dy, seed);
+        let (mut heights, rq) = self.raw_heights(nx, ny, dx, dy, seed, origin);
         if let Some(rq) = rq {
             scale_to_rq(&mut heights, rq)?;
         }
@@ -434,14 +469,15 @@ impl TextureSpec {
         seed: u64,
     ) -> Result<HeightScale> {
         self.validate(nx, ny, dx, dy)?;
-        match self.raw_heights(nx, ny, dx, dy, seed) {
+        match self.raw_heights(nx, ny, dx, dy, seed, [0.0; 2]) {
             (h, Some(rq)) => HeightScale::to_rq(&h, rq),
             (_, None) => Ok(HeightScale::IDENTITY),
         }
     }
 
     /// The pattern's heights before any `rq` scaling, row-major `(ny, nx)`, m, and the `rq`
-    /// to scale them to. The grid must be validated.
+    /// to scale them to, with the map's first point at `origin` (see
+    /// [`TextureSpec::generate_at`]). The grid must be validated.
     fn raw_heights(
         &self,
         nx: usize,
@@ -449,6 +485,7 @@ impl TextureSpec {
         dx: f64,
         dy: f64,
         seed: u64,
+        origin: [f64; 2],
     ) -> (Vec<f64>, Option<f64>) {
         let step = if ny > 1 { dx.max(dy) } else { dx };
         match *self {
@@ -584,6 +621,26 @@ impl TextureSpec {
             }
             TextureSpec::Sierpinski { level, depth, rq } => {
                 (fractal::sierpinski_map(nx, ny, level, depth), rq)
+            }
+            TextureSpec::MourierDimple {
+                radius,
+                depth,
+                center_x,
+                center_y,
+                truncate,
+            } => {
+                let mut h = Vec::with_capacity(nx * ny);
+                for j in 0..ny {
+                    let y = origin[1] + j as f64 * dy - center_y;
+                    for i in 0..nx {
+                        let x = origin[0] + i as f64 * dx - center_x;
+                        let r = (x * x + y * y).sqrt();
+                        h.push(-parametric::mourier_dimple_depth(
+                            r, radius, depth, truncate,
+                        ));
+                    }
+                }
+                (h, None)
             }
         }
     }

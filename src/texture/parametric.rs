@@ -286,3 +286,16 @@ pub(crate) fn chevron_map(nx: usize, ny: usize, dx: f64, dy: f64, g: Groove) -> 
 pub(crate) fn ellipse_area(major: f64, minor: f64) -> f64 {
     PI * major * minor / 4.0
 }
+
+/// The depth below the plateau of the dimple of Mourier et al. (2006) at distance `r` (m)
+/// from its centre: `d cos(pi s / 2) exp(-2 s^2)`, `s = r / (1.2 R)`, for radius `radius`
+/// (R, m) and centre depth `depth` (d, m). With `truncate` it is 0 for `s >= 1` (a pure
+/// recess); without it the expression holds everywhere and is negative (a raised rim, at most
+/// 0.01735 d at `s = 1.2`) beyond `s = 1`.
+pub fn mourier_dimple_depth(r: f64, radius: f64, depth: f64, truncate: bool) -> f64 {
+    let s = r / (1.2 * radius);
+    if truncate && s >= 1.0 {
+        return 0.0;
+    }
+    depth * (std::f64::consts::FRAC_PI_2 * s).cos() * (-2.0 * s * s).exp()
+}

@@ -176,6 +176,28 @@ pub enum TextureSpec {
         #[serde(default)]
         rq: Option<f64>,
     },
+    /// One dimple of the profile of Mourier et al. (Tribol. Int. 39, 2006, 1745): depth
+    /// `d cos(pi s / 2) exp(-2 s^2)` below the plateau, `s = r / (1.2 R)`, `r` the distance
+    /// from the centre; without `truncate` the expression is used everywhere (for `s > 1` it
+    /// is a raised rim of up to 0.01735 d at `s = 1.2`, as the published reproduction uses it),
+    /// with it the map is 0 beyond `s = 1`. The centre is in the coordinates of the map's
+    /// user: a contact's x and y (`cimt ehl`: the Hertzian centre at 0, the inlet at negative
+    /// x; in a moving window the flank coordinate at t = 0, which then moves with its
+    /// flank).
+    MourierDimple {
+        /// Dimple radius R, m (the recess ends at 1.2 R).
+        radius: f64,
+        /// Depth d at the centre, m.
+        depth: f64,
+        /// Centre x at t = 0, m.
+        center_x: f64,
+        /// Centre y, m.
+        #[serde(default)]
+        center_y: f64,
+        /// Zero beyond `r = 1.2 R` (no rim).
+        #[serde(default)]
+        truncate: bool,
+    },
 }
 
 fn default_chevron_angle() -> f64 {

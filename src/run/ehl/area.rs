@@ -383,7 +383,8 @@ pub(super) fn run_strip(
 }
 
 /// Composite texture `delta = -(sum of the textured flanks' heights)` (m) generated on the
-/// solver grid of `x` (m) by `y` (m) nodes, row-major `(ny, nx)`.
+/// solver grid of `x` (m) by `y` (m) nodes, row-major `(ny, nx)`, in the contact's
+/// coordinates (the map's first point at `(x[0], y[0])`).
 fn grid_texture(problem: &Problem, x: &[f64], y: &[f64], seed: u64) -> Result<Vec<f64>> {
     let (nx, ny) = (x.len(), y.len());
     let (dx, dy) = (x[1] - x[0], y[1] - y[0]);
@@ -391,7 +392,10 @@ fn grid_texture(problem: &Problem, x: &[f64], y: &[f64], seed: u64) -> Result<Ve
     let mut delta = vec![0.0; nx * ny];
     for (on, sd) in [(p, seed), (g, seed.wrapping_add(1))] {
         if on {
-            let surf = problem.texture.spec.generate(nx, ny, dx, dy, sd)?;
+            let surf = problem
+                .texture
+                .spec
+                .generate_at(nx, ny, dx, dy, sd, [x[0], y[0]])?;
             for (d, z) in delta.iter_mut().zip(&surf.heights) {
                 *d -= z;
             }
