@@ -84,6 +84,8 @@ pub struct Confirmation {
     pub objective_search: f64,
     /// The search's objective on half the search grid (None when that run failed).
     pub objective_coarse: Option<f64>,
+    /// Standard error of `objective_search` over the texture realizations (None: one).
+    pub objective_std_search: Option<f64>,
     /// The search's error estimate of `objective_search` (see the type's documentation;
     /// None without `objective_coarse`).
     pub error_estimate: Option<f64>,
@@ -499,6 +501,7 @@ fn confirm_leaders(
             nodes_search: p.nodes,
             objective_search: p.objective,
             objective_coarse,
+            objective_std_search: p.std,
             error_estimate,
             objective,
             within_estimate: objective

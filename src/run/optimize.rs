@@ -317,12 +317,15 @@ fn confirmation_warnings(result: &OptimizeResult, search: Fidelity) -> Vec<Strin
     if let Some(e) = c.error_estimate
         && e > crate::run::resolution::RESOLVED_TOLERANCE * c.objective_search.abs()
     {
+        let noise = 2.0 * c.objective_std_search.unwrap_or(0.0);
         out.push(format!(
             "the search's error estimate of the best design is {:.1} % of its objective \
-             ({e:.3e} of {:.6e}, from half the search grid), above the {:.0} % of a resolved \
-             result: the search's grid does not resolve the designs it ranks",
+             ({e:.3e} of {:.6e}: {:.3e} from half the search grid, {noise:.3e} twice the \
+             standard error over the texture realizations), above the {:.0} % of a resolved \
+             result: the search does not resolve the differences between the designs it ranks",
             100.0 * e / c.objective_search.abs().max(f64::MIN_POSITIVE),
             c.objective_search,
+            e - noise,
             100.0 * crate::run::resolution::RESOLVED_TOLERANCE,
         ));
     }
