@@ -1,16 +1,18 @@
 //! The optimizer driver: splits the evaluation budget over the patterns, runs the chosen
-//! method on each (at the screening fidelity), confirms the leaders at the confirm fidelity,
-//! and reports the best feasible design, the history and the Pareto front.
+//! method on each (at the search fidelity, on the search grid), confirms the leaders at the
+//! confirm fidelity on the refined grid against the search's own error estimate (see
+//! [`Confirmation`]), and reports the best feasible design, the history and the Pareto front.
 //!
 //! Budget: `optimizer.budget` evaluator calls in total, counted exactly (a repeated design is
-//! served from the cache and not counted). `confirm_top` calls are reserved for the
-//! confirmation when the confirm fidelity differs from the screening one; the rest is split
-//! equally over the patterns (earlier patterns get the remainder), and what a pattern leaves
-//! unused passes to the next.
+//! served from the cache and not counted). `2 confirm_top` calls are reserved for the
+//! confirmation when it confirms anything (another fidelity or a finer grid); the rest is
+//! split equally over the patterns (earlier patterns get the remainder), and what a pattern
+//! leaves unused passes to the next.
 //!
 //! Constraints: the search minimizes the penalized cost (see [`crate::optimize::score`]);
 //! the reported best is the feasible, converged evaluation with the lowest weighted
-//! objective, preferring confirmed evaluations. With no feasible evaluation there is no best.
+//! objective, preferring confirmed evaluations (so a runner-up of the search that wins its
+//! confirmation is the best). With no feasible evaluation there is no best.
 //!
 //! Pareto mode: the search budget is split over several scalarizations of the weights and
 //! the front is the non-dominated set of all feasible screening evaluations.
