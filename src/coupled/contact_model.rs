@@ -107,7 +107,7 @@ impl PositionOutput {
 }
 
 /// The figures of one TEHL solve per unit face width (line model, strip model), from which
-/// [`PositionOutput::of_solve`] builds the loop's output.
+/// `PositionOutput::of_solve` builds the loop's output.
 #[derive(Debug, Clone, Copy)]
 pub struct SolveFigures {
     /// Friction force per width, N/m.

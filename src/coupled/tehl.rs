@@ -190,7 +190,7 @@ impl<S: TehlSolution> TehlSolve<S> {
         }
     }
 
-    /// A thermal solve from the coupling's outcome `t` (see [`ThermalOutcome`]).
+    /// A thermal solve from the coupling's outcome `t` (see `ThermalOutcome`).
     pub fn thermal(
         t: impl ThermalOutcome<S>,
         ramp_steps: Option<usize>,

@@ -19,7 +19,7 @@
 //! faces, the Couette and squeeze terms by upwind differences in x (the line solver's scheme).
 //! Point contact: `P = 0` on all four sides. Strip: `P = 0` at both x ends, periodic in y.
 //! The elastic deformation `V` is the contact engine's DC-FFT operator
-//! ([`FftDeformation`]: Love's rectangles, isolated; periodic in y for the strip).
+//! ([`FftDeformation`](crate::contact::deformation::FftDeformation): Love's rectangles, isolated; periodic in y for the strip).
 //!
 //! # Why Newton–Krylov
 //! The line solver's dense Newton is not an option in 2-D (`N^2` unknowns, dense Jacobian).
@@ -218,7 +218,7 @@ impl AreaContact {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum AreaPreconditioner {
-    /// One Galerkin multigrid V-cycle ([`Multigrid`]): cost linear in the nodes.
+    /// One Galerkin multigrid V-cycle ([`Multigrid`](crate::lubrication::multigrid::Multigrid)): cost linear in the nodes.
     #[default]
     Multigrid,
     /// faer's sparse LU (exact inverse of the truncated Jacobian; its fill grows faster than

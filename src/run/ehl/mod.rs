@@ -1,5 +1,5 @@
 //! `cimt ehl`'s run: one lubricated contact at a gear position (static load rule) or the
-//! problem's `[contact]`, with the line model ([`line`]), the strip model or the point contact
+//! problem's `[contact]`, with the line model ([`mod@line`]), the strip model or the point contact
 //! ([`area`]), steady or with moving textures over a time window (`transient`).
 //!
 //! At a gear position the steady line and strip runs are the coupled loop's own contact
