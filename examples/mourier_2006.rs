@@ -1,7 +1,10 @@
 //! Runs the transient point-contact solver on the Mourier et al. (2006) single-dimple case and
 //! compares the centre-line film with the measured and simulated profiles of
-//! `data/mourier-2006/` by the case's protocol. Writes `OUT/summary.json`, one SVG per
-//! snapshot and `OUT/README.md` (the table).
+//! `data/mourier-2006/` by the case's protocol. Writes `OUT/summary.json` (a list of rows
+//! `{"group", "form", "snapshot", "dimple_x_um", "film_rms_nm", "film_bias_nm",
+//! "pressure_rms_mpa"}`), `OUT/snapshots.json` (the whole comparison of each snapshot),
+//! `OUT/runs.json` (one entry per run), one SVG and CSV per snapshot and `OUT/README.md`
+//! (the table).
 //!
 //! `cargo run --release --example mourier_2006 -- [--nodes 129] [--out docs/mourier-2006]`
 
@@ -24,6 +27,33 @@ struct SnapshotResult {
     dimple_x_um: f64,
     film: FilmComparison,
     pressure_rms_mpa: Option<f64>,
+}
+
+/// One row of `summary.json`: a snapshot's film and pressure against its data, in nm and
+/// MPa (`pressure_rms_mpa` null for the measured groups, which have no pressure).
+#[derive(serde::Serialize)]
+struct SummaryRow {
+    group: String,
+    form: &'static str,
+    snapshot: usize,
+    dimple_x_um: f64,
+    film_rms_nm: f64,
+    film_bias_nm: f64,
+    pressure_rms_mpa: Option<f64>,
+}
+
+impl SummaryRow {
+    fn of(s: &SnapshotResult) -> Self {
+        SummaryRow {
+            group: s.group.clone(),
+            form: s.form,
+            snapshot: s.snapshot,
+            dimple_x_um: s.dimple_x_um,
+            film_rms_nm: s.film.rms * 1e9,
+            film_bias_nm: s.film.bias * 1e9,
+            pressure_rms_mpa: s.pressure_rms_mpa,
+        }
+    }
 }
 
 #[derive(serde::Serialize)]
@@ -115,10 +145,20 @@ fn main() -> anyhow::Result<()> {
             }
         }
     }
-    let summary = serde_json::json!({ "nodes": nodes, "runs": runs, "snapshots": snaps });
+    // summary.json: one row per compared snapshot, the numbers a script reads first; the
+    // whole comparison (alignment, clipping) in snapshots.json, the runs in runs.json.
+    let rows: Vec<SummaryRow> = snaps.iter().map(SummaryRow::of).collect();
     std::fs::write(
         out.join("summary.json"),
-        serde_json::to_string_pretty(&summary)?,
+        serde_json::to_string_pretty(&rows)?,
+    )?;
+    std::fs::write(
+        out.join("snapshots.json"),
+        serde_json::to_string_pretty(&serde_json::json!({ "nodes": nodes, "snapshots": snaps }))?,
+    )?;
+    std::fs::write(
+        out.join("runs.json"),
+        serde_json::to_string_pretty(&serde_json::json!({ "nodes": nodes, "runs": runs }))?,
     )?;
     std::fs::write(
         out.join("README.md"),
