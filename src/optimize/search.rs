@@ -115,7 +115,7 @@ pub struct PatternSummary {
     pub scalarization: usize,
     /// Evaluations spent on it (search and surrogate).
     pub evaluations: usize,
-    /// Best feasible weighted objective at the screening fidelity.
+    /// Best feasible weighted objective at the search fidelity on the search grid.
     pub best_objective: Option<f64>,
     /// Whether its search met the tolerance before its budget share ran out.
     pub converged: bool,

@@ -1,7 +1,8 @@
 //! Response-surface slices through the best design: a full quadratic response surface of the
 //! weighted objective ([`crate::optimize::surrogate::fit_quadratic`]), fitted by least
-//! squares to all evaluations of the best pattern at the screening fidelity, evaluated along
-//! each variable over its whole range with the others held at the best design.
+//! squares to all evaluations of the best pattern at the search fidelity on the search grid,
+//! evaluated along each variable over its whole range with the others held at the best
+//! design.
 //!
 //! This is the classical quadratic response surface of a design of experiments: a global
 //! smooth summary, not an interpolant (a function far from quadratic is smoothed), and it
@@ -90,7 +91,7 @@ fn fit_quality(
     }
 }
 
-/// The slices of `points` points each through the best design at the screening fidelity
+/// The slices of `points` points each through the best design at the search fidelity on the search grid
 /// `fidelity`; empty when there is no best or too few evaluations for a quadratic.
 pub fn slices(
     result: &OptimizeResult,

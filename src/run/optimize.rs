@@ -108,10 +108,11 @@ pub struct BestReport {
     /// The confirmation of the best design at the confirm fidelity (None when the plan does
     /// not confirm, or the best design was not among the confirmed leaders).
     pub confirmation: Option<Confirmation>,
-    /// Every confirmation of a screened leader, best screened first, failed ones included.
+    /// Every confirmation of a leader of the search, best searched first, failed ones
+    /// included.
     pub confirmations: Vec<Confirmation>,
     /// Plain-language warnings about the answer (also on standard error): a confirmation that
-    /// failed or did not converge, a best design that is only screened, a confirmed objective
+    /// failed or did not converge, a best design left at the search's evaluation, a confirmed objective
     /// far from the search's.
     pub warnings: Vec<String>,
     /// The best texture map files written (none without a texture base or when smooth).
