@@ -5,6 +5,7 @@ Only the Python standard library is used. Each of the paper's findings (docs/mod
 is checked against the project's numbers and marked "agrees" or "differs"; nothing is tuned.
 """
 import csv
+import json
 import os
 import shutil
 import sys
@@ -33,6 +34,72 @@ def name_of(problem):
 
 def verdict(ok):
     return "agrees" if ok else "differs"
+
+
+
+def optimizer_section(out, findings):
+    """The shipped plans' answers (paper-question.toml, paper-dimples.toml) from
+    OUT/<plan>/best.json, when the script ran them."""
+    lines = []
+    plans = [
+        ("paper-question", "The paper's question: which profile (Cases 1-3) and which L"),
+        ("paper-dimples", "A dimple array for the same pair and duty"),
+    ]
+    found = False
+    for name, title in plans:
+        path = os.path.join(out, name, "best.json")
+        if not os.path.exists(path):
+            continue
+        found = True
+        with open(path) as f:
+            b = json.load(f)
+        lines += ["### {} (`problems/plans/{}.toml`)".format(title, name), ""]
+        d = b.get("design") or {}
+        values = ", ".join(
+            "{} = {:.4g} um".format(k.split(".")[-1], v * 1e6) if k.split(".")[-1] in ("wavelength", "diameter", "depth")
+            else "{} = {:.4g}".format(k.split(".")[-1], v)
+            for k, v in sorted((d.get("values") or {}).items())
+        )
+        c = b.get("confirmation") or {}
+        o = b.get("objectives") or {}
+        lines += [
+            "| | |",
+            "|---|---|",
+            "| best design | {} {} |".format(d.get("pattern"), values),
+            "| objective (confirmed) | {:.5g} on {} nodes ({} model) |".format(b["objective"], b.get("nodes"), b.get("fidelity")),
+            "| search's value, its error estimate | {:.5g} on {} nodes, +- {:.3g} (half the grid {:.5g}; realizations' standard error {}) |".format(
+                c.get("objective_search", float("nan")), c.get("nodes_search"), c.get("error_estimate") or float("nan"),
+                c.get("objective_coarse") or float("nan"),
+                "{:.3g}".format(c["objective_std_search"]) if c.get("objective_std_search") is not None else "none"),
+            "| confirmation within the estimate | {} |".format(c.get("within_estimate")),
+            "| mean mu, OLOA rms | {:.4f}, {:.3f} um |".format(o.get("mean_friction", float("nan")), o.get("oloa_rms", float("nan")) * 1e6),
+            "| evaluations, ended by | {} of {}, {} |".format(b["evaluations"], b["budget"], "the tolerance" if b["converged"] else "the budget"),
+            "",
+        ]
+        for p in b.get("patterns", []):
+            lines.append("- {}: best search objective {:.5g} in {} evaluations".format(p["pattern"], p["best_objective"] or float("nan"), p["evaluations"]))
+        for w in b.get("warnings", []):
+            lines.append("- warning: {}".format(w))
+        lines.append("")
+        if name == "paper-question":
+            best = d.get("pattern")
+            findings.append((
+                "the lowest friction of the three profiles is Case 3 (semi-ellipse)",
+                best == "semi-ellipse",
+                "optimizer's best: {} at L = {:.3g} um, mu {:.4f}".format(
+                    best, (d.get("values") or {}).get("texture.wavelength", float("nan")) * 1e6, o.get("mean_friction", float("nan"))),
+            ))
+    if found:
+        lines = [
+            "## The shipped optimization plans",
+            "",
+            "Run by the script after the sweeps (same model: line or strip as the plan says,",
+            "stationary composite texture). Each best design is confirmed on twice the search grid",
+            "and judged against the search's own error estimate (half the grid, plus twice the",
+            "standard error over the texture realizations).",
+            "",
+        ] + lines
+    return lines
 
 
 def main(out, target):
@@ -157,6 +224,7 @@ def main(out, target):
         lines.append("")
         lines.append("![mean friction over torque](paper-comparison/sweep_mean_friction_fig13.svg)")
         lines.append("")
+    lines += optimizer_section(out, findings)
     lines += ["## The paper's findings, point by point", ""]
     lines += ["| finding (paper) | cimt | numbers |", "|---|---|---|"]
     for what, ok, nums in findings:
