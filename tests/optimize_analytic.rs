@@ -667,6 +667,8 @@ confirm_top = 0
         optimize(&scoring, &p.optimizer, &eval, &mut |_| {}).unwrap()
     };
     let (aware, blind) = (search(true), search(false));
+    assert!(aware.patterns[0].noise_limited && aware.converged);
+    assert!(!blind.patterns[0].noise_limited);
     let x = value(&aware, "x0");
     assert!((x - 0.3).powi(2) <= 2.0 * NOISE, "x0 = {x}");
     assert!(

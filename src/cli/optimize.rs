@@ -62,10 +62,12 @@ pub fn run(args: &OptimizeArgs) -> anyhow::Result<()> {
                 b.objective,
                 b.fidelity.name(),
                 result.evaluations(),
-                if result.converged {
-                    ""
-                } else {
+                if !result.converged {
                     " (budget exhausted before the tolerance)"
+                } else if result.patterns.iter().any(|p| p.noise_limited) {
+                    " (stopped at the realization noise)"
+                } else {
+                    ""
                 },
                 args.output.display()
             ),

@@ -322,6 +322,7 @@ pub fn local_search(
         if noise > 0.0 && gain <= noise {
             // Noise-limited: a smaller simplex would only compare designs whose difference
             // the realizations cannot resolve either.
+            session.noise_stops += 1;
             return Ok(true);
         }
         if gain > settings.tolerance * (1.0 + after.abs()) {

@@ -119,6 +119,10 @@ pub struct PatternSummary {
     pub best_objective: Option<f64>,
     /// Whether its search met the tolerance before its budget share ran out.
     pub converged: bool,
+    /// Whether a local search of it stopped at the realization noise (an improvement within
+    /// twice the standard error of the paired difference): converged as far as the texture
+    /// realizations can tell designs apart.
+    pub noise_limited: bool,
 }
 
 /// Result of [`optimize`].
@@ -218,6 +222,7 @@ fn search_patterns(
     let mut patterns = Vec::new();
     for (k, pattern) in levels.iter().enumerate() {
         let start_used = session.used();
+        let start_noise = session.noise_stops;
         let share = (budget - start_used) / (levels.len() - k);
         session.limit = start_used + share;
         let p = pattern.as_deref();
@@ -251,6 +256,7 @@ fn search_patterns(
             evaluations: session.used() - start_used,
             best_objective,
             converged,
+            noise_limited: session.noise_stops > start_noise,
         });
     }
     Ok(patterns)

@@ -76,6 +76,9 @@ pub struct Session<'a> {
     pub limit: usize,
     /// Fidelity of search evaluations.
     pub fidelity: Fidelity,
+    /// Local searches that ended because their improvement was within the realization
+    /// noise ([`crate::optimize::local::NOISE_FACTOR`]).
+    pub noise_stops: usize,
     history: Vec<Record>,
     offset: usize,
     cache: HashMap<(Option<String>, Vec<u64>, Fidelity, i32), usize>,
@@ -97,6 +100,7 @@ impl<'a> Session<'a> {
             budget,
             limit: budget,
             fidelity,
+            noise_stops: 0,
             history: Vec::new(),
             offset: 0,
             cache: HashMap::new(),
