@@ -19,6 +19,22 @@ fn run(p: &Plan) -> OptimizeResult {
     optimize(&scoring, &p.optimizer, &eval, &mut |_| {}).unwrap()
 }
 
+/// `cimt optimize`'s run of the plan `text` (parsed as `p`) with `eval`, writing its files
+/// into `DIR/out` of a fresh temporary directory (returned, to keep the files).
+fn run_files(
+    text: &str,
+    p: &Plan,
+    eval: &dyn cimt::optimize::Evaluator,
+) -> (tempfile::TempDir, cimt::run::optimize::OptimizeRun) {
+    let dir = tempfile::tempdir().unwrap();
+    let plan_path = dir.path().join("plan.toml");
+    std::fs::write(&plan_path, text).unwrap();
+    let out = dir.path().join("out");
+    std::fs::create_dir(&out).unwrap();
+    let run = cimt::run::run_optimize(p, &plan_path, eval, &out, false).unwrap();
+    (dir, run)
+}
+
 fn value(r: &OptimizeResult, name: &str) -> f64 {
     r.best.as_ref().unwrap().design.value(name).unwrap()
 }
@@ -457,12 +473,8 @@ impl cimt::optimize::Evaluator for UnconvergedStrip {
 fn unconverged_confirmations_are_reported_not_dropped() {
     let p = plan(CONSTRAINED);
     let eval = UnconvergedStrip(p.analytic_evaluator().unwrap());
-    let dir = tempfile::tempdir().unwrap();
-    let plan_path = dir.path().join("plan.toml");
-    std::fs::write(&plan_path, CONSTRAINED).unwrap();
+    let (dir, run) = run_files(CONSTRAINED, &p, &eval);
     let out = dir.path().join("out");
-    std::fs::create_dir(&out).unwrap();
-    let run = cimt::run::run_optimize(&p, &plan_path, &eval, &out, false).unwrap();
     let best = &run.best;
     assert_eq!(best.fidelity, Some("line"), "the screened best stands");
     let c = best.confirmation.as_ref().expect("the best's confirmation");
@@ -543,12 +555,7 @@ confirm_top = 4
 fn confirmation_at_refinement_promotes_the_runner_up_that_wins() {
     let p = plan(GRIDDED);
     let eval = GriddedSphere(p.analytic_evaluator().unwrap());
-    let dir = tempfile::tempdir().unwrap();
-    let plan_path = dir.path().join("plan.toml");
-    std::fs::write(&plan_path, GRIDDED).unwrap();
-    let out = dir.path().join("out");
-    std::fs::create_dir(&out).unwrap();
-    let run = cimt::run::run_optimize(&p, &plan_path, &eval, &out, false).unwrap();
+    let (_dir, run) = run_files(GRIDDED, &p, &eval);
     let r = &run.result;
     assert_eq!(r.confirmations.len(), 4);
     for c in &r.confirmations {
