@@ -38,7 +38,9 @@ pub use simulation::{
     CoupledProgress, CoupledResult, CoupledSettings, StageSeconds, WarmStart, damping_limit,
     simulate_coupled,
 };
-pub use strip_tehl::{StripTehl, StripTehlState, strip_period, strip_solver_settings};
+pub use strip_tehl::{
+    StripTehl, StripTehlState, strip_period, strip_solver_settings, strip_takes_pattern,
+};
 pub use tehl::{
     THERMAL_MAX_ITERATIONS, THERMAL_RELAXATION, THERMAL_TOLERANCE, TehlSolution, TehlSolve,
     TehlState, thermal_settings,

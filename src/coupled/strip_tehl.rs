@@ -111,6 +111,18 @@ pub fn strip_period(spec: &TextureSpec) -> Option<f64> {
     }
 }
 
+/// True when the strip model takes the pattern called `name` (its `pattern = "..."`): the
+/// patterns with a y period ([`strip_period`]), that is the profiles, the grooves and the
+/// dimple lattices. Chevrons, the fractal patterns, the Sierpinski carpet and the single
+/// Mourier dimple have none, so only the line model (their profile along the contact centre
+/// line) takes them.
+pub fn strip_takes_pattern(name: &str) -> bool {
+    matches!(
+        name,
+        "smooth" | "random" | "sine" | "semi-ellipse" | "grooves" | "dimples" | "elliptic-dimples"
+    )
+}
+
 /// The area solver settings of a gear strip with `options`: `options.nodes` by `[solver] ny`
 /// nodes, the `[solver]` domain and cavitation model, the rheology, the Couette scheme of a
 /// `textured` contact (first order) or a smooth one, the Newton limit and tolerance (the
@@ -358,5 +370,97 @@ impl ContactModel for StripTehl {
 
     fn bulk_temperature(&self) -> f64 {
         self.temperature
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::texture::{DimpleProfile, Layout};
+
+    /// The name test the optimizer's plan uses agrees with the strip model's own check (a y
+    /// period) for one specification of every pattern.
+    #[test]
+    fn strip_takes_exactly_the_patterns_with_a_y_period() {
+        let (rq, l, d) = (1e-6, 40e-6, 2e-6);
+        let specs = [
+            TextureSpec::Smooth,
+            TextureSpec::Random { rq, wavelength: l },
+            TextureSpec::Sine { rq, wavelength: l },
+            TextureSpec::SemiEllipse { rq, wavelength: l },
+            TextureSpec::Dimples {
+                diameter: l,
+                depth: d,
+                density: 0.2,
+                layout: Layout::Square,
+                profile: DimpleProfile::Spherical,
+                rq: None,
+            },
+            TextureSpec::EllipticDimples {
+                major: 2.0 * l,
+                minor: l,
+                angle_deg: 10.0,
+                depth: d,
+                density: 0.2,
+                layout: Layout::Hexagonal,
+                profile: DimpleProfile::Flat,
+                rq: None,
+            },
+            TextureSpec::Grooves {
+                width: l,
+                depth: d,
+                pitch: 4.0 * l,
+                angle_deg: 30.0,
+                rq: None,
+            },
+            TextureSpec::Chevrons {
+                width: l,
+                depth: d,
+                pitch: 4.0 * l,
+                angle_deg: 30.0,
+                rq: None,
+            },
+            TextureSpec::FractalWm {
+                rq,
+                fractal_dimension: 2.4,
+                gamma: None,
+                ridges: None,
+                wavelength: Some(l),
+            },
+            TextureSpec::SelfAffine {
+                rq,
+                hurst: 0.8,
+                rolloff_wavelength: None,
+                long_cutoff: None,
+                short_cutoff: Some(l),
+            },
+            TextureSpec::Sierpinski {
+                level: 3,
+                depth: d,
+                rq: None,
+            },
+            TextureSpec::MourierDimple {
+                radius: l,
+                depth: d,
+                center_x: 0.0,
+                center_y: 0.0,
+                truncate: false,
+            },
+        ];
+        let mut taken = 0;
+        for spec in &specs {
+            let has_period = *spec == TextureSpec::Smooth || strip_period(spec).is_some();
+            assert_eq!(
+                strip_takes_pattern(spec.name()),
+                has_period,
+                "{}",
+                spec.name()
+            );
+            taken += usize::from(has_period);
+        }
+        assert_eq!(
+            taken, 7,
+            "smooth, three profiles, grooves and two dimple lattices"
+        );
     }
 }

@@ -43,6 +43,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use crate::coupled::strip_takes_pattern;
 use crate::error::{CimtError, Result};
 use crate::optimize::constraints::{self, LinearConstraint};
 use crate::optimize::evaluator::{AnalyticEvaluator, AnalyticFunction, Fidelity};
@@ -377,21 +378,101 @@ impl Plan {
     }
 
     /// The search fidelity of a plan that does not set one: the strip model when one of its
-    /// patterns varies across the face, else the line model. The patterns are the space's;
-    /// a plan without patterns has the `[texture] pattern` of its problem file (an unreadable
-    /// file gives the line model here and its error later, from the evaluator).
+    /// patterns varies across the face and the strip model takes every one of them (a y
+    /// period, [`strip_takes_pattern`]), else the line model ([`Plan::fidelity_warnings`] then
+    /// says which two-dimensional patterns it judges by their profile). The patterns are the
+    /// space's; a plan without patterns has the `[texture] pattern` of its problem file (an
+    /// unreadable file gives the line model here and its error later, from the evaluator).
     pub fn default_search_fidelity(&self) -> Fidelity {
         let space = self.design_space();
-        let patterns: Vec<String> = if space.patterns.is_empty() {
-            self.base_pattern().into_iter().collect()
-        } else {
-            space.patterns.clone()
-        };
-        if patterns.iter().any(|p| space.varies_across_face(p)) {
+        let patterns = self.searched_patterns();
+        if patterns.iter().any(|p| space.varies_across_face(p))
+            && patterns.iter().all(|p| strip_takes_pattern(p))
+        {
             Fidelity::Strip
         } else {
             Fidelity::Line
         }
+    }
+
+    /// The patterns the plan searches: the space's, or the problem file's `[texture] pattern`
+    /// when the space names none (empty for an analytic or unreadable one).
+    fn searched_patterns(&self) -> Vec<String> {
+        let space = self.design_space();
+        if space.patterns.is_empty() {
+            self.base_pattern().into_iter().collect()
+        } else {
+            space.patterns.clone()
+        }
+    }
+
+    /// Plain-language warnings about how the plan judges its patterns: each pattern that
+    /// varies across the face but is searched (or confirmed) with the line model, which sees
+    /// only its profile along the contact centre line, as if it were extruded across the face.
+    pub fn fidelity_warnings(&self) -> Vec<String> {
+        if self.problem.analytic.is_some() {
+            return Vec::new();
+        }
+        let space = self.design_space();
+        let o = &self.optimizer;
+        let confirms = o.confirmation_calls() > 0;
+        let line = [
+            ("searched", o.search_fidelity(), true),
+            ("confirmed", o.confirmation_fidelity(), confirms),
+        ]
+        .into_iter()
+        .filter(|(_, f, runs)| *runs && *f == Fidelity::Line)
+        .map(|(what, _, _)| what)
+        .collect::<Vec<_>>();
+        if line.is_empty() {
+            return Vec::new();
+        }
+        self.searched_patterns()
+            .iter()
+            .filter(|p| space.varies_across_face(p))
+            .map(|p| {
+                let why = if strip_takes_pattern(p) {
+                    "the plan asks for it"
+                } else {
+                    "the strip model needs a pattern with a y period and this one has none"
+                };
+                format!(
+                    "`{p}` varies across the face but was {} with the line model ({why}): the \
+                     line model sees only its profile along the contact centre line, as if \
+                     that profile ran across the whole face",
+                    line.join(" and ")
+                )
+            })
+            .collect()
+    }
+
+    /// Checks that a strip search or confirmation only meets patterns the strip model takes;
+    /// the error names `optimizer.search_fidelity` or `optimizer.confirm_fidelity`.
+    fn check_strip_patterns(&self) -> Result<()> {
+        let o = &self.optimizer;
+        for (field, fidelity) in [
+            ("optimizer.search_fidelity", o.search_fidelity()),
+            ("optimizer.confirm_fidelity", o.confirmation_fidelity()),
+        ] {
+            if fidelity != Fidelity::Strip {
+                continue;
+            }
+            if let Some(p) = self
+                .searched_patterns()
+                .into_iter()
+                .find(|p| !strip_takes_pattern(p))
+            {
+                return Err(CimtError::invalid(
+                    field,
+                    "strip",
+                    format!(
+                        "\"line\" for the pattern `{p}`: the strip model needs a pattern with \
+                         a y period (profiles, grooves, dimple lattices)"
+                    ),
+                ));
+            }
+        }
+        Ok(())
     }
 
     /// The `[texture] pattern` of the plan's problem file (None: analytic, unreadable or
@@ -576,6 +657,9 @@ impl Plan {
         }
         let space = self.design_space();
         space.validate()?;
+        if p.file.is_some() {
+            self.check_strip_patterns()?;
+        }
         for n in p.center.keys().chain(p.scale.keys()) {
             if !space.variables.iter().any(|v| &v.name == n) {
                 return Err(CimtError::invalid(
@@ -866,10 +950,27 @@ upper = 2.0
             Fidelity::Strip
         );
         assert_eq!(
-            with("\"grooves\", \"chevrons\"", "").search_fidelity(),
+            with("\"grooves\", \"dimples\"", "\"texture.density\" = 0.2").search_fidelity(),
             Fidelity::Strip,
             "one two-dimensional pattern decides"
         );
+        // Chevrons and the fractal patterns vary across the face, but the strip model has no
+        // width for them (no y period): the line model searches them, and says so.
+        assert_eq!(
+            with("\"grooves\", \"chevrons\"", "").search_fidelity(),
+            Fidelity::Line
+        );
+        for patterns in ["\"fractal-wm\"", "\"self-affine\""] {
+            let text = format!(
+                "[problem]\nanalytic = \"sphere\"\n[space]\npatterns = [{patterns}]\n\
+                 variables = [ {{ name = \"texture.rq\", lower = 1e-7, upper = 1e-6 }} ]\n\
+                 [objectives]\nweights = {{ f = 1.0 }}\n"
+            );
+            let o = Plan::from_toml_str(&text, Path::new("."))
+                .unwrap()
+                .optimizer;
+            assert_eq!(o.search_fidelity(), Fidelity::Line, "{patterns}");
+        }
         let set = Plan::from_toml_str(
             &format!("{GOOD}[optimizer]\nsearch_fidelity = \"strip\"\nconfirm_refinement = 1\n"),
             Path::new("."),
@@ -886,6 +987,67 @@ upper = 2.0
         assert!(
             e.contains("optimizer.confirm_refinement") && e.contains("1, 2 or 4"),
             "{e}"
+        );
+    }
+
+    /// A simulation plan never sends a pattern to the strip model that it cannot take: asked
+    /// for, the plan is refused naming the field; by default the line model searches it and
+    /// the plan warns that a two-dimensional pattern is judged by its profile.
+    #[test]
+    fn strip_fidelity_is_refused_for_patterns_without_a_y_period() {
+        let plan = |patterns: &str, optimizer: &str| {
+            let text = format!(
+                "[problem]\nfile = \"paper-case.toml\"\n[space]\npatterns = [{patterns}]\n\
+                 variables = [ {{ name = \"texture.depth\", lower = 1e-6, upper = 2e-6 }} ]\n\
+                 [objectives]\nweights = {{ mean_friction = 1.0 }}\n[optimizer]\n{optimizer}\n"
+            );
+            Plan::from_toml_str(
+                &text,
+                Path::new(env!("CARGO_MANIFEST_DIR"))
+                    .join("problems")
+                    .as_path(),
+            )
+        };
+        let e = plan("\"chevrons\"", "search_fidelity = \"strip\"")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("optimizer.search_fidelity")
+                && e.contains("`chevrons`")
+                && e.contains("y period"),
+            "{e}"
+        );
+        let e = plan("\"sierpinski\"", "confirm_fidelity = \"strip\"")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("optimizer.confirm_fidelity") && e.contains("`sierpinski`"),
+            "{e}"
+        );
+        let chevrons = plan("\"chevrons\"", "").unwrap();
+        assert_eq!(chevrons.optimizer.search_fidelity(), Fidelity::Line);
+        let w = chevrons.fidelity_warnings();
+        assert_eq!(w.len(), 1, "{w:?}");
+        assert!(
+            w[0].contains("`chevrons`")
+                && w[0].contains("searched and confirmed")
+                && w[0].contains("y period"),
+            "{w:?}"
+        );
+        let dimples = plan("\"dimples\", \"sine\"", "").unwrap();
+        assert_eq!(dimples.optimizer.search_fidelity(), Fidelity::Strip);
+        assert!(dimples.fidelity_warnings().is_empty());
+        let asked = plan(
+            "\"dimples\"",
+            "search_fidelity = \"line\"\nconfirm_fidelity = \"strip\"",
+        )
+        .unwrap();
+        let w = asked.fidelity_warnings();
+        assert!(
+            w.len() == 1
+                && w[0].contains("was searched with")
+                && w[0].contains("the plan asks for it"),
+            "{w:?}"
         );
     }
 

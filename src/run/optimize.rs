@@ -111,9 +111,10 @@ pub struct BestReport {
     /// Every confirmation of a leader of the search, best searched first, failed ones
     /// included.
     pub confirmations: Vec<Confirmation>,
-    /// Plain-language warnings about the answer (also on standard error): a confirmation that
-    /// failed or did not converge, a best design left at the search's evaluation, a confirmed objective
-    /// far from the search's.
+    /// Plain-language warnings about the answer (also on standard error): a pattern that
+    /// varies across the face judged by the line model, a confirmation that failed or did not
+    /// converge, a best design left at the search's evaluation, a confirmed objective far
+    /// from the search's.
     pub warnings: Vec<String>,
     /// The best texture map files written (none without a texture base or when smooth).
     pub texture_maps: Vec<String>,
@@ -206,7 +207,11 @@ pub fn run_optimize(
             .find(|c| c.design == b.design)
             .cloned()
     });
-    let warnings = confirmation_warnings(&result, plan.optimizer.search_fidelity());
+    let mut warnings = plan.fidelity_warnings();
+    warnings.extend(confirmation_warnings(
+        &result,
+        plan.optimizer.search_fidelity(),
+    ));
     let report = BestReport {
         plan: plan_path.display().to_string(),
         method: plan.optimizer.method,

@@ -6,6 +6,7 @@ use std::fs::File;
 use std::path::{Path, PathBuf};
 
 use crate::error::Result;
+use crate::io::table::format_number;
 use crate::optimize::Record;
 use crate::optimize::runner::ResultColumns;
 
@@ -74,8 +75,8 @@ impl HistoryCsv {
             self.columns
                 .cells(&r.design, r.evaluation.as_ref(), Some(&r.score)),
         );
-        row.push(r.score.objective.to_string());
-        row.push(r.score.cost.to_string());
+        row.push(format_number(r.score.objective));
+        row.push(format_number(r.score.cost));
         row.push(r.score.feasible.to_string());
         row.push(
             r.evaluation
@@ -83,7 +84,9 @@ impl HistoryCsv {
                 .is_some_and(|e| e.converged)
                 .to_string(),
         );
-        row.push(r.evaluation.as_ref().map_or(0.0, |e| e.seconds).to_string());
+        row.push(format_number(
+            r.evaluation.as_ref().map_or(0.0, |e| e.seconds),
+        ));
         row.push(r.error.clone().unwrap_or_default());
         let res = self
             .writer
