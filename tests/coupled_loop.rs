@@ -337,3 +337,73 @@ fn a_position_failing_in_the_last_pass_makes_the_run_unconverged() {
         "a failed last-pass solve must not be reported as converged"
     );
 }
+
+/// A stochastic texture drawn for the line model is the same surface whatever the solver
+/// grid: the fractal and self-affine flanks (no period) are drawn on a flank grid of their
+/// own (`flank_spacing`), so the composite the contact sees and the flank surfaces the
+/// optimizer exports agree on 256 and 512 nodes to rounding (1e-12 Rq), and a refined solve
+/// scores the same realization. Drawn on a grid that followed the solver's, they differed by
+/// the order of Rq.
+#[test]
+fn stochastic_flanks_do_not_change_with_the_solver_grid() {
+    let rq = 1e-6;
+    let specs = [
+        TextureSpec::FractalWm {
+            rq,
+            fractal_dimension: 2.4,
+            gamma: None,
+            ridges: None,
+            wavelength: Some(100e-6),
+        },
+        TextureSpec::SelfAffine {
+            rq,
+            hurst: 0.8,
+            rolloff_wavelength: None,
+            long_cutoff: Some(200e-6),
+            short_cutoff: Some(10e-6),
+        },
+        TextureSpec::Random {
+            rq,
+            wavelength: 30e-6,
+        },
+    ];
+    let x: Vec<f64> = (0..401).map(|i| -0.6e-3 + 3e-6 * i as f64).collect();
+    for spec in specs {
+        let name = spec.name();
+        let draw = |nodes: usize| {
+            let mut p = small_problem(spec.clone());
+            p.solver.nx = Some(nodes);
+            let m = LineTehl::new(&p, LineTehlOptions::of(&p)).unwrap();
+            (m.composite_texture(&x), m.flank_surfaces().unwrap())
+        };
+        let (coarse, coarse_flanks) = draw(256);
+        let (fine, fine_flanks) = draw(512);
+        let rms = (coarse.iter().map(|v| v * v).sum::<f64>() / x.len() as f64).sqrt();
+        assert!(
+            rms > 0.3 * rq,
+            "{name}: composite RMS {rms:e} (two flanks of Rq {rq:e})"
+        );
+        let worst = coarse
+            .iter()
+            .zip(&fine)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            worst <= 1e-12 * rq,
+            "{name}: composites differ by {worst:e} m"
+        );
+        assert_eq!(coarse_flanks.len(), 2, "{name}");
+        for (a, b) in coarse_flanks.iter().zip(&fine_flanks) {
+            assert_eq!((a.flank, a.seed), (b.flank, b.seed), "{name}");
+            assert_eq!(a.surface.heights.len(), b.surface.heights.len(), "{name}");
+            let worst = a
+                .surface
+                .heights
+                .iter()
+                .zip(&b.surface.heights)
+                .map(|(p, q)| (p - q).abs())
+                .fold(0.0, f64::max);
+            assert!(worst <= 1e-12 * rq, "{name} {}: {worst:e} m", a.flank);
+        }
+    }
+}

@@ -8,8 +8,43 @@
 //! redraw exactly the scored surfaces.
 
 use crate::error::Result;
-use crate::problem::Problem;
-use crate::texture::Surface;
+use crate::problem::{Problem, shortest_feature};
+use crate::texture::{Surface, TextureSpec};
+
+/// Samples per texture period of a periodic profile on the flank grid (linear interpolation
+/// of a sine at 64 samples per period: relative error below 1.3e-3).
+pub const SAMPLES_PER_PERIOD: f64 = 64.0;
+
+/// Samples per shortest feature of a stochastic pattern without a period (`fractal-wm`,
+/// `self-affine`) on the flank grid.
+pub const SAMPLES_PER_FEATURE: f64 = 128.0;
+
+/// Samples over the contact domain of a stochastic pattern with neither a period nor a
+/// feature length (a `self-affine` surface without a short cut-off, a `fractal-wm` one
+/// without a longest wavelength).
+pub const SAMPLES_PER_DOMAIN: f64 = 8192.0;
+
+/// Spacing of the flank grid a texture is drawn on, m: [`SAMPLES_PER_PERIOD`] samples per
+/// period of a periodic profile; for a stochastic pattern without a period
+/// [`SAMPLES_PER_FEATURE`] per shortest feature, or [`SAMPLES_PER_DOMAIN`] over the widest
+/// contact domain `domain` (m); a quarter of the solver's spacing `grid_spacing` (m) for the
+/// deterministic patterns without a period (dimples, grooves at an angle, ...).
+///
+/// Only the deterministic patterns follow the solver grid: they are fixed functions of the
+/// flank coordinate, so a finer grid samples the same surface more finely. A stochastic
+/// pattern's realization depends on the grid it is drawn on, so its grid must not follow
+/// the solver's: then a refined solve (the optimizer's confirmation, the half-grid error
+/// estimate) scores the same surface, not another realization.
+pub fn flank_spacing(spec: &TextureSpec, grid_spacing: f64, domain: f64) -> f64 {
+    match spec.profile_period() {
+        Some(l) => l / SAMPLES_PER_PERIOD,
+        None if spec.is_stochastic() => match shortest_feature(spec) {
+            Some(f) => f / SAMPLES_PER_FEATURE,
+            None => domain / SAMPLES_PER_DOMAIN,
+        },
+        None => 0.25 * grid_spacing,
+    }
+}
 
 /// The flank grid of a contact model: `nx` x `ny` points at spacings `dx`, `dy` (m), the
 /// pinion drawn with `seed` and the gear with `seed + 1`.

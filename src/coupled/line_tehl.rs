@@ -11,7 +11,7 @@ use crate::problem::Problem;
 use crate::texture::TextureSpec;
 
 use super::contact_model::{ContactModel, PositionInput, PositionOutput};
-use super::flank_grid::{FlankGrid, FlankSurface};
+use super::flank_grid::{FlankGrid, FlankSurface, flank_spacing};
 use super::moving::{
     MAX_WINDOW_DOUBLINGS, WINDOW_MEAN_TOLERANCE, duration, flank_windows, warmup, window_settings,
 };
@@ -86,10 +86,6 @@ struct FlankProfile {
     /// The grid the flanks were drawn on.
     grid: FlankGrid,
 }
-
-/// Samples per texture period of [`FlankProfile`] (linear interpolation of a sine at 64
-/// samples per period: relative error below 1.3e-3).
-const SAMPLES_PER_PERIOD: f64 = 64.0;
 
 impl FlankProfile {
     fn new(problem: &Problem, seed: u64, half_length: f64, spacing: f64) -> Result<Self> {
@@ -187,10 +183,11 @@ impl LineTehl {
             let b_max =
                 crate::lubrication::film_formulas::hertz_line(w, r_max, e_reduced)?.half_width;
             let half_length = 1.5 * b_max * settings.x_start.abs().max(settings.x_end);
-            let spacing = match problem.texture.spec.profile_period() {
-                Some(l) => l / SAMPLES_PER_PERIOD,
-                None => 0.25 * settings.dx() * b_max,
-            };
+            let spacing = flank_spacing(
+                &problem.texture.spec,
+                settings.dx() * b_max,
+                (settings.x_end - settings.x_start) * b_max,
+            );
             Some(FlankProfile::new(
                 problem,
                 options.seed,
@@ -365,14 +362,15 @@ impl LineTehl {
         let u = [contact.u1, contact.u2];
         let d = duration(&self.problem, true, u, ue, domain.1 - domain.0);
         let warmup = warmup(u, ue, domain.1 - domain.0);
-        let longest = warmup + d * (1 << MAX_WINDOW_DOUBLINGS) as f64 + 2.0 * dx / ue;
+        let nominal = warmup + d * (1 << MAX_WINDOW_DOUBLINGS) as f64;
+        let longest = nominal + 2.0 * dx / ue;
         let textures: Vec<MovingTexture> = flank_windows(
             &self.problem,
             u,
             domain,
             dx,
             (1, dx, 0),
-            longest,
+            (longest, nominal),
             self.options.seed,
         )?
         .into_iter()

@@ -7,6 +7,8 @@ use crate::lubrication::line::{CouetteScheme, LineSolverSettings};
 use crate::problem::Problem;
 use crate::texture::TextureSpec;
 
+use super::flank_grid::flank_spacing;
+
 /// Window duration, s: the time the slowest textured flank needs to carry one profile period
 /// past the contact (a flank at rest is floored at 1e-3 `u_e`), or one transit of the domain
 /// of length `domain` (m) at the entrainment speed `u_e` (m/s) for dimples, other patterns
@@ -66,10 +68,17 @@ pub(crate) struct FlankWindow {
 }
 
 /// The textured flanks (pinion `seed` at `u[0]`, gear `seed + 1` at `u[1]`) for a window of
-/// `duration` s over the domain `[x0, x1]` (m): each generated at spacing `dx` (m) over the
+/// `march` s over the domain `[x0, x1]` (m): each sampled at spacing `dx` (m) over the
 /// flank coordinates that pass the domain in that time and on `ny` rows at spacing `dy` (m),
 /// stored rotated so that the periodic seam stays outside the range the window samples (rows
 /// shifted by `j0`, the index of the first solver row).
+///
+/// A deterministic pattern is generated at `dx` directly (it is a fixed function of the
+/// flank coordinate). A stochastic one (`random`, `fractal-wm`, `self-affine`) is drawn on
+/// the flank grid of [`flank_spacing`] over the range of `nominal` s plus [`march_margin`]
+/// (both free of the grid, where `march` has a margin of a step or two) and interpolated to
+/// `dx`, so that its realization does not depend on the solver grid; `nominal` must not
+/// exceed `march` by less than the margin.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn flank_windows(
     problem: &Problem,
@@ -77,33 +86,58 @@ pub(crate) fn flank_windows(
     (x0, x1): (f64, f64),
     dx: f64,
     (ny, dy, j0): (usize, f64, i64),
-    duration: f64,
+    (march, nominal): (f64, f64),
     seed: u64,
 ) -> Result<Vec<FlankWindow>> {
+    let spec = &problem.texture.spec;
+    let ue = 0.5 * (u[0] + u[1]);
+    let span = |duration: f64, speed: f64| {
+        (
+            x0 - (speed * duration).max(0.0),
+            x1 - (speed * duration).min(0.0),
+        )
+    };
     let (p, g) = problem.textured_flanks();
     let mut out = Vec::new();
     for (on, sd, speed) in [(p, seed, u[0]), (g, seed.wrapping_add(1), u[1])] {
         if !on {
             continue;
         }
-        let lo = x0 - (speed * duration).max(0.0);
-        let hi = x1 - (speed * duration).min(0.0);
+        let (lo, hi) = span(march, speed);
         let i0 = (lo / dx).floor() as i64 - 2;
         let len = ((hi - lo) / dx).ceil() as usize + 5;
         // The map's column m lands at flank coordinate (m + i0) dx and its row k at
         // y = (k + j0) dy: generated there, a pattern placed in contact coordinates (a single
         // dimple) sits where its parameters put it at t = 0.
         let origin = [i0 as f64 * dx, j0 as f64 * dy];
-        let surf = problem
-            .texture
-            .spec
-            .generate_at(len, ny, dx, dy, sd, origin)?;
+        let surf = if spec.is_stochastic() {
+            let step = flank_spacing(spec, dx, x1 - x0);
+            let margin = march_margin(x1 - x0, ue.abs().max(f64::MIN_POSITIVE));
+            let (clo, chi) = span(nominal + margin, speed);
+            let c0 = (clo / step).floor() as i64 - 2;
+            let clen = ((chi - clo) / step).ceil() as usize + 5;
+            let fine = spec.generate_at(clen, ny, step, dy, sd, [c0 as f64 * step, origin[1]])?;
+            let mut heights = Vec::with_capacity(len * ny);
+            for k in 0..ny {
+                let row = &fine.heights[k * clen..(k + 1) * clen];
+                heights.extend((0..len).map(|m| {
+                    let t = (((m as i64 + i0) as f64 * dx) / step - c0 as f64)
+                        .clamp(0.0, (clen - 1) as f64);
+                    let i = (t.floor() as usize).min(clen - 2);
+                    let f = t - i as f64;
+                    row[i] * (1.0 - f) + row[i + 1] * f
+                }));
+            }
+            heights
+        } else {
+            spec.generate_at(len, ny, dx, dy, sd, origin)?.heights
+        };
         let mut heights = vec![0.0; len * ny];
         for k in 0..ny {
             let row = (k as i64 + j0).rem_euclid(ny as i64) as usize;
             for m in 0..len {
                 let col = (m as i64 + i0).rem_euclid(len as i64) as usize;
-                heights[row * len + col] = surf.heights[k * len + m];
+                heights[row * len + col] = surf[k * len + m];
             }
         }
         out.push(FlankWindow {
@@ -113,6 +147,14 @@ pub(crate) fn flank_windows(
         });
     }
     Ok(out)
+}
+
+/// Time margin of a window's texture range beyond its nominal march, s: a quarter transit
+/// of the domain of length `domain` (m) at the entrainment speed `ue` (m/s). It covers the
+/// march's overshoot of up to two steps (`2 dx / ue`) on any grid of 9 or more nodes and does
+/// not depend on the grid, so neither does a stochastic texture's realization.
+pub(crate) fn march_margin(domain: f64, ue: f64) -> f64 {
+    0.25 * domain / ue
 }
 
 /// The solver settings of a moving-texture window (characteristic scheme): `settings` with the
@@ -125,5 +167,77 @@ pub(crate) fn window_settings(settings: &LineSolverSettings) -> LineSolverSettin
     LineSolverSettings {
         couette: CouetteScheme::SecondOrder,
         ..settings.clone()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The height the window stores for flank coordinate `(m + i0) dx` of window column `m`.
+    fn at(w: &FlankWindow, dx: f64, lo: f64, m: i64) -> f64 {
+        let i0 = (lo / dx).floor() as i64 - 2;
+        w.heights[(m + i0).rem_euclid(w.nx as i64) as usize]
+    }
+
+    /// A moving random texture is one realization whatever the solver grid: the window on
+    /// half the spacing stores, at every flank coordinate both windows sample, the height of
+    /// the coarse one (to rounding, 1e-12 Rq). Drawn at the solver spacing (before), the
+    /// random windows were two unrelated realizations. A deterministic sine is drawn at the
+    /// solver spacing with its phase anchored to the first column of the window, a flank
+    /// coordinate within three cells of the range's start: the two windows differ by that
+    /// first-order phase shift, at most `sqrt(2) Rq 2 pi (3 dx) / L`.
+    #[test]
+    fn stochastic_windows_do_not_change_with_the_solver_grid() {
+        let rq = 1e-6;
+        let u = [4.0, 6.0];
+        let domain = (-4e-4, 4e-4);
+        let nominal = 2e-4;
+        for spec in [
+            TextureSpec::Random {
+                rq,
+                wavelength: 30e-6,
+            },
+            TextureSpec::Sine {
+                rq,
+                wavelength: 30e-6,
+            },
+        ] {
+            let mut problem = Problem::paper_case();
+            problem.texture.spec = spec.clone();
+            let window = |dx: f64| {
+                let march = nominal + 2.0 * dx / 5.0;
+                flank_windows(&problem, u, domain, dx, (1, dx, 0), (march, nominal), 7).unwrap()
+            };
+            let (dx, fine_dx) = (1e-6, 0.5e-6);
+            let (coarse, fine) = (window(dx), window(fine_dx));
+            assert_eq!(coarse.len(), 2);
+            for (k, (c, f)) in coarse.iter().zip(&fine).enumerate() {
+                let march = |d: f64| nominal + 2.0 * d / 5.0;
+                let lo = |d: f64| domain.0 - (u[k] * march(d)).max(0.0);
+                let i0 = (lo(dx) / dx).floor() as i64 - 2;
+                let fi0 = (lo(fine_dx) / fine_dx).floor() as i64 - 2;
+                let mut worst = 0.0f64;
+                let mut sum = 0.0;
+                for m in 0..c.nx as i64 - 1 {
+                    // Coarse column m and fine column 2 (m + i0) - fi0 share a coordinate.
+                    let mf = 2 * (m + i0) - fi0;
+                    if mf < 0 || mf >= f.nx as i64 {
+                        continue;
+                    }
+                    let a = at(c, dx, lo(dx), m);
+                    worst = worst.max((a - at(f, fine_dx, lo(fine_dx), mf)).abs());
+                    sum += a * a;
+                }
+                let rms = (sum / c.nx as f64).sqrt();
+                assert!(rms > 0.5 * rq, "{} flank {k}: RMS {rms:e}", spec.name());
+                let tol = if spec.is_stochastic() {
+                    1e-12 * rq
+                } else {
+                    2f64.sqrt() * rq * std::f64::consts::TAU * 3.0 * dx / 30e-6
+                };
+                assert!(worst <= tol, "{} flank {k}: {worst:e} m", spec.name());
+            }
+        }
     }
 }

@@ -17,12 +17,9 @@ use crate::problem::Problem;
 use crate::texture::TextureSpec;
 
 use super::contact_model::{ContactModel, PositionInput, PositionOutput};
-use super::flank_grid::{FlankGrid, FlankSurface};
+use super::flank_grid::{FlankGrid, FlankSurface, flank_spacing};
 use super::line_tehl::LineTehlOptions;
 use super::tehl::{TehlSolve, TehlState, thermal_settings};
-
-/// Samples per texture period along x of the flank maps (linear interpolation).
-const SAMPLES_PER_PERIOD: f64 = 64.0;
 
 /// Both flanks' textures summed into one map fixed in the flank coordinates: x from
 /// `origin` at `spacing`, y periodic over the strip width on the solver's `ny` rows.
@@ -210,10 +207,11 @@ impl StripTehl {
                 crate::lubrication::film_formulas::hertz_line(w, r_max, e_reduced)?.half_width;
             let half_length = 1.5 * b_max * settings.x_start.abs().max(settings.x_end);
             let dx = (settings.x_end - settings.x_start) / (settings.nx - 1) as f64 * b_max;
-            let spacing = match problem.texture.spec.profile_period() {
-                Some(l) => l / SAMPLES_PER_PERIOD,
-                None => 0.25 * dx,
-            };
+            let spacing = flank_spacing(
+                &problem.texture.spec,
+                dx,
+                (settings.x_end - settings.x_start) * b_max,
+            );
             Some(FlankMap::new(
                 problem,
                 options.seed,

@@ -481,7 +481,7 @@ fn transient_window(
             (x[0], x[x.len() - 1]),
             dx,
             rows,
-            steps as f64 * dt,
+            (steps as f64 * dt, d),
             seed,
         )?;
         let mut maps = Vec::new();

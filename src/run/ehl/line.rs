@@ -343,21 +343,31 @@ fn solve_window(
     let warm = warmup([c.u1, c.u2], ue, domain.1 - domain.0);
     // The longest march: the warm-up and the window doubled MAX_WINDOW_DOUBLINGS times (the
     // first round's window: one window).
+    let nominal = match problem.solver.time_scheme {
+        TimeScheme::Characteristic => warm + d * (1 << MAX_WINDOW_DOUBLINGS) as f64,
+        TimeScheme::ImplicitEuler => d,
+    };
     let longest = match problem.solver.time_scheme {
-        TimeScheme::Characteristic => {
-            warm + d * (1 << MAX_WINDOW_DOUBLINGS) as f64 + 2.0 * settings.dx() * b / ue
-        }
+        TimeScheme::Characteristic => nominal + 2.0 * settings.dx() * b / ue,
         TimeScheme::ImplicitEuler => d,
     };
     let textures = if textured {
-        flank_windows(problem, [c.u1, c.u2], domain, dx, (1, dx, 0), longest, seed)?
-            .into_iter()
-            .map(|f| MovingTexture {
-                profile: f.heights,
-                spacing: dx,
-                speed: f.speed,
-            })
-            .collect()
+        flank_windows(
+            problem,
+            [c.u1, c.u2],
+            domain,
+            dx,
+            (1, dx, 0),
+            (longest, nominal),
+            seed,
+        )?
+        .into_iter()
+        .map(|f| MovingTexture {
+            profile: f.heights,
+            spacing: dx,
+            speed: f.speed,
+        })
+        .collect()
     } else {
         Vec::new()
     };
