@@ -198,3 +198,75 @@ fn the_readme_main_job_makes_the_paper_case_texture() {
     let sidecar = dir.path().join("paper-case.x3p.json");
     assert!(sidecar.exists(), "sidecar beside the map");
 }
+
+/// `cimt texture --pattern mourier-dimple` draws the experiment's dimple (Mourier et al. 2006)
+/// centred on the map by default: every height is minus the published profile
+/// `d cos(pi s / 2) exp(-2 s^2)`, `s = r / (1.2 R)`, at the node's distance from the centre
+/// (1e-12 d), deepest (-d) at the centre node, with the raised rim beyond `s = 1` unless
+/// `--truncate`; `--center-x` moves it.
+#[test]
+fn mourier_dimple_is_the_published_profile() {
+    use cimt::texture::parametric::mourier_dimple_depth;
+    let dir = tempfile::tempdir().unwrap();
+    let (radius, depth, dx, n) = (15.5e-6, 175e-9, 0.5e-6, 121usize);
+    let draw = |name: &str, extra: &[&str]| {
+        let path = dir.path().join(name);
+        let p = path.to_str().unwrap();
+        let n_text = n.to_string();
+        let mut args = vec![
+            "texture",
+            "--pattern",
+            "mourier-dimple",
+            "--nx",
+            &n_text,
+            "--ny",
+            &n_text,
+            "--dx",
+            "0.5e-6",
+            "--radius",
+            "15.5e-6",
+            "--depth",
+            "175e-9",
+            "-o",
+            p,
+        ];
+        args.extend_from_slice(extra);
+        run_ok(&args);
+        cimt::io::npy::read_npy(&path).unwrap()
+    };
+    for (name, extra, truncate, cx) in [
+        ("rim.npy", &[][..], false, 30e-6),
+        ("recess.npy", &["--truncate"][..], true, 30e-6),
+        ("moved.npy", &["--center-x", "20e-6"][..], false, 20e-6),
+    ] {
+        let g = draw(name, extra);
+        assert_eq!((g.nx, g.ny), (n, n), "{name}");
+        let cy = 30e-6;
+        let mut worst = 0.0f64;
+        for j in 0..n {
+            for i in 0..n {
+                let r = ((i as f64 * dx - cx).powi(2) + (j as f64 * dx - cy).powi(2)).sqrt();
+                let want = -mourier_dimple_depth(r, radius, depth, truncate);
+                worst = worst.max((g.heights[j * n + i] - want).abs());
+            }
+        }
+        assert!(worst <= 1e-12 * depth, "{name}: {worst:e} m");
+        let min = g.heights.iter().cloned().fold(f64::INFINITY, f64::min);
+        let max = g.heights.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+        assert!(
+            (min + depth).abs() <= 1e-12 * depth,
+            "{name}: deepest {min:e}"
+        );
+        let ic = (cx / dx).round() as usize;
+        assert_eq!(g.heights[60 * n + ic], min, "{name}: deepest at the centre");
+        if truncate {
+            assert_eq!(max, 0.0, "{name}: no rim");
+        } else {
+            // The rim peaks at 0.01735 d (s = 1.2), within the map.
+            assert!(
+                (max - 0.01735 * depth).abs() < 2e-3 * depth,
+                "{name}: rim {max:e}"
+            );
+        }
+    }
+}

@@ -78,6 +78,12 @@ flags! {
     short_cutoff("--short-cutoff", "texture.short_cutoff") -> real;
     /// `--rolloff`, m.
     rolloff("--rolloff", "texture.rolloff_wavelength") -> real;
+    /// `--radius` of the Mourier dimple, m.
+    radius("--radius", "texture.radius") -> real;
+    /// `--center-x` of the Mourier dimple, m.
+    center_x("--center-x", "texture.center_x") -> real;
+    /// `--center-y` of the Mourier dimple, m.
+    center_y("--center-y", "texture.center_y") -> real;
     /// `--level` of the Sierpinski carpet.
     level("--level", "texture.level") -> level;
     /// `--seed` of random textures.

@@ -40,6 +40,10 @@ pub enum PatternArg {
     SelfAffine,
     /// Sierpinski carpet of pits. Uses --level, --depth, [--rq].
     Sierpinski,
+    /// The single dimple of Mourier et al. (2006): depth d cos(pi s / 2) exp(-2 s^2),
+    /// s = r / (1.2 R). Uses --radius, --depth, [--center-x], [--center-y] (default: the map's
+    /// centre), [--truncate].
+    MourierDimple,
 }
 
 /// Arguments of `cimt texture`. Lengths in metres, angles in degrees.
@@ -48,7 +52,8 @@ pub enum PatternArg {
     allow_negative_numbers = true,
     after_long_help = "Defaults: --rq 1e-6, --wavelength 20e-6, --depth 2e-6, \
 --diameter 50e-6, --density 0.2, --major 80e-6, --minor 40e-6, --width 20e-6, --pitch 100e-6, \
---angle-deg 0 (chevrons 30), --fractal-dimension 2.4, --hurst 0.8, --level 3, --seed 1.\n\
+--angle-deg 0 (chevrons 30), --fractal-dimension 2.4, --hurst 0.8, --level 3, --radius 15.5e-6, \
+--seed 1.\n\
 For the parametric patterns (dimples, grooves, chevrons, sierpinski) --rq is applied only when \
 given (it then rescales the depth); otherwise --depth is kept exactly.\n\
 Output by extension: .npy (float64, shape (ny, nx), metres), .csv, .png (16-bit grey, height \
@@ -129,6 +134,18 @@ pub struct TextureArgs {
     /// Roll-off wavelength of the self-affine spectrum, m.
     #[arg(long, allow_hyphen_values = true, value_parser = super::flags::rolloff)]
     pub rolloff: Option<f64>,
+    /// Radius R of the Mourier dimple, m.
+    #[arg(long, allow_hyphen_values = true, value_parser = super::flags::radius)]
+    pub radius: Option<f64>,
+    /// Centre x of the Mourier dimple from the map's first point, m (default: the map's centre).
+    #[arg(long, allow_hyphen_values = true, value_parser = super::flags::center_x)]
+    pub center_x: Option<f64>,
+    /// Centre y of the Mourier dimple from the map's first point, m (default: the map's centre).
+    #[arg(long, allow_hyphen_values = true, value_parser = super::flags::center_y)]
+    pub center_y: Option<f64>,
+    /// Mourier dimple without its raised rim (zero beyond r = 1.2 R).
+    #[arg(long)]
+    pub truncate: bool,
     /// Sierpinski carpet level, 1..=6.
     #[arg(long, allow_hyphen_values = true, value_parser = super::flags::level)]
     pub level: Option<u32>,
@@ -232,6 +249,21 @@ impl TextureArgs {
                 long_cutoff: self.wavelength,
                 short_cutoff: self.short_cutoff,
             },
+            PatternArg::MourierDimple => {
+                let dx = self.dx.unwrap_or(1e-6);
+                let dy = self.dy.unwrap_or(dx);
+                TextureSpec::MourierDimple {
+                    radius: self.radius.unwrap_or(defaults::MOURIER_RADIUS),
+                    depth,
+                    center_x: self
+                        .center_x
+                        .unwrap_or(0.5 * (self.nx.max(1) - 1) as f64 * dx),
+                    center_y: self
+                        .center_y
+                        .unwrap_or(0.5 * (self.ny.max(1) - 1) as f64 * dy),
+                    truncate: self.truncate,
+                }
+            }
             PatternArg::Sierpinski => TextureSpec::Sierpinski {
                 level: self.level.unwrap_or(defaults::SIERPINSKI_LEVEL),
                 depth,

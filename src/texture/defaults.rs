@@ -29,3 +29,5 @@ pub const FRACTAL_DIMENSION: f64 = 2.4;
 pub const HURST: f64 = 0.8;
 /// Sierpinski carpet level.
 pub const SIERPINSKI_LEVEL: u32 = 3;
+/// Radius R of the Mourier et al. (2006) dimple (the shallow dimple of that experiment), m.
+pub const MOURIER_RADIUS: f64 = 15.5e-6;
