@@ -750,3 +750,64 @@ fn names_match_the_serde_tags() {
         assert_eq!(v["pattern"], spec.name());
     }
 }
+
+/// The deterministic patterns are fixed functions of the coordinates `generate_at` is given:
+/// a map from another origin on half the spacing equals the first one at every point the two
+/// share (dimples and grooves, to rounding, 1e-12 of the depth: no Rq scaling), and a sine
+/// from the origin L/4 starts at
+/// its crest. Anchored at each map's first point (before), the second map was shifted by its
+/// origin.
+#[test]
+fn deterministic_patterns_follow_the_origin() {
+    use cimt::texture::{DimpleProfile, Layout, TextureSpec};
+    let (dx, n) = (1e-6, 64usize);
+    let specs = [
+        TextureSpec::Dimples {
+            diameter: 20e-6,
+            depth: 1e-6,
+            density: 0.2,
+            layout: Layout::Hexagonal,
+            profile: DimpleProfile::Spherical,
+            rq: None,
+        },
+        TextureSpec::Grooves {
+            width: 8e-6,
+            depth: 1e-6,
+            pitch: 30e-6,
+            angle_deg: 20.0,
+            rq: None,
+        },
+    ];
+    for spec in specs {
+        let a = spec.generate_at(n, n, dx, dx, 1, [0.0, 0.0]).unwrap();
+        let shift = [7.0 * dx, 5.0 * dx];
+        let b = spec
+            .generate_at(2 * n, 2 * n, 0.5 * dx, 0.5 * dx, 1, shift)
+            .unwrap();
+        let mut shared = 0;
+        for j in 0..2 * n {
+            for i in 0..2 * n {
+                let (ia, ja) = (i / 2 + 7, j / 2 + 5);
+                if i % 2 == 0 && j % 2 == 0 && ia < n && ja < n {
+                    let (hb, ha) = (b.heights[j * 2 * n + i], a.heights[ja * n + ia]);
+                    assert!(
+                        (hb - ha).abs() <= 1e-12 * 1e-6,
+                        "{} at ({i}, {j}): {hb:e} vs {ha:e}",
+                        spec.name()
+                    );
+                    shared += 1;
+                }
+            }
+        }
+        assert!(shared > 1000, "{}: {shared} shared points", spec.name());
+        assert!(a.heights.iter().any(|&h| h < -0.5e-6), "{}", spec.name());
+    }
+    let (rq, l) = (1e-6, 32e-6);
+    let sine = TextureSpec::Sine { rq, wavelength: l };
+    let s = sine
+        .generate_at(128, 1, l / 32.0, l / 32.0, 1, [0.25 * l, 0.0])
+        .unwrap();
+    let crest = 2f64.sqrt() * rq;
+    assert!((s.heights[0] - crest).abs() < 1e-12, "{:e}", s.heights[0]);
+    assert!((s.heights[16] + crest).abs() < 1e-12, "{:e}", s.heights[16]);
+}

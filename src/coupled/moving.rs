@@ -183,10 +183,11 @@ mod tests {
     /// A moving random texture is one realization whatever the solver grid: the window on
     /// half the spacing stores, at every flank coordinate both windows sample, the height of
     /// the coarse one (to rounding, 1e-12 Rq). Drawn at the solver spacing (before), the
-    /// random windows were two unrelated realizations. A deterministic sine is drawn at the
-    /// solver spacing with its phase anchored to the first column of the window, a flank
-    /// coordinate within three cells of the range's start: the two windows differ by that
-    /// first-order phase shift, at most `sqrt(2) Rq 2 pi (3 dx) / L`.
+    /// random windows were two unrelated realizations. A deterministic sine is a function of
+    /// the flank coordinate: both windows sample it there, to 2e-3 Rq (each window is scaled
+    /// to Rq over its own samples, and the two windows' lengths differ by a few cells, which
+    /// moves a sine's sample RMS by about 1e-3). Anchored at each window's first column
+    /// (before), the sine's phase moved by up to three cells with the grid (6e-7 m here).
     #[test]
     fn stochastic_windows_do_not_change_with_the_solver_grid() {
         let rq = 1e-6;
@@ -231,11 +232,7 @@ mod tests {
                 }
                 let rms = (sum / c.nx as f64).sqrt();
                 assert!(rms > 0.5 * rq, "{} flank {k}: RMS {rms:e}", spec.name());
-                let tol = if spec.is_stochastic() {
-                    1e-12 * rq
-                } else {
-                    2f64.sqrt() * rq * std::f64::consts::TAU * 3.0 * dx / 30e-6
-                };
+                let tol = if spec.is_stochastic() { 1e-12 } else { 2e-3 } * rq;
                 assert!(worst <= tol, "{} flank {k}: {worst:e} m", spec.name());
             }
         }

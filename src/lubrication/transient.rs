@@ -447,8 +447,9 @@ pub fn step_mass_balance(
     (transport + poiseuille(k) - poiseuille(0)).abs() / inflow.abs()
 }
 
-/// Texture shifts per step of the retries of `shifted_retry`, in order.
-pub const RETRY_SHIFTS: [usize; 2] = [2, 4];
+/// Texture shifts per step of the retries of `shifted_retry`, in order (8: one warm-up step
+/// of the paper case at B, docs/model.md §7).
+pub const RETRY_SHIFTS: [usize; 3] = [2, 4, 8];
 
 /// The retry of a time step whose solve from the previous step failed: a homotopy in the
 /// texture position, the same step (its squeeze term fixed) solved with the textures at

@@ -74,14 +74,19 @@ impl Problem {
     }
 
     /// Composite texture `delta` (m, positive = deeper gap) on `nodes` grid nodes of spacing
-    /// `dx` (m): minus the sum of the textured flanks' height profiles, each generated on the
-    /// grid (pinion with `seed`, gear with `seed + 1`). All zeros for a smooth problem.
-    pub fn composite_texture(&self, nodes: usize, dx: f64, seed: u64) -> Result<Vec<f64>> {
+    /// `dx` (m) from `x0` (m, the first node in the contact's coordinates): minus the sum of
+    /// the textured flanks' height profiles, each generated on the grid (pinion with `seed`,
+    /// gear with `seed + 1`; a deterministic pattern placed in the contact's coordinates,
+    /// [`crate::texture::TextureSpec::generate_at`]). All zeros for a smooth problem.
+    pub fn composite_texture(&self, nodes: usize, dx: f64, x0: f64, seed: u64) -> Result<Vec<f64>> {
         let (p, g) = self.textured_flanks();
         let mut delta = vec![0.0; nodes];
         for (on, sd) in [(p, seed), (g, seed.wrapping_add(1))] {
             if on {
-                let surf = self.texture.spec.generate(nodes, 1, dx, dx, sd)?;
+                let surf = self
+                    .texture
+                    .spec
+                    .generate_at(nodes, 1, dx, dx, sd, [x0, 0.0])?;
                 for (d, z) in delta.iter_mut().zip(&surf.heights) {
                     *d -= z;
                 }

@@ -436,9 +436,12 @@ impl TextureSpec {
 
     /// [`TextureSpec::generate`] with the map's first point at `origin` = `[x, y]` (m) in the
     /// coordinates the pattern's positions are given in: the map samples
-    /// `x = origin[0] + i dx`, `y = origin[1] + j dy`. Only a pattern placed in those
-    /// coordinates (`mourier-dimple`, its `center_x`, `center_y`) reads it; the periodic
-    /// patterns are anchored at the map's first point whatever the origin.
+    /// `x = origin[0] + i dx`, `y = origin[1] + j dy`. The deterministic patterns are fixed
+    /// functions of those coordinates: the profiles' phase, the dimple lattices, the grooves,
+    /// the chevrons along x (their tips stay on the map's centre row) and the Mourier dimple
+    /// (its `center_x`, `center_y`) sit where the origin puts them, so two maps of the same
+    /// pattern agree where they overlap whatever their grids. The stochastic patterns and the
+    /// Sierpinski carpet (a map-sized figure) ignore it.
     pub fn generate_at(
         &self,
         nx: usize,
@@ -495,11 +498,14 @@ impl TextureSpec {
                 Some(rq),
             ),
             TextureSpec::Sine { rq, wavelength } => (
-                profiles::extrude(&profiles::sine_profile(nx, dx, wavelength), ny),
+                profiles::extrude(&profiles::sine_profile(nx, dx, wavelength, origin[0]), ny),
                 Some(rq),
             ),
             TextureSpec::SemiEllipse { rq, wavelength } => (
-                profiles::extrude(&profiles::semi_ellipse_profile(nx, dx, wavelength), ny),
+                profiles::extrude(
+                    &profiles::semi_ellipse_profile(nx, dx, wavelength, origin[0]),
+                    ny,
+                ),
                 Some(rq),
             ),
             TextureSpec::Dimples {
@@ -519,7 +525,10 @@ impl TextureSpec {
                     depth,
                     profile,
                 };
-                (parametric::dimple_map(nx, ny, dx, dy, d, a, layout), rq)
+                (
+                    parametric::dimple_map(nx, ny, (dx, dy), d, a, layout, origin),
+                    rq,
+                )
             }
             TextureSpec::EllipticDimples {
                 major,
@@ -540,7 +549,10 @@ impl TextureSpec {
                     depth,
                     profile,
                 };
-                (parametric::dimple_map(nx, ny, dx, dy, d, a, layout), rq)
+                (
+                    parametric::dimple_map(nx, ny, (dx, dy), d, a, layout, origin),
+                    rq,
+                )
             }
             TextureSpec::Grooves {
                 width,
@@ -563,9 +575,9 @@ impl TextureSpec {
                     angle: angle_deg.to_radians(),
                 };
                 let map = if matches!(self, TextureSpec::Grooves { .. }) {
-                    parametric::groove_map(nx, ny, dx, dy, groove)
+                    parametric::groove_map(nx, ny, dx, dy, groove, origin)
                 } else {
-                    parametric::chevron_map(nx, ny, dx, dy, groove)
+                    parametric::chevron_map(nx, ny, dx, dy, groove, origin[0])
                 };
                 (map, rq)
             }

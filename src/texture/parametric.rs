@@ -168,24 +168,25 @@ impl Lattice {
     }
 }
 
-/// A dimple lattice sampled on the grid, heights `<= 0`, row-major `(ny, nx)`.
+/// A dimple lattice sampled on the grid whose first point is at `origin` (m, the lattice's
+/// coordinates), heights `<= 0`, row-major `(ny, nx)`.
 pub(crate) fn dimple_map(
     nx: usize,
     ny: usize,
-    dx: f64,
-    dy: f64,
+    (dx, dy): (f64, f64),
     dimple: Dimple,
     spacing: f64,
     layout: Layout,
+    origin: [f64; 2],
 ) -> Vec<f64> {
     let lattice = Lattice::new(spacing, layout);
     let rot = dimple.angle.sin_cos();
     let mut out = vec![0.0; nx * ny];
     for j in 0..ny {
-        let y = j as f64 * dy;
+        let y = origin[1] + j as f64 * dy;
         let r0 = lattice.nearest_row(y);
         for i in 0..nx {
-            let x = i as f64 * dx;
+            let x = origin[0] + i as f64 * dx;
             let mut z = 0.0f64;
             for r in r0 - 1..=r0 + 1 {
                 let c0 = lattice.nearest_column(x, r);
@@ -241,15 +242,22 @@ pub fn chevron_centre_y(ny: usize, dy: f64) -> f64 {
 /// Straight grooves of rectangular section: width `w`, depth `h`, pitch `p` (measured across
 /// the grooves), at `angle` (rad) from the y axis. With `u = x cos(angle) - y sin(angle)` the
 /// coordinate across the grooves ([`across_grooves`]), groove centrelines lie at
-/// `u = (k + 1/2) p` ([`Groove::centreline`]).
-pub(crate) fn groove_map(nx: usize, ny: usize, dx: f64, dy: f64, g: Groove) -> Vec<f64> {
+/// `u = (k + 1/2) p` ([`Groove::centreline`]); the grid's first point is at `origin` (m).
+pub(crate) fn groove_map(
+    nx: usize,
+    ny: usize,
+    dx: f64,
+    dy: f64,
+    g: Groove,
+    origin: [f64; 2],
+) -> Vec<f64> {
     let (w, h, p) = (g.width, g.depth, g.pitch);
     let rot = g.angle.sin_cos();
     let mut out = vec![0.0; nx * ny];
     for j in 0..ny {
-        let y = j as f64 * dy;
+        let y = origin[1] + j as f64 * dy;
         for i in 0..nx {
-            let u = across_grooves(rot, i as f64 * dx, y);
+            let u = across_grooves(rot, origin[0] + i as f64 * dx, y);
             let r = u.rem_euclid(p) - 0.5 * p;
             if r.abs() < 0.5 * w {
                 out[j * nx + i] = -h;
@@ -263,8 +271,9 @@ pub(crate) fn groove_map(nx: usize, ny: usize, dx: f64, dy: f64, g: Groove) -> V
 /// `h`, pitch `p` along x, arms at the half-angle `angle` (rad) from the y axis, the tips on the
 /// centre line `y_c = (ny - 1) dy / 2` ([`chevron_centre_y`]) pointing in -x. A grid point is
 /// in a groove if `|r| cos(angle) < w / 2`, with `r` the x distance to the nearest arm
-/// centreline `x = (k + 1/2) p + |y - y_c| tan(angle)`.
-pub(crate) fn chevron_map(nx: usize, ny: usize, dx: f64, dy: f64, g: Groove) -> Vec<f64> {
+/// centreline `x = (k + 1/2) p + |y - y_c| tan(angle)`; the grid's first column is at `x = x0`
+/// (m).
+pub(crate) fn chevron_map(nx: usize, ny: usize, dx: f64, dy: f64, g: Groove, x0: f64) -> Vec<f64> {
     let (w, h, p) = (g.width, g.depth, g.pitch);
     let (tn, cs) = (g.angle.tan(), g.angle.cos());
     let yc = chevron_centre_y(ny, dy);
@@ -272,7 +281,7 @@ pub(crate) fn chevron_map(nx: usize, ny: usize, dx: f64, dy: f64, g: Groove) -> 
     for j in 0..ny {
         let off = (j as f64 * dy - yc).abs() * tn;
         for i in 0..nx {
-            let u = i as f64 * dx - off;
+            let u = x0 + i as f64 * dx - off;
             let r = u.rem_euclid(p) - 0.5 * p;
             if r.abs() * cs < 0.5 * w {
                 out[j * nx + i] = -h;

@@ -51,18 +51,19 @@ pub(crate) fn random_profile(nx: usize, dx: f64, wavelength: f64, seed: u64) -> 
     plan.inverse(spec)
 }
 
-/// `sin(2 pi x / L)` at `x = i dx`, `i = 0..nx`.
-pub(crate) fn sine_profile(nx: usize, dx: f64, wavelength: f64) -> Vec<f64> {
+/// `sin(2 pi x / L)` at `x = x0 + i dx`, `i = 0..nx`.
+pub(crate) fn sine_profile(nx: usize, dx: f64, wavelength: f64, x0: f64) -> Vec<f64> {
     (0..nx)
-        .map(|i| (TAU * i as f64 * dx / wavelength).sin())
+        .map(|i| (TAU * (x0 + i as f64 * dx) / wavelength).sin())
         .collect()
 }
 
-/// Contiguous unit semi-ellipses of width `wavelength` (see the module documentation).
-pub(crate) fn semi_ellipse_profile(nx: usize, dx: f64, wavelength: f64) -> Vec<f64> {
+/// Contiguous unit semi-ellipses of width `wavelength` (see the module documentation) at
+/// `x = x0 + i dx`, `i = 0..nx`.
+pub(crate) fn semi_ellipse_profile(nx: usize, dx: f64, wavelength: f64, x0: f64) -> Vec<f64> {
     (0..nx)
         .map(|i| {
-            let x = i as f64 * dx;
+            let x = x0 + i as f64 * dx;
             let xi = x.rem_euclid(wavelength) - 0.5 * wavelength;
             let s = 2.0 * xi / wavelength;
             (1.0 - s * s).max(0.0).sqrt()

@@ -295,7 +295,7 @@ fn solve_contact(
     let b = cond.contact.hertz()?.half_width;
     let n = settings.nodes;
     let texture = if textured {
-        problem.composite_texture(n, settings.dx() * b, o.seed)?
+        problem.composite_texture(n, settings.dx() * b, settings.x_start * b, o.seed)?
     } else {
         Vec::new()
     };
