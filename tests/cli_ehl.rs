@@ -792,4 +792,17 @@ fn paper_case_window_in_contact_converges_with_non_negative_films() {
         warnings(&j)
     );
     assert_eq!(num(&j, "mu"), num(&w["mean"], "mu"));
+    // The march's solver work: one solve per marched step plus the retries' solves, at
+    // least one Newton iteration each, and the retries counted.
+    let e = &w["linear_solver"];
+    let marched = e["steps"].as_u64().unwrap();
+    assert_eq!(
+        marched,
+        w["warmup_steps"].as_u64().unwrap() + w["steps"].as_u64().unwrap()
+    );
+    assert!(
+        e["newton_iterations"].as_u64().unwrap() >= marched + e["retry_solves"].as_u64().unwrap()
+    );
+    assert!(e["retry_solves"].as_u64().unwrap() >= 2 * rescued, "{e}");
+    assert!(e["krylov_products"].as_u64().unwrap() > 0, "{e}");
 }

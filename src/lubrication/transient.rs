@@ -243,6 +243,34 @@ impl Spread {
     }
 }
 
+/// The solver work of a window's march (warm-up, window and doublings, retries included; the
+/// steady start not): what a time step costs, in the units that do not depend on the machine.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
+pub struct MarchEffort {
+    /// Time steps marched.
+    pub steps: usize,
+    /// Newton iterations over all step solves.
+    pub newton_iterations: usize,
+    /// GMRES products (matrix-free Jacobian applications).
+    pub krylov_products: usize,
+    /// Newton steps solved by a dense LU (levels of at most 520 unknowns).
+    pub dense_lu_steps: usize,
+    /// Exact Newton steps solved by wide-band-preconditioned GMRES (the scalable fallback).
+    pub wide_band_steps: usize,
+    /// Solves of the shifted-texture retries (each a full step solve).
+    pub retry_solves: usize,
+}
+
+impl MarchEffort {
+    /// Adds the work of one solve.
+    fn add(&mut self, s: &LineSolution) {
+        self.newton_iterations += s.iterations;
+        self.krylov_products += s.linear_iterations;
+        self.dense_lu_steps += s.dense_steps;
+        self.wide_band_steps += s.wide_band_steps;
+    }
+}
+
 /// The result of [`solve_window`].
 #[derive(Debug, Clone)]
 pub struct WindowResult {
@@ -294,6 +322,8 @@ pub struct WindowResult {
     pub mean_change: f64,
     /// Times the window was doubled (0 without doubling).
     pub doublings: usize,
+    /// The solver work of the march.
+    pub effort: MarchEffort,
 }
 
 /// Largest relative change of the means of h_c, the friction and C_m between the first half
@@ -464,6 +494,7 @@ fn shifted_retry<D: LineDeformation>(
     settings: &LineSolverSettings,
     deformation: &mut D,
     prev: &LineSolution,
+    effort: &mut MarchEffort,
 ) -> Result<Option<LineSolution>> {
     'shifts: for m in RETRY_SHIFTS {
         let mut warm = prev.clone();
@@ -474,6 +505,8 @@ fn shifted_retry<D: LineDeformation>(
                 deformation,
                 Some(&warm),
             )?;
+            effort.add(&sol);
+            effort.retry_solves += 1;
             if !sol.converged() {
                 continue 'shifts;
             }
@@ -631,6 +664,7 @@ pub fn solve_window_from<D: LineDeformation>(
     let mut older: Vec<f64> = Vec::new();
     let mut converged_all = initial.converged();
     let (mut mean_change, mut doublings) = (f64::NAN, 0);
+    let mut effort = MarchEffort::default();
     if converged_all {
         let mut k = 0;
         let mut end = nwarm + nsteps;
@@ -649,15 +683,23 @@ pub fn solve_window_from<D: LineDeformation>(
                     ..problem_at(t)
                 };
                 let mut sol = line::solve(&p, &step_settings, deformation, Some(&prev))?;
+                effort.steps += 1;
+                effort.add(&sol);
                 if !sol.converged() {
                     // The same step again, reached through intermediate texture positions.
                     let shifted = |tj: f64| LineProblem {
                         squeeze: p.squeeze.clone(),
                         ..problem_at(tj)
                     };
-                    if let Some(r) =
-                        shifted_retry(t - dt, dt, &shifted, &step_settings, deformation, &prev)?
-                    {
+                    if let Some(r) = shifted_retry(
+                        t - dt,
+                        dt,
+                        &shifted,
+                        &step_settings,
+                        deformation,
+                        &prev,
+                        &mut effort,
+                    )? {
                         sol = r;
                         rescued_steps += 1;
                     }
@@ -708,6 +750,7 @@ pub fn solve_window_from<D: LineDeformation>(
         rescued_steps,
         mean_change,
         doublings,
+        effort,
         mass_balance_error: steps
             .iter()
             .map(|s| s.mass_balance_error)

@@ -220,6 +220,7 @@ pub fn area_window(r: &AreaWindowResult, dt: f64, w: f64) -> AreaWindowOut {
         unconverged_steps: usize::from(!r.converged_all),
         rescued_steps: 0,
         mass_balance_error: r.mass_balance_error,
+        linear_solver: None,
         mean: stat(|s| s.mean),
         min: stat(|s| s.min),
         max: stat(|s| s.max),

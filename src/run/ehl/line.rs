@@ -15,7 +15,7 @@ use crate::lubrication::area::Cavitation;
 use crate::lubrication::line::{self, LineProblem, LineSolution, LineSolverSettings, TimeScheme};
 use crate::lubrication::thermal::solve_thermal_line_with;
 use crate::lubrication::transient::{
-    self, MovingTexture, Spread, WindowResult, WindowSettings, amplitude_ramp,
+    self, MarchEffort, MovingTexture, Spread, WindowResult, WindowSettings, amplitude_ramp,
 };
 use crate::lubrication::{FftLineDeformation, LimitingShear};
 use crate::problem::{Model, Problem};
@@ -224,6 +224,10 @@ pub struct WindowOut {
     pub rescued_steps: usize,
     /// Max relative discrete mass-balance error of a step.
     pub mass_balance_error: f64,
+    /// The solver work of the whole march (warm-up, window, doublings and retries; the
+    /// steady start is the report's top-level `linear_solver`); null for the area models,
+    /// which do not count it.
+    pub linear_solver: Option<MarchEffort>,
     /// Means over the window.
     pub mean: WindowStat,
     /// Minima over the window.
@@ -261,6 +265,7 @@ impl WindowOut {
             unconverged_steps: r.steps.iter().filter(|s| !s.converged).count(),
             rescued_steps: r.rescued_steps,
             mass_balance_error: r.mass_balance_error,
+            linear_solver: Some(r.effort),
             mean: stat(|s| s.mean),
             min: stat(|s| s.min),
             max: stat(|s| s.max),
