@@ -364,22 +364,25 @@ impl LineTehl {
         let warmup = warmup(u, ue, domain.1 - domain.0);
         let nominal = warmup + d * (1 << MAX_WINDOW_DOUBLINGS) as f64;
         let longest = nominal + 2.0 * dx / ue;
-        let textures: Vec<MovingTexture> = flank_windows(
-            &self.problem,
-            u,
-            domain,
-            dx,
-            (1, dx, 0),
-            (longest, nominal),
-            self.options.seed,
-        )?
-        .into_iter()
-        .map(|f| MovingTexture {
-            profile: f.heights,
-            spacing: dx,
-            speed: f.speed,
-        })
-        .collect();
+        let textures = match self.scored_moving_textures(u)? {
+            Some(t) => t,
+            None => flank_windows(
+                &self.problem,
+                u,
+                domain,
+                dx,
+                (1, dx, 0),
+                (longest, nominal),
+                self.options.seed,
+            )?
+            .into_iter()
+            .map(|f| MovingTexture {
+                profile: f.heights,
+                spacing: dx,
+                speed: f.speed,
+            })
+            .collect(),
+        };
         let window = WindowSettings {
             duration: Some(d),
             warmup,
@@ -426,6 +429,71 @@ impl LineTehl {
         let ramp = t.window.ramp_steps;
         Ok(TehlSolve::thermal(t, Some(ramp), b_grid, warm.is_some()))
     }
+}
+
+impl LineTehl {
+    /// The moving textures of a periodic stochastic pattern (`random`, `self-affine`: drawn by
+    /// FFT, periodic over their flank grid) at the surface speeds `u` (m/s): each flank's
+    /// surface of the flank grid the design is scored and exported with
+    /// ([`LineTehl::flank_surfaces`]), resampled (linear, periodic) so that sample `j` sits at
+    /// the flank coordinate `j` times the grid's spacing. At t = 0 their composite is the
+    /// stationary one ([`LineTehl::composite_texture`]), so a moving run scores the
+    /// realization that is exported. None for the other patterns (deterministic ones are
+    /// functions of the coordinate; `fractal-wm` is not periodic over its grid), which
+    /// [`flank_windows`] draws.
+    pub(crate) fn scored_moving_textures(&self, u: [f64; 2]) -> Result<Option<Vec<MovingTexture>>> {
+        let profile = match &self.profile {
+            Some(p)
+                if matches!(
+                    self.problem.texture.spec,
+                    TextureSpec::Random { .. } | TextureSpec::SelfAffine { .. }
+                ) =>
+            {
+                p
+            }
+            _ => return Ok(None),
+        };
+        let s = profile.spacing;
+        // Sample j of the moving profile sits at flank coordinate j s, that is at the
+        // fractional index j + shift of the flank grid (whose sample 0 is at `origin`).
+        let shift = -profile.origin / s;
+        let mut out = Vec::new();
+        for f in profile.grid.surfaces(&self.problem)? {
+            out.push(MovingTexture {
+                profile: periodic_shift(&f.surface.heights, shift),
+                spacing: s,
+                speed: if f.flank == "pinion" { u[0] } else { u[1] },
+            });
+        }
+        Ok(Some(out))
+    }
+}
+
+/// The periodic band-limited profile `h` (samples `0..n`, periodic over n) at the indices
+/// `j + shift`, `j = 0..n`: the Fourier shift, exact for the FFT-drawn patterns (their
+/// spectra vanish long before the Nyquist bin, which is dropped).
+fn periodic_shift(h: &[f64], shift: f64) -> Vec<f64> {
+    let n = h.len();
+    let mut planner = realfft::RealFftPlanner::<f64>::new();
+    let (fwd, inv) = (planner.plan_fft_forward(n), planner.plan_fft_inverse(n));
+    let mut input = h.to_vec();
+    let mut spec = fwd.make_output_vec();
+    fwd.process(&mut input, &mut spec)
+        .expect("buffer lengths from the plan");
+    let last = spec.len() - 1;
+    for (k, c) in spec.iter_mut().enumerate() {
+        if n.is_multiple_of(2) && k == last && k > 0 {
+            *c = 0.0.into();
+            continue;
+        }
+        let phase = std::f64::consts::TAU * k as f64 * shift.rem_euclid(n as f64) / n as f64;
+        *c *= realfft::num_complex::Complex64::from_polar(1.0, phase);
+    }
+    spec[0].im = 0.0;
+    let mut out = inv.make_output_vec();
+    inv.process(&mut spec, &mut out)
+        .expect("buffer lengths from the plan");
+    out.iter().map(|v| v / n as f64).collect()
 }
 
 /// The position solution of a moving window: the steady start's fields (pressure, film, the
@@ -486,5 +554,85 @@ impl ContactModel for LineTehl {
 
     fn bulk_temperature(&self) -> f64 {
         self.temperature
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lubrication::transient::composite_gap;
+
+    /// A moving random texture is the scored and exported realization: at t = 0 the moving
+    /// flanks' composite equals the stationary composite of the same model (to the two
+    /// composites' linear interpolation between samples a fraction of a sample apart, 1e-2
+    /// Rq at 64 samples per wavelength), and at t > 0 each flank has moved by its own speed
+    /// times t.
+    #[test]
+    fn moving_random_flanks_are_the_exported_realization() {
+        let rq = 1e-6;
+        let mut problem = Problem::paper_case();
+        problem.texture.spec = TextureSpec::Random {
+            rq,
+            wavelength: 30e-6,
+        };
+        problem.solver.nx = Some(256);
+        let model = LineTehl::new(&problem, LineTehlOptions::of(&problem)).unwrap();
+        let u = [5.0, 3.0];
+        let moving = model.scored_moving_textures(u).unwrap().expect("random");
+        assert_eq!(moving.len(), 2);
+        let x: Vec<f64> = (0..500).map(|i| -0.5e-3 + 2e-6 * i as f64).collect();
+        let stationary = model.composite_texture(&x);
+        let at_zero = composite_gap(&moving, &x, 0.0);
+        let worst = stationary
+            .iter()
+            .zip(&at_zero)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-2 * rq, "t = 0: {worst:e} m");
+        let t = 7e-6;
+        let pinion = model.flank_surfaces().unwrap().remove(0);
+        assert_eq!(pinion.flank, "pinion");
+        let alone = std::slice::from_ref(&moving[0]);
+        let moved = composite_gap(alone, &x, t);
+        let back: Vec<f64> = x.iter().map(|xi| xi - u[0] * t).collect();
+        let expected = composite_gap(alone, &back, 0.0);
+        let worst = moved
+            .iter()
+            .zip(&expected)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-12 * rq, "moved: {worst:e} m");
+        assert!(
+            model.scored_moving_textures(u).unwrap().is_some()
+                && LineTehl::new(
+                    &Problem::paper_case(),
+                    LineTehlOptions::of(&Problem::paper_case())
+                )
+                .unwrap()
+                .scored_moving_textures(u)
+                .unwrap()
+                .is_none(),
+            "the sine of the paper case is drawn by flank_windows"
+        );
+    }
+
+    /// The Fourier shift of a periodic profile is exact for a band-limited one: a sum of two
+    /// harmonics sampled at `k + 0.37` (1e-12), and shifting back restores it.
+    #[test]
+    fn periodic_shift_is_exact_for_band_limited_profiles() {
+        let n = 96;
+        let f = |t: f64| {
+            let a = std::f64::consts::TAU * t / n as f64;
+            (3.0 * a).sin() + 0.5 * (7.0 * a + 0.3).cos()
+        };
+        let h: Vec<f64> = (0..n).map(|k| f(k as f64)).collect();
+        let shifted = periodic_shift(&h, 0.37);
+        for (k, v) in shifted.iter().enumerate() {
+            assert!((v - f(k as f64 + 0.37)).abs() < 1e-12, "{k}: {v}");
+        }
+        let back = periodic_shift(&shifted, -0.37 + 5.0 * n as f64);
+        for (a, b) in back.iter().zip(&h) {
+            assert!((a - b).abs() < 1e-12);
+        }
     }
 }
