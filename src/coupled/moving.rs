@@ -77,8 +77,8 @@ pub(crate) struct FlankWindow {
 /// flank coordinate). A stochastic one (`random`, `fractal-wm`, `self-affine`) is drawn on
 /// the flank grid of [`flank_spacing`] over the range of `nominal` s plus [`march_margin`]
 /// (both free of the grid, where `march` has a margin of a step or two) and interpolated to
-/// `dx`, so that its realization does not depend on the solver grid; `nominal` must not
-/// exceed `march` by less than the margin.
+/// `dx`, so that its realization does not depend on the solver grid; `march` must not
+/// exceed `nominal` by more than that margin.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn flank_windows(
     problem: &Problem,
