@@ -98,6 +98,10 @@ const NUMERIC: &[Flag] = &[
     flag(TEXTURE, "--short-cutoff"),
     flag(TEXTURE, "--rolloff"),
     flag(TEXTURE, "--level"),
+    flag(TEXTURE, "--radius"),
+    // A Mourier dimple's centre lies anywhere within a metre of the map's first point.
+    accepting(TEXTURE, "--center-x", &["0", "-1"]),
+    accepting(TEXTURE, "--center-y", &["0", "-1"]),
     // Any u64 is a seed (the gear flank uses seed + 1, wrapping).
     accepting(TEXTURE, "--seed", &["0", "18446744073709551615"]),
     flag(STATS, "--dx"),
