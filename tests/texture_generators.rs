@@ -811,3 +811,108 @@ fn deterministic_patterns_follow_the_origin() {
     assert!((s.heights[0] - crest).abs() < 1e-12, "{:e}", s.heights[0]);
     assert!((s.heights[16] + crest).abs() < 1e-12, "{:e}", s.heights[16]);
 }
+
+/// `continue_map` continues a generated map beyond its edges: a `fractal-wm` profile and map
+/// and a sine from an origin of whole spacings off, on both sides of the frame, equal the
+/// frame's own map at every point the two share (to rounding, 1e-9 Rq: the series' phases
+/// are large), and keep the frame's RMS scaling where they do not (the continued profile's
+/// RMS over a window as long as the frame is within 35 % of Rq). Drawn with `generate_at`
+/// instead, a map as long as the window took its own longest wavelength and scaling: another
+/// surface. The patterns that are not functions of the coordinates are refused.
+#[test]
+fn continued_maps_are_the_frame_map_beyond_its_edges() {
+    use cimt::texture::MapGrid;
+    let rq = 1e-6;
+    let wm = TextureSpec::FractalWm {
+        rq,
+        fractal_dimension: 2.4,
+        gamma: None,
+        ridges: None,
+        wavelength: None,
+    };
+    let sine = TextureSpec::Sine {
+        rq,
+        wavelength: 40e-6,
+    };
+    let dx = 1e-6;
+    for (spec, ny) in [(&wm, 1usize), (&wm, 24), (&sine, 1)] {
+        let frame = MapGrid {
+            nx: 400,
+            ny,
+            dx,
+            dy: dx,
+        };
+        let map = spec.generate(frame.nx, ny, dx, dx, 5).unwrap();
+        for shift in [-150i64, 90] {
+            let oy = if ny > 1 { 3 } else { 0 };
+            let c = spec
+                .continue_map(frame, 5, 400, ny, [shift as f64 * dx, oy as f64 * dx])
+                .unwrap();
+            let mut shared = 0;
+            for j in 0..ny.saturating_sub(oy as usize) {
+                for i in 0..400i64 {
+                    let k = i + shift;
+                    if (0..400).contains(&k) {
+                        let (a, b) = (
+                            c.heights[j * 400 + i as usize],
+                            map.heights[(j + oy as usize) * 400 + k as usize],
+                        );
+                        assert!(
+                            (a - b).abs() < 1e-9 * rq,
+                            "{} {ny} {shift}: {a:e} vs {b:e}",
+                            spec.name()
+                        );
+                        shared += 1;
+                    }
+                }
+            }
+            assert!(shared >= 250 * ny.saturating_sub(oy as usize), "{shared}");
+            let mean = c.heights.iter().sum::<f64>() / c.heights.len() as f64;
+            let rms = (c.heights.iter().map(|h| (h - mean).powi(2)).sum::<f64>()
+                / c.heights.len() as f64)
+                .sqrt();
+            assert!(
+                rel(rms, rq) < 0.35,
+                "{} {ny} {shift}: rms {rms:e}",
+                spec.name()
+            );
+        }
+    }
+    // The same window drawn on its own is another surface.
+    let frame = MapGrid {
+        nx: 400,
+        ny: 1,
+        dx,
+        dy: dx,
+    };
+    let own = wm.generate_at(400, 1, dx, dx, 5, [90.0 * dx, 0.0]).unwrap();
+    let cont = wm.continue_map(frame, 5, 400, 1, [90.0 * dx, 0.0]).unwrap();
+    let diff = own
+        .heights
+        .iter()
+        .zip(&cont.heights)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(diff > 0.1 * rq, "{diff:e}");
+    for spec in [
+        TextureSpec::Random {
+            rq,
+            wavelength: 30e-6,
+        },
+        TextureSpec::SelfAffine {
+            rq,
+            hurst: 0.8,
+            rolloff_wavelength: None,
+            long_cutoff: None,
+            short_cutoff: None,
+        },
+    ] {
+        let err = spec.continue_map(frame, 5, 100, 1, [0.0; 2]).unwrap_err();
+        assert!(
+            matches!(&err, CimtError::InvalidParameter { field, .. } if field == "texture.pattern"),
+            "{err}"
+        );
+    }
+    let err = wm.continue_map(frame, 5, 100, 4, [0.0; 2]).unwrap_err();
+    assert!(err.to_string().contains("ny"), "{err}");
+}

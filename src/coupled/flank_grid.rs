@@ -46,6 +46,16 @@ pub fn flank_spacing(spec: &TextureSpec, grid_spacing: f64, domain: f64) -> f64 
     }
 }
 
+/// Linear interpolation of the samples `row` (at `origin + i * spacing`, m) at the flank
+/// coordinate `x` (m); the end samples beyond the ends. `row` needs at least two samples.
+pub fn sample_clamped(row: &[f64], origin: f64, spacing: f64, x: f64) -> f64 {
+    let n = row.len();
+    let t = ((x - origin) / spacing).clamp(0.0, (n - 1) as f64);
+    let i = (t.floor() as usize).min(n - 2);
+    let f = t - i as f64;
+    row[i] * (1.0 - f) + row[i + 1] * f
+}
+
 /// The flank grid of a contact model: `nx` x `ny` points at spacings `dx`, `dy` (m), the
 /// pinion drawn with `seed` and the gear with `seed + 1`.
 #[derive(Debug, Clone, Copy, PartialEq)]

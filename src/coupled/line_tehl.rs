@@ -8,12 +8,13 @@ use crate::lubrication::thermal::{SolidThermal, ThermalSettings, solve_thermal_l
 use crate::lubrication::transient::amplitude_ramp;
 use crate::lubrication::{CouetteScheme, FftLineDeformation, Lubricant, Rheology};
 use crate::problem::Problem;
-use crate::texture::TextureSpec;
+use crate::texture::{MapGrid, TextureSpec};
 
 use super::contact_model::{ContactModel, PositionInput, PositionOutput};
-use super::flank_grid::{FlankGrid, FlankSurface, flank_spacing};
+use super::flank_grid::{FlankGrid, FlankSurface, flank_spacing, sample_clamped};
 use super::moving::{
-    MAX_WINDOW_DOUBLINGS, WINDOW_MEAN_TOLERANCE, duration, flank_windows, warmup, window_settings,
+    FlankFrame, MAX_WINDOW_DOUBLINGS, WINDOW_MEAN_TOLERANCE, duration, flank_windows, warmup,
+    window_settings,
 };
 use super::tehl::{TehlSolve, TehlState, ThermalOutcome, thermal_settings};
 use crate::lubrication::line::SolveStatus;
@@ -107,14 +108,8 @@ impl FlankProfile {
     /// Composite texture `delta = -(sum of heights)` at the flank coordinates `x` (m);
     /// constant beyond the ends of the profile.
     fn composite(&self, x: &[f64]) -> Vec<f64> {
-        let n = self.heights.len();
         x.iter()
-            .map(|&xi| {
-                let t = ((xi - self.origin) / self.spacing).clamp(0.0, (n - 1) as f64);
-                let i = (t.floor() as usize).min(n - 2);
-                let f = t - i as f64;
-                -(self.heights[i] * (1.0 - f) + self.heights[i + 1] * f)
-            })
+            .map(|&xi| -sample_clamped(&self.heights, self.origin, self.spacing, xi))
             .collect()
     }
 }
@@ -364,25 +359,7 @@ impl LineTehl {
         let warmup = warmup(u, ue, domain.1 - domain.0);
         let nominal = warmup + d * (1 << MAX_WINDOW_DOUBLINGS) as f64;
         let longest = nominal + 2.0 * dx / ue;
-        let textures = match self.scored_moving_textures(u)? {
-            Some(t) => t,
-            None => flank_windows(
-                &self.problem,
-                u,
-                domain,
-                dx,
-                (1, dx, 0),
-                (longest, nominal),
-                self.options.seed,
-            )?
-            .into_iter()
-            .map(|f| MovingTexture {
-                profile: f.heights,
-                spacing: dx,
-                speed: f.speed,
-            })
-            .collect(),
-        };
+        let textures = self.moving_textures(u, domain, dx, (longest, nominal))?;
         let window = WindowSettings {
             duration: Some(d),
             warmup,
@@ -435,12 +412,12 @@ impl LineTehl {
     /// The moving textures of a periodic stochastic pattern (`random`, `self-affine`: drawn by
     /// FFT, periodic over their flank grid) at the surface speeds `u` (m/s): each flank's
     /// surface of the flank grid the design is scored and exported with
-    /// ([`LineTehl::flank_surfaces`]), resampled (linear, periodic) so that sample `j` sits at
-    /// the flank coordinate `j` times the grid's spacing. At t = 0 their composite is the
-    /// stationary one ([`LineTehl::composite_texture`]), so a moving run scores the
-    /// realization that is exported. None for the other patterns (deterministic ones are
-    /// functions of the coordinate; `fractal-wm` is not periodic over its grid), which
-    /// [`flank_windows`] draws.
+    /// ([`LineTehl::flank_surfaces`]), Fourier-shifted so that sample `j` sits at the flank
+    /// coordinate `j` times the grid's spacing. At t = 0 their composite is the stationary
+    /// one ([`LineTehl::composite_texture`]), so a moving run scores the realization that is
+    /// exported. None for the other patterns (functions of the coordinate, `fractal-wm`
+    /// included: it is not periodic over its grid), which [`LineTehl::moving_textures`]
+    /// draws with [`flank_windows`].
     pub(crate) fn scored_moving_textures(&self, u: [f64; 2]) -> Result<Option<Vec<MovingTexture>>> {
         let profile = match &self.profile {
             Some(p)
@@ -466,6 +443,49 @@ impl LineTehl {
             });
         }
         Ok(Some(out))
+    }
+
+    /// The moving textures of a position with surface speeds `u` (m/s) over the domain
+    /// `(x0, x1)` (m) at the solver spacing `dx` (m) for a march of `longest` s (nominal
+    /// `nominal` s, see [`flank_windows`]): the scored flank profiles shifted
+    /// ([`LineTehl::scored_moving_textures`]) for `random` and `self-affine`, the windows of
+    /// [`flank_windows`] otherwise, a `fractal-wm` flank continuing the scored profile.
+    pub(crate) fn moving_textures(
+        &self,
+        u: [f64; 2],
+        domain: (f64, f64),
+        dx: f64,
+        (longest, nominal): (f64, f64),
+    ) -> Result<Vec<MovingTexture>> {
+        if let Some(t) = self.scored_moving_textures(u)? {
+            return Ok(t);
+        }
+        let frame = self.profile.as_ref().map(|p| FlankFrame {
+            grid: MapGrid {
+                nx: p.grid.nx,
+                ny: p.grid.ny,
+                dx: p.grid.dx,
+                dy: p.grid.dy,
+            },
+            origin: [p.origin, 0.0],
+        });
+        Ok(flank_windows(
+            &self.problem,
+            u,
+            domain,
+            dx,
+            (1, dx, 0),
+            (longest, nominal),
+            self.options.seed,
+            frame,
+        )?
+        .into_iter()
+        .map(|f| MovingTexture {
+            profile: f.heights,
+            spacing: f.spacing,
+            speed: f.speed,
+        })
+        .collect())
     }
 }
 
@@ -614,6 +634,56 @@ mod tests {
                 .is_none(),
             "the sine of the paper case is drawn by flank_windows"
         );
+    }
+
+    /// A moving `fractal-wm` flank continues the scored profile: at t = 0 the moving flanks'
+    /// composite equals the stationary composite of the same model at the solver nodes (to
+    /// the two linear interpolations of flank-grid samples offset by a fraction of a sample:
+    /// the series runs down to waves two samples long, about a tenth of its amplitude, so
+    /// 5e-2 Rq; measured 4.1e-2), and two loads' windows (domains and solver spacings)
+    /// sample one surface (1e-9 Rq where they overlap). Drawn per window (before), each
+    /// window took its own longest wavelength and RMS scaling: another surface than the one
+    /// scored stationary and exported, and another at every load.
+    #[test]
+    fn moving_fractal_flanks_continue_the_scored_profile() {
+        let rq = 1e-6;
+        let mut problem = Problem::paper_case();
+        problem.texture.spec = TextureSpec::FractalWm {
+            rq,
+            fractal_dimension: 2.4,
+            gamma: None,
+            ridges: None,
+            wavelength: Some(60e-6),
+        };
+        problem.solver.nx = Some(256);
+        let model = LineTehl::new(&problem, LineTehlOptions::of(&problem)).unwrap();
+        let u = [5.0, 3.0];
+        assert!(model.scored_moving_textures(u).unwrap().is_none());
+        let x: Vec<f64> = (0..301).map(|i| -3e-4 + 2e-6 * i as f64).collect();
+        let mut composites = Vec::new();
+        for (half, dx) in [(4e-4, 2e-6), (3e-4, 1.5e-6)] {
+            let moving = model
+                .moving_textures(u, (-half, half), dx, (2e-4, 2e-4))
+                .unwrap();
+            assert_eq!(moving.len(), 2);
+            let stationary = model.composite_texture(&x);
+            let at_zero = composite_gap(&moving, &x, 0.0);
+            let worst = stationary
+                .iter()
+                .zip(&at_zero)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            assert!(worst < 5e-2 * rq, "domain {half:e} m: {worst:e} m");
+            let amplitude = stationary.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            assert!(amplitude > rq, "{amplitude:e}");
+            composites.push(composite_gap(&moving, &x, 3e-5));
+        }
+        let worst = composites[0]
+            .iter()
+            .zip(&composites[1])
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-9 * rq, "two loads at t = 3e-5 s: {worst:e} m");
     }
 
     /// The Fourier shift of a periodic profile is exact for a band-limited one: a sum of two

@@ -5,9 +5,9 @@
 use crate::error::Result;
 use crate::lubrication::line::{CouetteScheme, LineSolverSettings};
 use crate::problem::Problem;
-use crate::texture::TextureSpec;
+use crate::texture::{MapGrid, TextureSpec};
 
-use super::flank_grid::flank_spacing;
+use super::flank_grid::{flank_spacing, sample_clamped};
 
 /// Window duration, s: the time the slowest textured flank needs to carry one profile period
 /// past the contact (a flank at rest is floored at 1e-3 `u_e`), or one transit of the domain
@@ -56,15 +56,27 @@ pub(crate) fn warmup(u: [f64; 2], ue: f64, domain: f64) -> f64 {
     domain / u[0].abs().min(u[1].abs()).max(1e-3 * ue)
 }
 
-/// One textured flank's heights for a window: `nx` columns at the solver spacing by `ny`
-/// rows, row-major, moving at `speed` (m/s).
+/// One textured flank's heights for a window: `nx` columns at `spacing` (the solver's, or
+/// the frame's for a continued `fractal-wm`) by `ny` rows, row-major, moving at `speed` (m/s).
 pub(crate) struct FlankWindow {
     /// Heights, m, row-major `(ny, nx)`.
     pub heights: Vec<f64>,
     /// Columns.
     pub nx: usize,
+    /// Column spacing, m: column `c` holds flank coordinate `c spacing` (periodic over `nx`).
+    pub spacing: f64,
     /// Surface speed of the flank, m/s.
     pub speed: f64,
+}
+
+/// The flank map a coupled model scores, which a window continues for `fractal-wm`: its grid
+/// and the flank coordinate (m) of its first point, `[x, y]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct FlankFrame {
+    /// The flank map's grid.
+    pub grid: MapGrid,
+    /// Flank coordinate of the map's first point, m.
+    pub origin: [f64; 2],
 }
 
 /// The textured flanks (pinion `seed` at `u[0]`, gear `seed + 1` at `u[1]`) for a window of
@@ -78,7 +90,9 @@ pub(crate) struct FlankWindow {
 /// the flank grid of [`flank_spacing`] over the range of `nominal` s plus [`march_margin`]
 /// (both free of the grid, where `march` has a margin of a step or two) and interpolated to
 /// `dx`, so that its realization does not depend on the solver grid; `march` must not
-/// exceed `nominal` by more than that margin.
+/// exceed `nominal` by more than that margin. With a `frame`, a `fractal-wm` flank is the
+/// frame's map continued over that range ([`TextureSpec::continue_map`]) and kept at the
+/// frame's spacing: the surface the model scores when stationary, and exports.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn flank_windows(
     problem: &Problem,
@@ -88,6 +102,7 @@ pub(crate) fn flank_windows(
     (ny, dy, j0): (usize, f64, i64),
     (march, nominal): (f64, f64),
     seed: u64,
+    frame: Option<FlankFrame>,
 ) -> Result<Vec<FlankWindow>> {
     let spec = &problem.texture.spec;
     let ue = 0.5 * (u[0] + u[1]);
@@ -110,27 +125,38 @@ pub(crate) fn flank_windows(
         // y = (k + j0) dy: generated there, a pattern placed in contact coordinates (a single
         // dimple) sits where its parameters put it at t = 0.
         let origin = [i0 as f64 * dx, j0 as f64 * dy];
-        let surf = if spec.is_stochastic() {
-            let step = flank_spacing(spec, dx, x1 - x0);
+        // (heights, columns, flank index of the first column, column spacing)
+        let (surf, len, i0, spacing) = if spec.is_stochastic() {
+            let continued = frame.filter(|_| matches!(spec, TextureSpec::FractalWm { .. }));
+            let step = continued.map_or_else(|| flank_spacing(spec, dx, x1 - x0), |f| f.grid.dx);
             let margin = march_margin(x1 - x0, ue.abs().max(f64::MIN_POSITIVE));
             let (clo, chi) = span(nominal + margin, speed);
             let c0 = (clo / step).floor() as i64 - 2;
             let clen = ((chi - clo) / step).ceil() as usize + 5;
-            let fine = spec.generate_at(clen, ny, step, dy, sd, [c0 as f64 * step, origin[1]])?;
-            let mut heights = Vec::with_capacity(len * ny);
-            for k in 0..ny {
-                let row = &fine.heights[k * clen..(k + 1) * clen];
-                heights.extend((0..len).map(|m| {
-                    let t = (((m as i64 + i0) as f64 * dx) / step - c0 as f64)
-                        .clamp(0.0, (clen - 1) as f64);
-                    let i = (t.floor() as usize).min(clen - 2);
-                    let f = t - i as f64;
-                    row[i] * (1.0 - f) + row[i + 1] * f
-                }));
+            let start = [c0 as f64 * step, origin[1]];
+            match continued {
+                // The frame's map continued, kept at its spacing (one interpolation, at the
+                // solver nodes, as the stationary composite's).
+                Some(f) => {
+                    let map_origin = [start[0] - f.origin[0], start[1] - f.origin[1]];
+                    let fine = spec.continue_map(f.grid, sd, clen, ny, map_origin)?;
+                    (fine.heights, clen, c0, step)
+                }
+                None => {
+                    let fine = spec.generate_at(clen, ny, step, dy, sd, start)?;
+                    let mut heights = Vec::with_capacity(len * ny);
+                    for k in 0..ny {
+                        let row = &fine.heights[k * clen..(k + 1) * clen];
+                        heights.extend((0..len).map(|m| {
+                            sample_clamped(row, start[0], step, (m as i64 + i0) as f64 * dx)
+                        }));
+                    }
+                    (heights, len, i0, dx)
+                }
             }
-            heights
         } else {
-            spec.generate_at(len, ny, dx, dy, sd, origin)?.heights
+            let surf = spec.generate_at(len, ny, dx, dy, sd, origin)?.heights;
+            (surf, len, i0, dx)
         };
         let mut heights = vec![0.0; len * ny];
         for k in 0..ny {
@@ -143,6 +169,7 @@ pub(crate) fn flank_windows(
         out.push(FlankWindow {
             heights,
             nx: len,
+            spacing,
             speed,
         });
     }
@@ -208,7 +235,17 @@ mod tests {
             problem.texture.spec = spec.clone();
             let window = |dx: f64| {
                 let march = nominal + 2.0 * dx / 5.0;
-                flank_windows(&problem, u, domain, dx, (1, dx, 0), (march, nominal), 7).unwrap()
+                flank_windows(
+                    &problem,
+                    u,
+                    domain,
+                    dx,
+                    (1, dx, 0),
+                    (march, nominal),
+                    7,
+                    None,
+                )
+                .unwrap()
             };
             let (dx, fine_dx) = (1e-6, 0.5e-6);
             let (coarse, fine) = (window(dx), window(fine_dx));

@@ -17,7 +17,7 @@ use crate::problem::Problem;
 use crate::texture::TextureSpec;
 
 use super::contact_model::{ContactModel, PositionInput, PositionOutput};
-use super::flank_grid::{FlankGrid, FlankSurface, flank_spacing};
+use super::flank_grid::{FlankGrid, FlankSurface, flank_spacing, sample_clamped};
 use super::line_tehl::LineTehlOptions;
 use super::tehl::{TehlSolve, TehlState, thermal_settings};
 
@@ -67,12 +67,10 @@ impl FlankMap {
         let mut out = Vec::with_capacity(x.len() * self.ny);
         for j in 0..self.ny {
             let row = &self.heights[j * self.nx..(j + 1) * self.nx];
-            for &xi in x {
-                let t = ((xi - self.origin) / self.spacing).clamp(0.0, (self.nx - 1) as f64);
-                let i = (t.floor() as usize).min(self.nx - 2);
-                let f = t - i as f64;
-                out.push(-(row[i] * (1.0 - f) + row[i + 1] * f));
-            }
+            out.extend(
+                x.iter()
+                    .map(|&xi| -sample_clamped(row, self.origin, self.spacing, xi)),
+            );
         }
         out
     }

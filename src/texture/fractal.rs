@@ -45,13 +45,16 @@ pub(crate) fn wm_n_max(wavelength: f64, short: f64, gamma: f64) -> usize {
         .max(0.0) as usize
 }
 
-/// The WM surface (without the constant prefactor) on the grid `x = i dx`, `y = j dy`.
+/// The WM surface (without the constant prefactor) on the grid `x = origin[0] + i dx`,
+/// `y = origin[1] + j dy` (m): a fixed function of the coordinates for a given seed, so maps
+/// at different origins agree where they overlap.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn wm_map(
     nx: usize,
     ny: usize,
     dx: f64,
     dy: f64,
+    origin: [f64; 2],
     dimension: f64,
     gamma: f64,
     ridges: usize,
@@ -73,12 +76,12 @@ pub(crate) fn wm_map(
             let k = TAU * gamma.powi(n as i32) / wavelength;
             constant += amp * phi.cos();
             for i in 0..nx {
-                let (s, c) = (k * cs * i as f64 * dx + phi).sin_cos();
+                let (s, c) = (k * cs * (origin[0] + i as f64 * dx) + phi).sin_cos();
                 ca[i] = amp * c;
                 sa[i] = amp * s;
             }
             for j in 0..ny {
-                let (sb, cb) = (k * sn * j as f64 * dy).sin_cos();
+                let (sb, cb) = (k * sn * (origin[1] + j as f64 * dy)).sin_cos();
                 let row = &mut z[j * nx..(j + 1) * nx];
                 for i in 0..nx {
                     // - cos(A + B) = -(cos A cos B - sin A sin B)

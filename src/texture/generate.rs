@@ -140,6 +140,19 @@ impl HeightScale {
     }
 }
 
+/// The grid of a generated map: `nx` by `ny` points at spacings `dx`, `dy` (m).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MapGrid {
+    /// Points along x.
+    pub nx: usize,
+    /// Points along y (1 for a profile).
+    pub ny: usize,
+    /// Spacing along x, m.
+    pub dx: f64,
+    /// Spacing along y, m.
+    pub dy: f64,
+}
+
 /// Shifts `h` to zero mean and scales it to RMS `rq`.
 fn scale_to_rq(h: &mut [f64], rq: f64) -> Result<()> {
     let scale = HeightScale::to_rq(h, rq)?;
@@ -440,8 +453,11 @@ impl TextureSpec {
     /// functions of those coordinates: the profiles' phase, the dimple lattices, the grooves,
     /// the chevrons along x (their tips stay on the map's centre row) and the Mourier dimple
     /// (its `center_x`, `center_y`) sit where the origin puts them, so two maps of the same
-    /// pattern agree where they overlap whatever their grids. The stochastic patterns and the
-    /// Sierpinski carpet (a map-sized figure) ignore it.
+    /// pattern agree where they overlap whatever their grids. `fractal-wm` is a function of
+    /// the coordinates too, but its defaults (longest wavelength: the map's length; shortest:
+    /// two spacings) and its RMS scaling follow the map: [`TextureSpec::continue_map`] fixes
+    /// them to another map's. `random` and `self-affine` (periodic over their own map) and
+    /// the Sierpinski carpet (a map-sized figure) ignore the origin.
     pub fn generate_at(
         &self,
         nx: usize,
@@ -457,6 +473,71 @@ impl TextureSpec {
             scale_to_rq(&mut heights, rq)?;
         }
         Surface::new(nx, ny, dx, dy, heights)
+    }
+
+    /// The map [`TextureSpec::generate`] draws on `frame` with `seed`, continued beyond its
+    /// edges: an `nx` by `ny` map at the frame's spacings whose first point is at `origin`
+    /// (m) in the coordinates of the frame map (whose first point is at `[0, 0]`). Where the
+    /// two overlap they agree to rounding, because the heights are the pattern's function of
+    /// the coordinates with the frame's defaults (a `fractal-wm` series' longest wavelength
+    /// and shortest cut-off) and the frame's RMS scaling ([`TextureSpec::height_scale`]).
+    ///
+    /// Errors: [`CimtError::InvalidParameter`] for `random`, `self-affine` and `sierpinski`,
+    /// which are not functions of the coordinates (the first two are periodic over their own
+    /// map: shift them instead), when `ny > 1` and `frame.ny > 1` disagree (a map's shortest
+    /// spacing rule differs), and the errors of [`TextureSpec::generate`] on either grid.
+    pub fn continue_map(
+        &self,
+        frame: MapGrid,
+        seed: u64,
+        nx: usize,
+        ny: usize,
+        origin: [f64; 2],
+    ) -> Result<Surface> {
+        if matches!(
+            self,
+            TextureSpec::Random { .. }
+                | TextureSpec::SelfAffine { .. }
+                | TextureSpec::Sierpinski { .. }
+        ) {
+            return Err(CimtError::invalid(
+                "texture.pattern",
+                self.name(),
+                "cannot be continued beyond its map (not a function of the coordinates); \
+                 continue_map takes fractal-wm and the deterministic patterns",
+            ));
+        }
+        if (ny > 1) != (frame.ny > 1) {
+            return Err(CimtError::invalid(
+                "ny",
+                ny,
+                format!(
+                    "must be 1 exactly when the frame's ny ({}) is 1 (a profile continues a profile)",
+                    frame.ny
+                ),
+            ));
+        }
+        let scale = self.height_scale(frame.nx, frame.ny, frame.dx, frame.dy, seed)?;
+        let frozen = match *self {
+            TextureSpec::FractalWm {
+                rq,
+                fractal_dimension,
+                gamma,
+                ridges,
+                wavelength: None,
+            } => TextureSpec::FractalWm {
+                rq,
+                fractal_dimension,
+                gamma,
+                ridges,
+                wavelength: Some(map_length(frame.nx, frame.ny, frame.dx, frame.dy)),
+            },
+            ref other => other.clone(),
+        };
+        frozen.validate(nx, ny, frame.dx, frame.dy)?;
+        let (raw, _) = frozen.raw_heights(nx, ny, frame.dx, frame.dy, seed, origin);
+        let heights = raw.iter().map(|&v| scale.apply(v)).collect();
+        Surface::new(nx, ny, frame.dx, frame.dy, heights)
     }
 
     /// The scaling [`TextureSpec::generate`] applies to this pattern's raw heights on the
@@ -594,6 +675,7 @@ impl TextureSpec {
                     ny,
                     dx,
                     dy,
+                    origin,
                     fractal_dimension,
                     gamma.unwrap_or(WM_DEFAULT_GAMMA),
                     ridges.unwrap_or(WM_DEFAULT_RIDGES),

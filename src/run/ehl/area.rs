@@ -484,6 +484,7 @@ fn transient_window(
             rows,
             (steps as f64 * dt, d),
             seed,
+            None,
         )?;
         let mut maps = Vec::new();
         for f in flanks {

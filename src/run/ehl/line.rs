@@ -365,11 +365,12 @@ fn solve_window(
             (1, dx, 0),
             (longest, nominal),
             seed,
+            None,
         )?
         .into_iter()
         .map(|f| MovingTexture {
             profile: f.heights,
-            spacing: dx,
+            spacing: f.spacing,
             speed: f.speed,
         })
         .collect()
