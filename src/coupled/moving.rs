@@ -189,7 +189,7 @@ pub(crate) fn march_margin(domain: f64, ue: f64) -> f64 {
 /// ([`crate::lubrication::line::TimeScheme::Characteristic`]). The first-order scheme, which
 /// the steady textured solve keeps for robustness at texture edges, biases the film of a
 /// window by about one cell of upwind smearing: 2 % in the central film and 0.5–1 % in the
-/// friction at B on 256 nodes even for a 1 nm texture (tests/coupled_moving.rs).
+/// friction at B on 256 nodes even for a 1 nm texture (tests/suite/coupled_moving.rs).
 pub(crate) fn window_settings(settings: &LineSolverSettings) -> LineSolverSettings {
     LineSolverSettings {
         couette: CouetteScheme::SecondOrder,

@@ -234,7 +234,7 @@ pub fn hertz_ellipticity(radius_ratio: f64) -> f64 {
 /// ([`PointFilmInputs::ellipticity`]). Their numerical solutions behind the fit used an
 /// exponential (Barus) viscosity `eta0 exp(alpha p)` and the Dowson–Higginson density, so a
 /// like-for-like check uses a Barus lubricant: a Roelands oil with the same ambient `alpha`
-/// is less viscous at pressure (about 4 % thinner central film in tests/lubrication_area.rs).
+/// is less viscous at pressure (about 4 % thinner central film in tests/suite/lubrication_area.rs).
 pub fn hamrock_dowson_point_central(c: &PointFilmInputs) -> f64 {
     let (w, u, g) = c.groups();
     let k = c.ellipticity();
@@ -248,14 +248,14 @@ pub fn hamrock_dowson_point_central(c: &PointFilmInputs) -> f64 {
 /// Hamrock–Dowson (1977) minimum film thickness of a point contact, m:
 /// `h_min / R_x = 3.63 U^0.68 G^0.49 W^-0.073 (1 - e^(-0.68 k))` (groups and `k` as in
 /// [`hamrock_dowson_point_central`]). With the central formula it implies a nearly constant
-/// `h_c/h_min` (1.68–1.71 for the circular contacts of tests/lubrication_area.rs), whereas
+/// `h_c/h_min` (1.68–1.71 for the circular contacts of tests/suite/lubrication_area.rs), whereas
 /// accurate numerical solutions give a ratio that grows with the Moes load parameter M
 /// (Šperka, Křupka & Hartl, *Lubricants* 6 (2018) 80: from 1 to more than 3 with M and L), so
 /// this formula is only an estimate of the side-lobe minimum: for a circular contact with a
 /// Barus oil it is 10–14 % below this crate's area solver at M ≈ 9–18, 5–10 % above it at
 /// M ≈ 64–70 and 40 % above it at M ≈ 255 (Moes `M = W (2U)^(-3/4)`; the central formula
 /// stays within 6 % over that range). The multigrid program of Venner & Lubrecht (2000) gives
-/// the same films to 0.1 % (tests/lubrication_area.rs).
+/// the same films to 0.1 % (tests/suite/lubrication_area.rs).
 pub fn hamrock_dowson_point_min(c: &PointFilmInputs) -> f64 {
     let (w, u, g) = c.groups();
     let k = c.ellipticity();

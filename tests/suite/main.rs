@@ -1,0 +1,42 @@
+//! The integration tests, one binary: each module is one subject (the file names say which),
+//! linked once and run on all test threads together.
+
+mod cli_contact;
+mod cli_ehl;
+mod cli_ehl_area;
+mod cli_flags;
+mod cli_gear;
+mod cli_optimize;
+mod cli_simulate;
+mod cli_sweep;
+mod cli_texture;
+mod contact_deformation;
+mod contact_hertz;
+mod contact_rough;
+mod coupled_loop;
+mod coupled_moving;
+mod ehl_fft_line;
+mod gear_dynamics;
+mod gear_geometry;
+mod gear_modal;
+mod gear_stiffness;
+mod io_plot;
+mod io_roundtrip;
+mod io_table;
+mod line_grid;
+mod lubrication_area;
+mod lubrication_deformation;
+mod lubrication_iso_scuffing;
+mod lubrication_line;
+mod lubrication_mixed;
+mod lubrication_thermal;
+mod lubrication_transient;
+mod mourier_dimple;
+mod optimize_analytic;
+mod optimize_doe;
+mod problem_files;
+mod run_two_paths;
+mod solver_keys;
+mod texture_generators;
+mod texture_layout;
+mod texture_stats;
