@@ -758,8 +758,8 @@ fn steady_results_report_their_discretization_and_error_estimate() {
 /// both flanks' 1 µm sines slide past each other on a film of about 0.3 µm, so the ridges
 /// touch. The window converges in every step (some through the shifted-texture retry, which
 /// this case exercises), no film is below round-off, asperity contact carries load, and the
-/// headline outputs are the window means. Measured: 2,027 steps, 23 rescued, load ratio up to
-/// 0.48, mean mu 0.163, 24 s (release, 2 cores).
+/// headline outputs are the window means. Measured: 2,027 steps, 20 to 23 rescued, load ratio up to
+/// 0.48, mean mu 0.163, 24 to 41 s (release, 2 cores, measured in two sessions).
 #[test]
 fn paper_case_window_in_contact_converges_with_non_negative_films() {
     let p = problem("paper-case.toml");
