@@ -582,6 +582,14 @@ mod tests {
     use super::*;
     use crate::lubrication::transient::composite_gap;
 
+    /// Largest absolute difference of two equally long series.
+    fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max)
+    }
+
     /// A moving random texture is the scored and exported realization: at t = 0 the moving
     /// flanks' composite equals the stationary composite of the same model (to the two
     /// composites' linear interpolation between samples a fraction of a sample apart, 1e-2
@@ -603,11 +611,7 @@ mod tests {
         let x: Vec<f64> = (0..500).map(|i| -0.5e-3 + 2e-6 * i as f64).collect();
         let stationary = model.composite_texture(&x);
         let at_zero = composite_gap(&moving, &x, 0.0);
-        let worst = stationary
-            .iter()
-            .zip(&at_zero)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max);
+        let worst = max_abs_diff(&stationary, &at_zero);
         assert!(worst < 1e-2 * rq, "t = 0: {worst:e} m");
         let t = 7e-6;
         let pinion = model.flank_surfaces().unwrap().remove(0);
@@ -616,11 +620,7 @@ mod tests {
         let moved = composite_gap(alone, &x, t);
         let back: Vec<f64> = x.iter().map(|xi| xi - u[0] * t).collect();
         let expected = composite_gap(alone, &back, 0.0);
-        let worst = moved
-            .iter()
-            .zip(&expected)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max);
+        let worst = max_abs_diff(&moved, &expected);
         assert!(worst < 1e-12 * rq, "moved: {worst:e} m");
         assert!(
             model.scored_moving_textures(u).unwrap().is_some()
@@ -668,21 +668,13 @@ mod tests {
             assert_eq!(moving.len(), 2);
             let stationary = model.composite_texture(&x);
             let at_zero = composite_gap(&moving, &x, 0.0);
-            let worst = stationary
-                .iter()
-                .zip(&at_zero)
-                .map(|(a, b)| (a - b).abs())
-                .fold(0.0, f64::max);
+            let worst = max_abs_diff(&stationary, &at_zero);
             assert!(worst < 5e-2 * rq, "domain {half:e} m: {worst:e} m");
             let amplitude = stationary.iter().fold(0.0f64, |a, v| a.max(v.abs()));
             assert!(amplitude > rq, "{amplitude:e}");
             composites.push(composite_gap(&moving, &x, 3e-5));
         }
-        let worst = composites[0]
-            .iter()
-            .zip(&composites[1])
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max);
+        let worst = max_abs_diff(&composites[0], &composites[1]);
         assert!(worst < 1e-9 * rq, "two loads at t = 3e-5 s: {worst:e} m");
     }
 
