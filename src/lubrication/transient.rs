@@ -142,6 +142,54 @@ pub struct WindowSettings {
     /// round-off where the surfaces touch, the run took a quarter of the time, and the
     /// window means moved by 0.5 %.
     pub contact_constraint: bool,
+    /// Where each step's Newton solve starts (default [`StepStart::Advected`]).
+    pub step_start: StepStart,
+}
+
+/// The start of a time step's Newton solve.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum StepStart {
+    /// The previous step's solution.
+    Previous,
+    /// Whichever of the previous step's solution and its pressure advected by one step (see
+    /// [`advected`]) has the smaller start residual ([`line::start_residual`]; two residual
+    /// evaluations a step). Where a texture ridge enters contact the contact set moves with
+    /// the ridge, and a start that does not move with it makes the solve fight the contact
+    /// rows of a film a cell's shift has closed (docs/model.md §16). Measured on the paper
+    /// case at B (1,536 nodes): 30 % fewer Newton iterations than [`StepStart::Previous`],
+    /// no shifted-texture retries instead of 49, the same window means to 5e-12.
+    #[default]
+    Advected,
+}
+
+/// Steps in a row on which [`StepStart::Advected`] compares both starts after the advected one
+/// last won; after that it compares them on every this-many-th step only. A march whose
+/// pressure does not travel with the textures (a small texture on a Hertzian envelope, which
+/// the shift moves off its place) then spends 1/16 of the comparisons' two residual
+/// evaluations a step: measured +10 % time on the waviness cases without the rule.
+pub const ADVECTED_PATIENCE: usize = 16;
+
+/// `pressure` carried downstream by `cells` grid cells: the value at node i is the linear
+/// interpolation of `pressure` at the fractional node `i - cells`, zero beyond the grid's
+/// ends (pressure at the contact's ends is zero). Used as a step's start: the textures move,
+/// and the micro-EHL pressure they raise moves with them.
+pub fn advected(pressure: &[f64], cells: f64) -> Vec<f64> {
+    let n = pressure.len();
+    (0..n)
+        .map(|i| {
+            let s = i as f64 - cells;
+            if !(s >= 0.0 && s <= (n - 1) as f64) {
+                return 0.0;
+            }
+            let j = (s.floor() as usize).min(n.saturating_sub(2));
+            let t = s - j as f64;
+            if t == 0.0 || j + 1 >= n {
+                pressure[j]
+            } else {
+                pressure[j] * (1.0 - t) + pressure[j + 1] * t
+            }
+        })
+        .collect()
 }
 
 impl Default for WindowSettings {
@@ -155,6 +203,7 @@ impl Default for WindowSettings {
             doubling_tolerance: None,
             max_doublings: 3,
             contact_constraint: true,
+            step_start: StepStart::Advected,
         }
     }
 }
@@ -259,6 +308,9 @@ pub struct MarchEffort {
     pub wide_band_steps: usize,
     /// Solves of the shifted-texture retries (each a full step solve).
     pub retry_solves: usize,
+    /// Steps started from the advected previous solution ([`StepStart::Advected`]; the
+    /// others started from the previous solution itself).
+    pub advected_starts: usize,
 }
 
 impl MarchEffort {
@@ -654,6 +706,17 @@ pub fn solve_window_from<D: LineDeformation>(
         Some(s) => (s, 0),
         None => amplitude_ramp(&problem_at(0.0), settings, deformation)?,
     };
+    // The advection of a step's start: the mean speed of the textured flanks, in grid cells
+    // per step (none for a smooth pair, whose steady pressure does not move).
+    let moving: Vec<f64> = textures
+        .iter()
+        .filter(|t| !t.is_smooth())
+        .map(|t| t.speed)
+        .collect();
+    let advection_cells = (!moving.is_empty())
+        .then(|| moving.iter().sum::<f64>() / moving.len() as f64 * dt / (settings.dx() * b))
+        .filter(|c| *c != 0.0);
+    let mut advected_losses = 0;
     let mut rescued_steps = 0;
     let step_settings = LineSolverSettings {
         contact_constraint: window.contact_constraint,
@@ -682,7 +745,32 @@ pub fn solve_window_from<D: LineDeformation>(
                     squeeze: Some(squeeze),
                     ..problem_at(t)
                 };
-                let mut sol = line::solve(&p, &step_settings, deformation, Some(&prev))?;
+                // Both starts are compared while the advected one keeps winning; after
+                // ADVECTED_PATIENCE losses in a row only every ADVECTED_PATIENCE-th step.
+                let compare = advected_losses < ADVECTED_PATIENCE || k % ADVECTED_PATIENCE == 0;
+                let advected_start = match (window.step_start, advection_cells) {
+                    (StepStart::Advected, Some(cells)) if compare => {
+                        let candidate = LineSolution {
+                            pressure: advected(&prev.pressure, cells),
+                            ..prev.clone()
+                        };
+                        let r_prev = line::start_residual(&p, &step_settings, deformation, &prev)?;
+                        let r_adv =
+                            line::start_residual(&p, &step_settings, deformation, &candidate)?;
+                        (r_adv < r_prev).then_some(candidate)
+                    }
+                    _ => None,
+                };
+                match (&advected_start, compare && advection_cells.is_some()) {
+                    (Some(_), _) => {
+                        effort.advected_starts += 1;
+                        advected_losses = 0;
+                    }
+                    (None, true) => advected_losses += 1,
+                    (None, false) => {}
+                }
+                let start_from = advected_start.as_ref().unwrap_or(&prev);
+                let mut sol = line::solve(&p, &step_settings, deformation, Some(start_from))?;
                 effort.steps += 1;
                 effort.add(&sol);
                 if !sol.converged() {
@@ -777,5 +865,30 @@ mod tests {
         assert_eq!(t.height(3.5, 1.0), 1.5);
         assert_eq!(t.height(3.5, 0.0), 1.5); // wraps 3 -> 0
         assert_eq!(t.height(-0.5, 0.0), 1.5);
+    }
+
+    /// A whole-cell shift moves every value by that many nodes; a fractional one interpolates
+    /// a linear field exactly; what enters at the inlet is zero, what leaves at the outlet is
+    /// gone, and a negative shift moves upstream.
+    #[test]
+    fn advected_pressure_moves_downstream_by_the_shift() {
+        let p: Vec<f64> = (0..8).map(|i| (i * i) as f64).collect();
+        assert_eq!(
+            advected(&p, 2.0),
+            vec![0.0, 0.0, 0.0, 1.0, 4.0, 9.0, 16.0, 25.0]
+        );
+        let ramp: Vec<f64> = (0..8).map(|i| 3.0 + 0.5 * i as f64).collect();
+        let a = advected(&ramp, 0.25);
+        assert_eq!(a[0], 0.0);
+        for (i, v) in a.iter().enumerate().skip(1) {
+            let expected = 3.0 + 0.5 * (i as f64 - 0.25);
+            assert!((v - expected).abs() < 1e-14, "node {i}: {v} vs {expected}");
+        }
+        assert_eq!(
+            advected(&p, -1.0),
+            vec![1.0, 4.0, 9.0, 16.0, 25.0, 36.0, 49.0, 0.0]
+        );
+        assert_eq!(advected(&p, 0.0), p);
+        assert!(advected(&[], 1.0).is_empty());
     }
 }

@@ -756,10 +756,12 @@ fn steady_results_report_their_discretization_and_error_estimate() {
 
 /// `--transient` on the shipped paper case at B, on its default (texture-following) grid:
 /// both flanks' 1 µm sines slide past each other on a film of about 0.3 µm, so the ridges
-/// touch. The window converges in every step (some through the shifted-texture retry, which
-/// this case exercises), no film is below round-off, asperity contact carries load, and the
-/// headline outputs are the window means. Measured: 2,027 steps, 20 to 23 rescued, load ratio up to
-/// 0.48, mean mu 0.163, 24 to 41 s (release, 2 cores, measured in two sessions).
+/// touch. The window converges in every step, no film is below round-off, asperity contact
+/// carries load, and the headline outputs are the window means. Most steps start from the
+/// advected previous solution, and none then needs the shifted-texture retry (which the unit
+/// test `paper_case_steps_are_rescued_from_the_previous_start_and_agree` exercises).
+/// Measured: 2,027 steps, 1,880 advected starts, 0 rescued (20 to 23 from the previous
+/// solution), load ratio up to 0.48, mean mu 0.163, 29 to 32 s (release, 2 cores).
 #[test]
 fn paper_case_window_in_contact_converges_with_non_negative_films() {
     let p = problem("paper-case.toml");
@@ -777,10 +779,6 @@ fn paper_case_window_in_contact_converges_with_non_negative_films() {
         num(&w["min"], "h_min"),
         num(&w["max"], "contact_load_ratio"),
         num(&w["mean"], "mu")
-    );
-    assert!(
-        rescued >= 1,
-        "the retry is exercised here (if every step now converges directly, move this check)"
     );
     assert!(num(&w["min"], "h_min") >= -line::FILM_ROUND_OFF);
     assert!(num(&w["max"], "contact_load_ratio") > 0.1);
@@ -804,5 +802,10 @@ fn paper_case_window_in_contact_converges_with_non_negative_films() {
         e["newton_iterations"].as_u64().unwrap() >= marched + e["retry_solves"].as_u64().unwrap()
     );
     assert!(e["retry_solves"].as_u64().unwrap() >= 2 * rescued, "{e}");
+    assert!(
+        e["advected_starts"].as_u64().unwrap() > marched / 2,
+        "the advected start wins on most steps where the ridges touch (measured 1,880 of \
+         2,027): {e}"
+    );
     assert!(e["krylov_products"].as_u64().unwrap() > 0, "{e}");
 }

@@ -191,6 +191,65 @@ pub(super) fn line_search<D: LineDeformation>(
     None
 }
 
+/// A Newton iterate and its residual: pressure and H0 (dimensionless), the model's
+/// evaluation there, the row scaling and the scaled complementarity residual with its rows.
+struct State {
+    p: Vec<f64>,
+    h0: f64,
+    ev: Evaluation,
+    diag: Vec<f64>,
+    f: Vec<f64>,
+    rows: Vec<Row>,
+}
+
+/// The first iterate of [`newton`] from `start`: the pressure clipped to `p >= 0` with zero
+/// boundary values, evaluated.
+fn initial_state<D: LineDeformation>(
+    m: &Model,
+    def: &mut D,
+    x: &[f64],
+    start: Start,
+    contact: Option<f64>,
+    kp: &mut [f64],
+) -> State {
+    let n = start.p.len();
+    let mut p = start.p;
+    p[0] = 0.0;
+    p[n - 1] = 0.0;
+    for v in p.iter_mut() {
+        *v = v.max(0.0);
+    }
+    let h0 = start.h0;
+    let ev = evaluate(m, def, x, &p, h0, kp);
+    let diag = diagonal(m, def, &ev, &p);
+    let (f, rows) = complementarity(&ev, &p, &diag, m.settings.dx(), 0.5 * PI, contact);
+    State {
+        p,
+        h0,
+        ev,
+        diag,
+        f,
+        rows,
+    }
+}
+
+/// The scaled residual (max norm) that [`newton`] would start from at `start`: one model
+/// evaluation, no Newton step. Used to choose between candidate starts.
+pub(super) fn start_residual<D: LineDeformation>(
+    problem: &LineProblem,
+    settings: &LineSolverSettings,
+    s: &Scales,
+    def: &mut D,
+    start: Start,
+) -> f64 {
+    let m = Model::new(problem, settings, *s);
+    let x = grid(settings);
+    let contact = settings.contact_constraint.then_some(contact_scale(def));
+    let mut kp = vec![0.0; settings.nodes];
+    let st = initial_state(&m, def, &x, start, contact, &mut kp);
+    st.f.iter().fold(0.0f64, |a, v| a.max(v.abs()))
+}
+
 /// Semismooth Newton from `start` on the grid of `settings` (see the module doc of the line
 /// solver for the step choice); `exact` solves the steps that GMRES does not (all of them
 /// without GMRES).
@@ -211,17 +270,15 @@ pub(super) fn newton<D: LineDeformation>(
     let kernel: Vec<f64> = (0..n).map(|k| def.coefficient(k as isize)).collect();
     let c_contact = contact_scale(def);
     let contact = settings.contact_constraint.then_some(c_contact);
-    let mut p = start.p;
-    p[0] = 0.0;
-    p[n - 1] = 0.0;
-    for v in p.iter_mut() {
-        *v = v.max(0.0);
-    }
-    let mut h0 = start.h0;
     let mut kp = vec![0.0; n];
-    let mut ev = evaluate(&m, def, &x, &p, h0, &mut kp);
-    let mut diag = diagonal(&m, def, &ev, &p);
-    let (mut f, mut rows) = complementarity(&ev, &p, &diag, dx, load_target, contact);
+    let State {
+        mut p,
+        mut h0,
+        mut ev,
+        mut diag,
+        mut f,
+        mut rows,
+    } = initial_state(&m, def, &x, start, contact, &mut kp);
     let norm = |f: &[f64]| f.iter().fold(0.0f64, |a, v| a.max(v.abs()));
     let merit = |f: &[f64]| f.iter().map(|v| v * v).sum::<f64>().sqrt();
     let mut fnorm = norm(&f);

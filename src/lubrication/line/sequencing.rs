@@ -5,6 +5,7 @@
 use super::model::{Scales, grid};
 use super::newton::{
     DENSE_MAX_UNKNOWNS, ExactStep, NewtonOut, WIDE_RETRY_ITERATIONS, WIDE_RETRY_RESIDUAL, newton,
+    start_residual as start_residual_at,
 };
 use super::outputs::outputs;
 use super::{
@@ -36,68 +37,12 @@ pub fn solve<D: LineDeformation>(
     deformation: &mut D,
     warm: Option<&LineSolution>,
 ) -> Result<LineSolution> {
-    problem.contact.validate()?;
-    settings.validate()?;
+    validate_inputs(problem, settings, deformation)?;
     let n = settings.nodes;
-    if deformation.len() != n {
-        return Err(CimtError::invalid(
-            "deformation.len()",
-            deformation.len(),
-            format!("must equal nodes = {n}"),
-        ));
-    }
-    for (name, v) in [
-        ("texture", &problem.texture),
-        ("temperature_rise", &problem.temperature_rise),
-    ] {
-        if !v.is_empty() && v.len() != n {
-            return Err(CimtError::invalid(
-                name,
-                v.len(),
-                format!("length must be 0 or nodes = {n}"),
-            ));
-        }
-        if v.iter().any(|t| !t.is_finite()) {
-            return Err(CimtError::invalid(
-                name,
-                "non-finite entry",
-                "all entries must be finite",
-            ));
-        }
-    }
-    if let Some(q) = &problem.squeeze {
-        if !(q.dt.is_finite() && q.dt > 0.0) {
-            return Err(CimtError::invalid(
-                "squeeze.dt",
-                q.dt,
-                "must be finite and > 0 s",
-            ));
-        }
-        if q.previous_mass_per_area.len() != n
-            || q.previous_mass_per_area.iter().any(|v| !v.is_finite())
-        {
-            return Err(CimtError::invalid(
-                "squeeze.previous_mass_per_area",
-                q.previous_mass_per_area.len(),
-                format!("must hold {n} finite values (kg/m^2)"),
-            ));
-        }
-        let older = &q.older_mass_per_area;
-        if !(older.is_empty() || older.len() == n) || older.iter().any(|v| !v.is_finite()) {
-            return Err(CimtError::invalid(
-                "squeeze.older_mass_per_area",
-                older.len(),
-                format!("must be empty or hold {n} finite values (kg/m^2)"),
-            ));
-        }
-    }
     let scales = Scales::new(&problem.contact)?;
     let mut totals = Totals::default();
     let start = match warm {
-        Some(w) if w.pressure.len() == n => Start {
-            p: w.pressure.iter().map(|p| p / scales.p_h).collect(),
-            h0: w.h0 * scales.r / (scales.b * scales.b),
-        },
+        Some(w) if w.pressure.len() == n => Start::of(w, &scales),
         _ if settings.grid_sequencing && n >= 128 => {
             // Cascade: coarsest level (>= 64 nodes) from Hertz, each finer level from the
             // interpolated coarser solution.
@@ -180,6 +125,99 @@ pub fn solve<D: LineDeformation>(
         out,
         &totals,
     ))
+}
+
+/// The scaled residual (max norm of the complementarity system, the quantity the solver's
+/// convergence test uses, dimensionless) of `problem` at the warm start `warm`, on the grid
+/// of `settings` with `deformation`: what [`solve`] from `warm` begins with, at the cost of
+/// one residual evaluation. A time march uses it to choose between candidate starts.
+pub fn start_residual<D: LineDeformation>(
+    problem: &LineProblem,
+    settings: &LineSolverSettings,
+    deformation: &mut D,
+    warm: &LineSolution,
+) -> Result<f64> {
+    validate_inputs(problem, settings, deformation)?;
+    if warm.pressure.len() != settings.nodes {
+        return Err(CimtError::invalid(
+            "warm.pressure.len()",
+            warm.pressure.len(),
+            format!("must equal nodes = {}", settings.nodes),
+        ));
+    }
+    let scales = Scales::new(&problem.contact)?;
+    Ok(start_residual_at(
+        problem,
+        settings,
+        &scales,
+        deformation,
+        Start::of(warm, &scales),
+    ))
+}
+
+/// The checks of [`solve`]'s inputs: the contact and settings, the operator's size and the
+/// lengths and finiteness of the problem's nodal fields.
+fn validate_inputs<D: LineDeformation>(
+    problem: &LineProblem,
+    settings: &LineSolverSettings,
+    deformation: &D,
+) -> Result<()> {
+    problem.contact.validate()?;
+    settings.validate()?;
+    let n = settings.nodes;
+    if deformation.len() != n {
+        return Err(CimtError::invalid(
+            "deformation.len()",
+            deformation.len(),
+            format!("must equal nodes = {n}"),
+        ));
+    }
+    for (name, v) in [
+        ("texture", &problem.texture),
+        ("temperature_rise", &problem.temperature_rise),
+    ] {
+        if !v.is_empty() && v.len() != n {
+            return Err(CimtError::invalid(
+                name,
+                v.len(),
+                format!("length must be 0 or nodes = {n}"),
+            ));
+        }
+        if v.iter().any(|t| !t.is_finite()) {
+            return Err(CimtError::invalid(
+                name,
+                "non-finite entry",
+                "all entries must be finite",
+            ));
+        }
+    }
+    if let Some(q) = &problem.squeeze {
+        if !(q.dt.is_finite() && q.dt > 0.0) {
+            return Err(CimtError::invalid(
+                "squeeze.dt",
+                q.dt,
+                "must be finite and > 0 s",
+            ));
+        }
+        if q.previous_mass_per_area.len() != n
+            || q.previous_mass_per_area.iter().any(|v| !v.is_finite())
+        {
+            return Err(CimtError::invalid(
+                "squeeze.previous_mass_per_area",
+                q.previous_mass_per_area.len(),
+                format!("must hold {n} finite values (kg/m^2)"),
+            ));
+        }
+        let older = &q.older_mass_per_area;
+        if !(older.is_empty() || older.len() == n) || older.iter().any(|v| !v.is_finite()) {
+            return Err(CimtError::invalid(
+                "squeeze.older_mass_per_area",
+                older.len(),
+                format!("must be empty or hold {n} finite values (kg/m^2)"),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Work counters summed over the grid levels of one solve.
@@ -293,6 +331,16 @@ pub(super) fn newton_or_dense<D: LineDeformation>(
 pub(super) struct Start {
     pub(super) p: Vec<f64>,
     pub(super) h0: f64,
+}
+
+impl Start {
+    /// The dimensionless start from a solution on the same grid.
+    fn of(w: &LineSolution, scales: &Scales) -> Self {
+        Start {
+            p: w.pressure.iter().map(|p| p / scales.p_h).collect(),
+            h0: w.h0 * scales.r / (scales.b * scales.b),
+        }
+    }
 }
 
 /// Hertz pressure and an H0 that puts the central film at the Moes estimate.

@@ -321,3 +321,34 @@ fn jacobian_matches_finite_differences() {
     check_jacobian(Rheology::Newtonian, CouetteScheme::FirstOrder);
     check_jacobian(Rheology::ReeEyring, CouetteScheme::SecondOrder);
 }
+
+/// The start residual is the residual the solver's convergence test reads: below its
+/// tolerance at a converged solution, the solve from there takes no step, and a start moved
+/// off the solution (its pressure scaled by 1.1) begins far above it. Rejects a warm start
+/// from another grid.
+#[test]
+fn start_residual_is_the_solvers_first_residual() {
+    let settings = LineSolverSettings {
+        nodes: 256,
+        ..Default::default()
+    };
+    let problem = LineProblem::smooth(contact(1.34));
+    let mut d = DenseLineDeformation::hertzian(settings.nodes, settings.dx());
+    let sol = solve(&problem, &settings, &mut d, None).unwrap();
+    assert!(sol.converged());
+    let at_solution = start_residual(&problem, &settings, &mut d, &sol).unwrap();
+    assert!(at_solution < 1e-9, "{at_solution:.2e}");
+    let again = solve(&problem, &settings, &mut d, Some(&sol)).unwrap();
+    assert!(again.iterations <= 1, "{}", again.iterations);
+    let moved = LineSolution {
+        pressure: sol.pressure.iter().map(|p| 1.1 * p).collect(),
+        ..sol.clone()
+    };
+    let off = start_residual(&problem, &settings, &mut d, &moved).unwrap();
+    assert!(off > 1e-3, "{off:.2e}");
+    let coarse = LineSolution {
+        pressure: vec![0.0; 128],
+        ..sol
+    };
+    assert!(start_residual(&problem, &settings, &mut d, &coarse).is_err());
+}

@@ -339,6 +339,33 @@ fn solve_window(
     textured: bool,
     seed: u64,
 ) -> Result<WindowResult> {
+    let case = window_case(problem, cond, settings, textured, seed)?;
+    let mut def = FftLineDeformation::hertzian(case.settings.nodes, case.settings.dx())?;
+    transient::solve_window(
+        &cond.contact,
+        &case.settings,
+        &case.textures,
+        &case.window,
+        &mut def,
+    )
+}
+
+/// The inputs of a `--transient` window: the solver settings of its steps, the flanks'
+/// moving textures and the window's length and scheme.
+struct WindowCase {
+    settings: LineSolverSettings,
+    textures: Vec<MovingTexture>,
+    window: WindowSettings,
+}
+
+/// The [`WindowCase`] of [`solve_window`].
+fn window_case(
+    problem: &Problem,
+    cond: &Conditions,
+    settings: &LineSolverSettings,
+    textured: bool,
+    seed: u64,
+) -> Result<WindowCase> {
     let c = &cond.contact;
     let b = c.hertz()?.half_width;
     let domain = (settings.x_start * b, settings.x_end * b);
@@ -396,8 +423,11 @@ fn solve_window(
         TimeScheme::Characteristic => window_settings(settings),
         TimeScheme::ImplicitEuler => settings.clone(),
     };
-    let mut def = FftLineDeformation::hertzian(settings.nodes, settings.dx())?;
-    transient::solve_window(c, &settings, &textures, &ws, &mut def)
+    Ok(WindowCase {
+        settings,
+        textures,
+        window: ws,
+    })
 }
 
 /// Runs `cimt ehl` with the line model.
@@ -581,5 +611,93 @@ pub(super) fn iso_at(problem: &Problem, s: Option<f64>) -> (Option<IsoNumbers>, 
             Err(e) => (None, Some(format!("no ISO/TS 6336-20 rating: {e}"))),
         },
         None => (None, None),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+
+    use super::*;
+    use crate::lubrication::transient::{StepStart, StepSummary};
+
+    /// The first 200 steps of the paper case's `--transient` window at B (1,536 nodes, both
+    /// flanks' 1 µm sines sliding through a film of the sines' size): started from the
+    /// previous solution, some steps fail where a ridge enters contact and are rescued by the
+    /// shifted-texture retry (measured: step 178 first, 1 of 200); started from the
+    /// advected solution (the default), none fail. Each step's solution is the same, so the
+    /// two marches agree to the solver's tolerance. This keeps the retry under test now that
+    /// the default start no longer needs it on the shipped case.
+    #[test]
+    fn paper_case_steps_are_rescued_from_the_previous_start_and_agree() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/paper-case.toml");
+        let problem = Problem::load(path).unwrap();
+        let options = EhlOptions::new();
+        let cond = conditions(&problem, Some("B")).unwrap();
+        let nodes = problem.solver_nodes(Model::Line, true);
+        let o = tehl_options(&problem, &options, nodes);
+        let settings = line_solver_settings(&problem, &o, true);
+        let case = window_case(&problem, &cond, &settings, true, options.seed).unwrap();
+        let dt = case.settings.dx() * cond.contact.hertz().unwrap().half_width
+            / cond.contact.entrainment_speed();
+        let run = |step_start: StepStart| {
+            let w = WindowSettings {
+                warmup: 0.0,
+                duration: Some(200.0 * dt),
+                doubling_tolerance: None,
+                step_start,
+                ..case.window.clone()
+            };
+            let mut def =
+                FftLineDeformation::hertzian(case.settings.nodes, case.settings.dx()).unwrap();
+            transient::solve_window(&cond.contact, &case.settings, &case.textures, &w, &mut def)
+                .unwrap()
+        };
+        let previous = run(StepStart::Previous);
+        let advected = run(StepStart::Advected);
+        for (label, r) in [("previous", &previous), ("advected", &advected)] {
+            eprintln!(
+                "{label}: {} steps, converged {}, rescued {}, {:?}, mean mu {:.9}, h_c {:.9e}",
+                r.steps.len(),
+                r.converged_all,
+                r.rescued_steps,
+                r.effort,
+                r.mu.mean,
+                r.h_central.mean
+            );
+        }
+        assert!(previous.converged_all && advected.converged_all);
+        assert!(
+            previous.rescued_steps >= 1,
+            "the previous-solution start needs the retry here: {:?}",
+            previous.effort
+        );
+        assert!(previous.effort.retry_solves >= 2 * previous.rescued_steps);
+        assert_eq!(advected.rescued_steps, 0, "{:?}", advected.effort);
+        assert!(
+            advected.effort.advected_starts >= 150,
+            "the advected start is chosen on most steps (measured 179 of 200): {:?}",
+            advected.effort
+        );
+        assert!(
+            advected.effort.newton_iterations < previous.effort.newton_iterations,
+            "measured 1,424 against 1,691 Newton iterations: {:?} {:?}",
+            advected.effort,
+            previous.effort
+        );
+        // The same steps: every step's friction and central film to 1e-8 (relative to the
+        // window's mean), measured 7.9e-11 and 1.0e-11.
+        let diff = |f: fn(&StepSummary) -> f64, scale: f64| {
+            previous
+                .steps
+                .iter()
+                .zip(&advected.steps)
+                .map(|(a, b)| (f(a) - f(b)).abs() / scale.abs())
+                .fold(0.0f64, f64::max)
+        };
+        let dmu = diff(|s| s.mu, previous.mu.mean);
+        let dh = diff(|s| s.h_central, previous.h_central.mean);
+        eprintln!("largest step differences: mu {dmu:.1e}, h_c {dh:.1e}");
+        assert!(dmu < 1e-8 && dh < 1e-8, "mu {dmu:.1e}, h_c {dh:.1e}");
     }
 }
