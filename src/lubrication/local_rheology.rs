@@ -132,11 +132,11 @@ impl<'a> LocalRheology<'a> {
                 deps_dh: 0.0,
             };
         }
-        let eta_p = l.viscosity(pp, t);
+        let (eta_p, dln_eta_p_dp) = l.viscosity_and_dln_dp(pp, t);
         let eta = self.eta_bar_from(eta_p, p, h);
         let eps = rho * h.powi(3) / (eta * self.lambda);
         let (dln_eta_dp, dln_eta_dh) = match self.rheology {
-            Rheology::Newtonian => (l.dln_viscosity_dp(pp, t) * self.p_h, 0.0),
+            Rheology::Newtonian => (dln_eta_p_dp * self.p_h, 0.0),
             // At u_s = 0 the log-slopes are exactly (1, 0): see the module doc.
             Rheology::ReeEyring => {
                 let (s_eta, s_h) = l.effective_viscosity_log_slopes(
@@ -144,7 +144,7 @@ impl<'a> LocalRheology<'a> {
                     self.sliding_speed,
                     h.max(1e-12) * self.h_scale,
                 );
-                (l.dln_viscosity_dp(pp, t) * self.p_h * s_eta, s_h / h)
+                (dln_eta_p_dp * self.p_h * s_eta, s_h / h)
             }
         };
         Local {

@@ -197,6 +197,10 @@ impl Lubricant {
     }
 
     fn temperature_factor(&self, t: f64) -> f64 {
+        if t == self.t0 {
+            // The base is exactly 1: the power's value, without its cost (isothermal solves).
+            return 1.0;
+        }
         ((t - ROELANDS_T_INF) / (self.t0 - ROELANDS_T_INF)).powf(-self.roelands_s0)
     }
 
@@ -216,6 +220,13 @@ impl Lubricant {
     /// are taken as 0) and temperature `t` (K).
     pub fn viscosity(&self, p: f64, t: f64) -> f64 {
         self.eta0 * self.roelands_exponent(p, t).0.exp()
+    }
+
+    /// [`Lubricant::viscosity`] (Pa s) and [`Lubricant::dln_viscosity_dp`] (1/Pa) at (p, t)
+    /// from one evaluation of the Roelands exponent.
+    pub fn viscosity_and_dln_dp(&self, p: f64, t: f64) -> (f64, f64) {
+        let (e, de) = self.roelands_exponent(p, t);
+        (self.eta0 * e.exp(), if p < 0.0 { 0.0 } else { de })
     }
 
     /// `d ln(eta)/dp` at (p, t), 1/Pa (zero for p < 0 where the viscosity is held constant).

@@ -142,6 +142,62 @@ impl BandLu {
 
     /// Solves `A x = b` in place.
     pub(super) fn solve(&self, b: &mut [f64]) {
+        if self.kl == 4 && self.ku == 4 {
+            self.solve_fixed::<4, 8>(b);
+        } else {
+            self.solve_general(b);
+        }
+    }
+
+    /// [`BandLu::solve`] for `kl = KL`, `kl + ku = KLU` (the preconditioner's band): the rows
+    /// away from the last `KLU` as fixed-length loops, the back substitution's sum split so
+    /// that only its last term waits for the row just solved.
+    fn solve_fixed<const KL: usize, const KLU: usize>(&self, b: &mut [f64]) {
+        let n = self.n;
+        debug_assert!(self.kl == KL && self.kl + self.ku == KLU && b.len() == n);
+        for j in 0..n {
+            let p = self.piv[j];
+            if p != j {
+                b.swap(j, p);
+            }
+            let bj = b[j];
+            if j + KL < n {
+                let l: &[f64; KL] = self.lower[j * KL..(j + 1) * KL].try_into().unwrap();
+                let t: &mut [f64; KL] = (&mut b[j + 1..j + 1 + KL]).try_into().unwrap();
+                for k in 0..KL {
+                    t[k] -= l[k] * bj;
+                }
+            } else {
+                for (br, l) in b[j + 1..].iter_mut().zip(&self.lower[j * KL..]) {
+                    *br -= l * bj;
+                }
+            }
+        }
+        for j in (0..n).rev() {
+            let k = self.idx(j, j);
+            let s = if j + KLU < n {
+                let u: &[f64; KLU] = self.ab[k + 1..k + 1 + KLU].try_into().unwrap();
+                let x: &[f64; KLU] = b[j + 1..j + 1 + KLU].try_into().unwrap();
+                let mut acc = [0.0; 4];
+                for m in 1..KLU {
+                    acc[m % 4] += u[m] * x[m];
+                }
+                let far = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+                b[j] - far - u[0] * x[0]
+            } else {
+                let last = n - 1;
+                b[j] - self.ab[k + 1..=k + last - j]
+                    .iter()
+                    .zip(&b[j + 1..=last])
+                    .map(|(a, x)| a * x)
+                    .sum::<f64>()
+            };
+            b[j] = s * self.inv_diag[j];
+        }
+    }
+
+    /// [`BandLu::solve`] for any band.
+    fn solve_general(&self, b: &mut [f64]) {
         let (n, kl, ku) = (self.n, self.kl, self.ku);
         for j in 0..n {
             let p = self.piv[j];

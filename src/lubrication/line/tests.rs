@@ -284,10 +284,16 @@ fn wide_band_step_equals_the_dense_step() {
 }
 
 /// The banded LU with pivoting equals a dense solve on a random band matrix whose
-/// diagonal is small (so rows are interchanged).
+/// diagonal is small (so rows are interchanged): a general band and the preconditioner's
+/// (4, 4) band, which has its own fixed-size solve.
 #[test]
 fn band_lu_with_pivoting_equals_dense_solve() {
-    let (n, kl, ku) = (40usize, 3usize, 2usize);
+    band_lu_equals_dense_solve(40, 3, 2);
+    band_lu_equals_dense_solve(40, 4, 4);
+    band_lu_equals_dense_solve(7, 4, 4);
+}
+
+fn band_lu_equals_dense_solve(n: usize, kl: usize, ku: usize) {
     let mut lu = BandLu::zeros(n, kl, ku);
     let mut a = Mat::<f64>::zeros(n, n);
     for r in 0..n {
@@ -311,8 +317,11 @@ fn band_lu_with_pivoting_equals_dense_solve() {
     lu_solve(&mut a, &mut rhs);
     let err = (0..n).fold(0.0f64, |m, r| m.max((x[r] - rhs[(r, 0)]).abs()));
     let s = (0..n).fold(0.0f64, |m, r| m.max(rhs[(r, 0)].abs()));
-    eprintln!("band LU vs dense LU: {:.3e}", err / s);
-    assert!(err / s < 1e-11, "{:.3e}", err / s);
+    eprintln!(
+        "band LU ({kl}, {ku}) vs dense LU at n = {n}: {:.3e}",
+        err / s
+    );
+    assert!(err / s < 1e-11, "({kl}, {ku}), n = {n}: {:.3e}", err / s);
 }
 
 #[test]

@@ -622,12 +622,17 @@ mod tests {
     use crate::lubrication::transient::{StepStart, StepSummary};
 
     /// The first 200 steps of the paper case's `--transient` window at B (1,536 nodes, both
-    /// flanks' 1 µm sines sliding through a film of the sines' size): started from the
-    /// previous solution, some steps fail where a ridge enters contact and are rescued by the
-    /// shifted-texture retry (measured: step 178 first, 1 of 200); started from the
-    /// advected solution (the default), none fail. Each step's solution is the same, so the
-    /// two marches agree to the solver's tolerance. This keeps the retry under test now that
-    /// the default start no longer needs it on the shipped case.
+    /// flanks' 1 µm sines sliding through a film of the sines' size). Started from the
+    /// previous solution, the steps where a ridge enters contact are the hardest; with a
+    /// Newton budget of 24 iterations (the default is 80) some of them fail and are rescued
+    /// by the shifted-texture retry (measured: 5 of 200; with 20 some are not rescued, with
+    /// 28 two need it). Started from the advected solution (the default) with the default
+    /// budget, none fail and fewer Newton iterations are needed than from the previous
+    /// solution. Each step's solution is the same, so the marches agree to the solver's
+    /// tolerance. This keeps the retry under test now that the default start no longer needs
+    /// it on the shipped case (whether the previous start needs it at the default budget
+    /// turns on the last bits of the linear solves: once in 200 steps before the band solve's
+    /// summation order changed, never after).
     #[test]
     fn paper_case_steps_are_rescued_from_the_previous_start_and_agree() {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/paper-case.toml");
@@ -640,7 +645,11 @@ mod tests {
         let case = window_case(&problem, &cond, &settings, true, options.seed).unwrap();
         let dt = case.settings.dx() * cond.contact.hertz().unwrap().half_width
             / cond.contact.entrainment_speed();
-        let run = |step_start: StepStart| {
+        let run = |step_start: StepStart, newton_budget: usize| {
+            let settings = LineSolverSettings {
+                max_iterations: newton_budget,
+                ..case.settings.clone()
+            };
             let w = WindowSettings {
                 warmup: 0.0,
                 duration: Some(200.0 * dt),
@@ -650,12 +659,17 @@ mod tests {
             };
             let mut def =
                 FftLineDeformation::hertzian(case.settings.nodes, case.settings.dx()).unwrap();
-            transient::solve_window(&cond.contact, &case.settings, &case.textures, &w, &mut def)
-                .unwrap()
+            transient::solve_window(&cond.contact, &settings, &case.textures, &w, &mut def).unwrap()
         };
-        let previous = run(StepStart::Previous);
-        let advected = run(StepStart::Advected);
-        for (label, r) in [("previous", &previous), ("advected", &advected)] {
+        let budget = case.settings.max_iterations;
+        let previous = run(StepStart::Previous, budget);
+        let rescued = run(StepStart::Previous, 24);
+        let advected = run(StepStart::Advected, budget);
+        for (label, r) in [
+            ("previous", &previous),
+            ("previous, budget 24", &rescued),
+            ("advected", &advected),
+        ] {
             eprintln!(
                 "{label}: {} steps, converged {}, rescued {}, {:?}, mean mu {:.9}, h_c {:.9e}",
                 r.steps.len(),
@@ -666,13 +680,14 @@ mod tests {
                 r.h_central.mean
             );
         }
-        assert!(previous.converged_all && advected.converged_all);
+        assert!(previous.converged_all && rescued.converged_all && advected.converged_all);
         assert!(
-            previous.rescued_steps >= 1,
-            "the previous-solution start needs the retry here: {:?}",
-            previous.effort
+            rescued.rescued_steps >= 1,
+            "with 24 Newton iterations the previous-solution start needs the retry (measured \
+             5 steps): {:?}",
+            rescued.effort
         );
-        assert!(previous.effort.retry_solves >= 2 * previous.rescued_steps);
+        assert!(rescued.effort.retry_solves >= 2 * rescued.rescued_steps);
         assert_eq!(advected.rescued_steps, 0, "{:?}", advected.effort);
         assert!(
             advected.effort.advected_starts >= 150,
@@ -681,23 +696,30 @@ mod tests {
         );
         assert!(
             advected.effort.newton_iterations < previous.effort.newton_iterations,
-            "measured 1,424 against 1,691 Newton iterations: {:?} {:?}",
+            "measured 1,424 against 1,668 Newton iterations: {:?} {:?}",
             advected.effort,
             previous.effort
         );
         // The same steps: every step's friction and central film to 1e-8 (relative to the
         // window's mean), measured 7.9e-11 and 1.0e-11.
-        let diff = |f: fn(&StepSummary) -> f64, scale: f64| {
-            previous
+        let diff = |other: &WindowResult, f: fn(&StepSummary) -> f64, scale: f64| {
+            other
                 .steps
                 .iter()
                 .zip(&advected.steps)
                 .map(|(a, b)| (f(a) - f(b)).abs() / scale.abs())
                 .fold(0.0f64, f64::max)
         };
-        let dmu = diff(|s| s.mu, previous.mu.mean);
-        let dh = diff(|s| s.h_central, previous.h_central.mean);
-        eprintln!("largest step differences: mu {dmu:.1e}, h_c {dh:.1e}");
-        assert!(dmu < 1e-8 && dh < 1e-8, "mu {dmu:.1e}, h_c {dh:.1e}");
+        for (label, r) in [("previous", &previous), ("rescued", &rescued)] {
+            let dmu = diff(r, |s| s.mu, r.mu.mean);
+            let dh = diff(r, |s| s.h_central, r.h_central.mean);
+            eprintln!(
+                "largest step differences from the advected march, {label}: mu {dmu:.1e}, h_c {dh:.1e}"
+            );
+            assert!(
+                dmu < 1e-8 && dh < 1e-8,
+                "{label}: mu {dmu:.1e}, h_c {dh:.1e}"
+            );
+        }
     }
 }
