@@ -383,14 +383,17 @@ impl LineTehl {
                 |_| {},
             )?;
             let converged = w.converged_all;
-            return Ok(TehlSolve::isothermal(
-                window_solution(&w),
-                converged,
-                n,
-                Some(w.ramp_steps),
-                b_grid,
-                warm.is_some(),
-            ));
+            return Ok(TehlSolve {
+                failure_note: window_failure(&w, None),
+                ..TehlSolve::isothermal(
+                    window_solution(&w),
+                    converged,
+                    n,
+                    Some(w.ramp_steps),
+                    b_grid,
+                    warm.is_some(),
+                )
+            });
         }
         let initial_rise = warm.map_or(&[][..], |w| &w.temperature_rise[..]);
         let t = solve_thermal_window(
@@ -404,7 +407,38 @@ impl LineTehl {
             warm_solution,
         )?;
         let ramp = t.window.ramp_steps;
-        Ok(TehlSolve::thermal(t, Some(ramp), b_grid, warm.is_some()))
+        let note = window_failure(&t.window, Some((t.converged, t.iterations, t.last_change)));
+        Ok(TehlSolve {
+            failure_note: note,
+            ..TehlSolve::thermal(t, Some(ramp), b_grid, warm.is_some())
+        })
+    }
+}
+
+/// What failed in a moving window `w`, or None when nothing did: the steady start (no time
+/// steps), some of its time steps, or (with `thermal = Some((converged, iterations, last
+/// change K))`, the thermal coupling's outcome over windows of the window-mean heat) the
+/// thermal coupling.
+fn window_failure(w: &WindowResult, thermal: Option<(bool, usize, f64)>) -> Option<String> {
+    let steps = w.effort.steps;
+    let window = if w.converged_all {
+        None
+    } else if steps == 0 {
+        Some("moving window: the steady start did not converge, no time steps".to_string())
+    } else {
+        Some(format!(
+            "moving window: {} of {steps} time steps (warm-up included) did not converge",
+            w.failed_steps
+        ))
+    };
+    match (window, thermal) {
+        (None, Some((false, iterations, change))) => Some(format!(
+            "thermal coupling not converged after {iterations} windows (last change {change:.2e} K)"
+        )),
+        (Some(note), Some((_, iterations, change))) => Some(format!(
+            "{note} (in the last of {iterations} thermal windows; last change {change:.2e} K)"
+        )),
+        (note, _) => note,
     }
 }
 
@@ -696,5 +730,65 @@ mod tests {
         for (a, b) in back.iter().zip(&h) {
             assert!((a - b).abs() < 1e-12);
         }
+    }
+
+    /// A failed moving position says what failed: the steady start, how many of its time
+    /// steps, or the thermal coupling of the window-mean heat; a converged one says nothing.
+    #[test]
+    fn a_failed_moving_window_says_what_failed() {
+        use crate::lubrication::FftLineDeformation;
+        use crate::lubrication::line::LineContact;
+        use crate::lubrication::transient::solve_window;
+        let contact = LineContact {
+            load_per_length: 1.95e5,
+            radius: 11.4e-3,
+            e_reduced: 229e9,
+            u1: 2.4,
+            u2: 2.0,
+            lubricant: crate::lubrication::Lubricant::default(),
+            temperature: 313.15,
+        };
+        let settings = LineSolverSettings {
+            nodes: 64,
+            ..Default::default()
+        };
+        let b = contact.hertz().unwrap().half_width;
+        let dx = settings.dx() * b;
+        let texture = MovingTexture {
+            profile: (0..16)
+                .map(|j| 20e-9 * (std::f64::consts::TAU * j as f64 / 16.0).sin())
+                .collect(),
+            spacing: dx,
+            speed: contact.u1,
+        };
+        let window = WindowSettings {
+            duration: Some(4.0 * dx / contact.entrainment_speed()),
+            ..WindowSettings::default()
+        };
+        let mut def = FftLineDeformation::hertzian(64, settings.dx()).unwrap();
+        let mut w = solve_window(&contact, &settings, &[texture], &window, &mut def).unwrap();
+        assert!(w.converged_all && w.effort.steps >= 4, "{:?}", w.effort);
+        assert_eq!(w.failed_steps, 0);
+        assert_eq!(window_failure(&w, None), None);
+        assert_eq!(window_failure(&w, Some((true, 3, 0.01))), None);
+        assert_eq!(
+            window_failure(&w, Some((false, 60, 0.2))).as_deref(),
+            Some("thermal coupling not converged after 60 windows (last change 2.00e-1 K)")
+        );
+        (w.converged_all, w.failed_steps) = (false, 2);
+        let steps = w.effort.steps;
+        assert_eq!(
+            window_failure(&w, None),
+            Some(format!(
+                "moving window: 2 of {steps} time steps (warm-up included) did not converge"
+            ))
+        );
+        w.effort.steps = 0;
+        let note = window_failure(&w, Some((false, 4, 1.5))).unwrap();
+        assert_eq!(
+            note,
+            "moving window: the steady start did not converge, no time steps (in the last of 4 \
+             thermal windows; last change 1.50e0 K)"
+        );
     }
 }

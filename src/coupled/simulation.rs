@@ -115,6 +115,11 @@ pub struct CoupledResult {
     /// Positions (m) whose contact solve did not converge in the last pass, where the
     /// previous pass's converged result was kept.
     pub kept_previous_at: Vec<f64>,
+    /// Positions (m) whose contact solve gave no result in the last pass (no finite
+    /// friction: a moving window whose steady start failed, say) and had no earlier
+    /// converged result: their friction-table entries were interpolated from the
+    /// neighbouring positions (see [`fill_missing`]). They are in `unconverged_at` too.
+    pub interpolated_at: Vec<f64>,
     /// The last dynamics run.
     pub dynamics: DynamicsResult,
     /// Wall-clock seconds per stage.
@@ -160,6 +165,47 @@ fn loads(result: &DynamicsResult, model: &GearDynamics, s: &[f64]) -> Vec<f64> {
         .collect();
     path.sort_by(|a, b| a.0.total_cmp(&b.0));
     s.iter().map(|&x| force_at(&path, x).max(0.0)).collect()
+}
+
+/// True when a position's output can enter the friction table: finite sliding and rolling
+/// friction and a `C_m` that is a number (`+inf`, Eq. 25 without sliding, is cut to the
+/// damping limit). A failed solve with no figures (NaN) has none.
+fn has_result(o: &PositionOutput) -> bool {
+    o.f_s.is_finite() && o.f_r.is_finite() && !o.c_m.is_nan()
+}
+
+/// Fills the entries `k` with `missing[k]` of the table's `C_m`, `F_s` and `F_r` by linear
+/// interpolation in `s` between the nearest present entries on either side (the nearest
+/// present entry beyond the first or last). The dynamics needs a value at every position; a
+/// position without a result must not stop the loop (it may converge in a later pass at its
+/// new load) nor enter as noise. Error when no entry is present.
+fn fill_missing(table: &mut FrictionTable, missing: &[bool]) -> Result<()> {
+    let present: Vec<usize> = (0..missing.len()).filter(|&k| !missing[k]).collect();
+    if present.is_empty() {
+        return Err(CimtError::Numerical(format!(
+            "no contact position gave a result ({} positions failed): the dynamics has no \
+             friction table",
+            missing.len()
+        )));
+    }
+    for k in (0..missing.len()).filter(|&k| missing[k]) {
+        let after = present.partition_point(|&j| j < k);
+        let (lo, hi) = match (after.checked_sub(1), present.get(after)) {
+            (Some(i), Some(&h)) => (present[i], h),
+            (Some(i), None) => (present[i], present[i]),
+            (None, Some(&h)) => (h, h),
+            (None, None) => unreachable!("present is not empty"),
+        };
+        let w = if hi == lo {
+            0.0
+        } else {
+            (table.s[k] - table.s[lo]) / (table.s[hi] - table.s[lo])
+        };
+        for col in [&mut table.c_m, &mut table.f_s, &mut table.f_r] {
+            col[k] = col[lo] + w * (col[hi] - col[lo]);
+        }
+    }
+    Ok(())
 }
 
 /// Eq. 1: `Σ|F^k - F^(k-1)| / Σ F^k`.
@@ -226,6 +272,7 @@ pub fn simulate_coupled<M: ContactModel>(
     };
     let mut limited = Vec::new();
     let mut kept = Vec::new();
+    let mut interpolated = Vec::new();
     let mut residual_converged = false;
     let mut iterations = 0;
     let mut force = loads(&result, &current, &s);
@@ -298,7 +345,15 @@ pub fn simulate_coupled<M: ContactModel>(
             outputs.push(out);
         }
         limited.clear();
+        interpolated.clear();
+        let mut missing = vec![false; n];
         for (k, o) in outputs.iter().enumerate() {
+            if !has_result(o) {
+                missing[k] = true;
+                interpolated.push(o.s);
+                continue;
+            }
+            // +inf: Eq. 25 without sliding (no shear thinning), cut to the limit.
             let c = if o.c_m.is_finite() {
                 o.c_m
             } else {
@@ -313,6 +368,7 @@ pub fn simulate_coupled<M: ContactModel>(
             table.f_s[k] = -o.f_s;
             table.f_r[k] = -o.f_r;
         }
+        fill_missing(&mut table, &missing)?;
         let t2 = Instant::now();
         current = current.with_friction(FrictionModel::Table(table.clone()))?;
         result = current.simulate_from(result.final_state, &settings.dynamics)?;
@@ -355,6 +411,7 @@ pub fn simulate_coupled<M: ContactModel>(
         damping_limited_at: limited,
         unconverged_at,
         kept_previous_at: kept,
+        interpolated_at: interpolated,
         dynamics: result,
         stage_seconds: stages,
     })
@@ -371,5 +428,49 @@ mod tests {
         assert_eq!(force_at(&path, 1.5), 20.0);
         assert_eq!(force_at(&path, 2.5), 0.0);
         assert!((residual(&[10.0, 20.0], &[11.0, 18.0]) - 0.1).abs() < 1e-15);
+    }
+
+    /// Positions without a result take the linear interpolation of their neighbours in s
+    /// (the nearest present entry at the ends); with none present there is no table.
+    #[test]
+    fn missing_positions_are_interpolated_from_their_neighbours() {
+        let mut t = FrictionTable {
+            s: vec![0.0, 1.0, 3.0, 4.0, 5.0],
+            c_m: vec![f64::NAN, 2.0, f64::NAN, 6.0, f64::NAN],
+            f_s: vec![f64::NAN, -1.0, f64::NAN, 5.0, f64::NAN],
+            f_r: vec![f64::NAN, 0.5, f64::NAN, 0.5, f64::NAN],
+        };
+        fill_missing(&mut t, &[true, false, true, false, true]).unwrap();
+        // s = 3 lies two thirds of the way from s = 1 to s = 4.
+        let close = |a: f64, b: f64| (a - b).abs() < 1e-12;
+        assert!(close(t.c_m[2], 2.0 + 2.0 / 3.0 * 4.0), "{:?}", t.c_m);
+        assert!(close(t.f_s[2], -1.0 + 2.0 / 3.0 * 6.0), "{:?}", t.f_s);
+        assert!(close(t.f_r[2], 0.5));
+        assert_eq!((t.c_m[0], t.f_s[0]), (2.0, -1.0));
+        assert_eq!((t.c_m[4], t.f_s[4]), (6.0, 5.0));
+        t.validate().unwrap();
+        let mut none = t.clone();
+        assert!(fill_missing(&mut none, &[true; 5]).is_err());
+        let nan = PositionOutput {
+            f_s: f64::NAN,
+            ..PositionOutput::unloaded(
+                &PositionInput {
+                    s: 0.0,
+                    force: 0.0,
+                    face_width: 0.01,
+                    radius: 0.01,
+                    u1: 1.0,
+                    u2: 2.0,
+                },
+                300.0,
+            )
+        };
+        assert!(!has_result(&nan));
+        let pitch = PositionOutput {
+            c_m: f64::INFINITY,
+            f_s: 0.0,
+            ..nan.clone()
+        };
+        assert!(has_result(&pitch));
     }
 }

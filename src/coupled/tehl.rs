@@ -150,6 +150,10 @@ pub struct TehlSolve<S> {
     pub half_width: f64,
     /// True when the solve started from a warm state (and was not retried cold).
     pub warm: bool,
+    /// What failed, in the model's own terms, when the solve did not converge and the
+    /// EHL solve's status says too little (a moving window: how many of its time steps
+    /// failed); replaces the generic note of [`PositionOutput`]. None otherwise.
+    pub failure_note: Option<String>,
 }
 
 /// The warm state of one position: the last converged solution, the film temperature rise it
@@ -187,6 +191,7 @@ impl<S: TehlSolution> TehlSolve<S> {
             converged,
             half_width,
             warm,
+            failure_note: None,
         }
     }
 
@@ -212,6 +217,7 @@ impl<S: TehlSolution> TehlSolve<S> {
             converged,
             half_width,
             warm,
+            failure_note: None,
         }
     }
 
@@ -242,7 +248,7 @@ impl<S: TehlSolution> TehlSolve<S> {
         bulk_temperature: f64,
         seconds: f64,
     ) -> PositionOutput {
-        PositionOutput::of_solve(
+        let mut out = PositionOutput::of_solve(
             input,
             &self.solution.figures(),
             self.converged,
@@ -251,7 +257,11 @@ impl<S: TehlSolution> TehlSolve<S> {
             bulk_temperature,
             self.thermal_iterations,
             seconds,
-        )
+        );
+        if let (false, Some(note)) = (self.converged, &self.failure_note) {
+            out.note = note.clone();
+        }
+        out
     }
 
     /// The warm state this solve leaves for the next pass (None when it did not converge).

@@ -368,6 +368,9 @@ pub struct WindowResult {
     /// Steps (warm-up included) whose direct solve failed and that converged when reached
     /// through intermediate texture positions (`shifted_retry`).
     pub rescued_steps: usize,
+    /// Steps (warm-up included) that did not converge, retry included (0 when
+    /// `converged_all`, unless the steady start failed and no step was taken).
+    pub failed_steps: usize,
     /// With [`WindowSettings::doubling_tolerance`]: the largest relative change of the window
     /// means of the central film, the friction and C_m between the window's first half and
     /// the whole window at the last doubling (NaN without doubling).
@@ -718,6 +721,7 @@ pub fn solve_window_from<D: LineDeformation>(
         .filter(|c| *c != 0.0);
     let mut advected_losses = 0;
     let mut rescued_steps = 0;
+    let mut failed_steps = 0;
     let step_settings = LineSolverSettings {
         contact_constraint: window.contact_constraint,
         ..settings.clone()
@@ -795,6 +799,7 @@ pub fn solve_window_from<D: LineDeformation>(
                 let step = p.squeeze.as_ref().expect("the step's squeeze");
                 let err = step_mass_balance(contact, settings, step, &sol);
                 converged_all &= sol.converged();
+                failed_steps += usize::from(!sol.converged());
                 if k > nwarm {
                     steps.push(StepSummary::of(t, &sol, err));
                     observe(&sol);
@@ -836,6 +841,7 @@ pub fn solve_window_from<D: LineDeformation>(
         contact_load_ratio: col(|s| s.contact_load_ratio),
         converged_all: converged_all && !steps.is_empty(),
         rescued_steps,
+        failed_steps,
         mean_change,
         doublings,
         effort,

@@ -339,6 +339,9 @@ pub struct Summary {
     pub unconverged_at: Vec<f64>,
     /// Positions (s, m) whose last solve failed and the previous pass's result was kept.
     pub kept_previous_at: Vec<f64>,
+    /// Positions (s, m) whose last solve gave no result at all and had no earlier one: the
+    /// friction table took the interpolation of the neighbouring positions there.
+    pub interpolated_at: Vec<f64>,
     /// The settings of the run.
     pub settings: RunSettings,
     /// The grid and the discretisation error estimate of the headline outputs.
@@ -412,6 +415,13 @@ fn summarize(
             r.unconverged_at
         ));
     }
+    if !r.interpolated_at.is_empty() {
+        warnings.push(format!(
+            "contact solve gave no result at s = {:?} m (see positions.csv, note); the friction \
+             table fed to the dynamics interpolated the neighbouring positions there",
+            r.interpolated_at
+        ));
+    }
     warnings.extend(problem.deprecations());
     let settings = RunSettings {
         model: tehl.name(),
@@ -453,6 +463,7 @@ fn summarize(
         damping_limited_at: r.damping_limited_at.clone(),
         unconverged_at: r.unconverged_at.clone(),
         kept_previous_at: r.kept_previous_at.clone(),
+        interpolated_at: r.interpolated_at.clone(),
         settings,
         discretization: RunDiscretization::grid(tehl.nodes().0, tehl.nodes().1, pos, None),
         stage_seconds: Timing {

@@ -338,6 +338,83 @@ fn a_position_failing_in_the_last_pass_makes_the_run_unconverged() {
     );
 }
 
+/// A fixed friction table whose solve gives no result (NaN figures, as a moving window whose
+/// steady start failed) at one position in every pass.
+struct NoResultAt {
+    fixed: FixedFriction,
+    at: f64,
+}
+
+impl ContactModel for NoResultAt {
+    type State = ();
+
+    fn solve(
+        &self,
+        input: &PositionInput,
+        _warm: Option<&()>,
+    ) -> cimt::Result<(cimt::coupled::PositionOutput, Option<()>)> {
+        let (mut out, _) = self.fixed.solve(input, None)?;
+        if (input.s - self.at).abs() < 1e-12 {
+            out.converged = false;
+            (out.c_m, out.f_s, out.f_r, out.mu) = (f64::NAN, f64::NAN, f64::NAN, f64::NAN);
+            out.note = "made to give no result".into();
+        }
+        Ok((out, None))
+    }
+
+    fn bulk_temperature(&self) -> f64 {
+        0.0
+    }
+}
+
+/// A position that gives no result in any pass does not stop the loop with a friction-table
+/// error (it did, naming a command-line flag the user never gave): its table entries are
+/// interpolated from its neighbours, it is listed in `interpolated_at` and `unconverged_at`,
+/// and the run is not converged. Where the fixed table is linear across the neighbours the
+/// interpolation is its value, so the run's table there equals the healthy run's to 1e-12.
+#[test]
+fn a_position_without_a_result_is_interpolated_and_makes_the_run_unconverged() {
+    let problem = small_problem(TextureSpec::Smooth);
+    let model = dynamics(&problem);
+    let pair = &model.pair;
+    // Linear in s over the whole path: the neighbours' interpolation is exact.
+    let table = FrictionTable {
+        s: vec![pair.s_a, pair.s_e],
+        c_m: vec![200.0, 400.0],
+        f_s: vec![-300.0, 300.0],
+        f_r: vec![200.0, 100.0],
+    };
+    let fixed = FixedFriction { table };
+    let n = 12;
+    let s3 = pair.s_a + (pair.s_e - pair.s_a) * 3.5 / n as f64;
+    let r0 = simulate_coupled(&model, &fixed, &settings(&problem, n), &|_| {}).unwrap();
+    assert!(r0.converged && r0.interpolated_at.is_empty());
+    let broken = NoResultAt { fixed, at: s3 };
+    let r = simulate_coupled(&model, &broken, &settings(&problem, n), &|_| {}).unwrap();
+    assert_eq!(r.interpolated_at.len(), 1, "{:?}", r.interpolated_at);
+    assert!((r.interpolated_at[0] - s3).abs() < 1e-12);
+    assert!(r.unconverged_at.iter().any(|s| (s - s3).abs() < 1e-12));
+    assert!(!r.converged, "a position without a result is not converged");
+    let k = r
+        .table
+        .s
+        .iter()
+        .position(|s| (s - s3).abs() < 1e-12)
+        .unwrap();
+    for (a, b, name) in [
+        (&r.table.c_m, &r0.table.c_m, "C_m"),
+        (&r.table.f_s, &r0.table.f_s, "F_s"),
+        (&r.table.f_r, &r0.table.f_r, "F_r"),
+    ] {
+        assert!(
+            (a[k] - b[k]).abs() <= 1e-12 * b[k].abs().max(1.0),
+            "{name} at the interpolated position: {} against {}",
+            a[k],
+            b[k]
+        );
+    }
+}
+
 /// A stochastic texture drawn for the line model is the same surface whatever the solver
 /// grid: the fractal and self-affine flanks (no period) are drawn on a flank grid of their
 /// own (`flank_spacing`), so the composite the contact sees and the flank surfaces the
