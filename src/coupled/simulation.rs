@@ -118,7 +118,8 @@ pub struct CoupledResult {
     /// Positions (m) whose contact solve gave no result in the last pass (no finite
     /// friction: a moving window whose steady start failed, say) and had no earlier
     /// converged result: their friction-table entries were interpolated from the
-    /// neighbouring positions (see [`fill_missing`]). They are in `unconverged_at` too.
+    /// neighbouring positions (linear in s; the nearest one beyond the ends). They are in
+    /// `unconverged_at` too.
     pub interpolated_at: Vec<f64>,
     /// The last dynamics run.
     pub dynamics: DynamicsResult,
