@@ -124,7 +124,8 @@ impl CoupledMetrics {
 }
 
 /// The coupled settings of a problem: `[solver] ehl_positions`, `coupling_tolerance`,
-/// `max_iterations`, the dynamics settings, first-pass warm starts, automatic `C_m` limit.
+/// `max_iterations`, `reuse_load_change`, the dynamics settings, first-pass warm starts,
+/// automatic `C_m` limit.
 pub fn coupled_settings(problem: &Problem) -> CoupledSettings {
     CoupledSettings {
         positions: problem.solver.ehl_positions,
@@ -132,6 +133,7 @@ pub fn coupled_settings(problem: &Problem) -> CoupledSettings {
         max_iterations: problem.solver.max_iterations,
         damping_limit: None,
         warm_start: WarmStart::FirstPass,
+        reuse_load_change: problem.solver.reuse_load_change,
         dynamics: problem.dynamics_settings(),
     }
 }

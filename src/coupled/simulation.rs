@@ -26,6 +26,12 @@ pub struct CoupledSettings {
     pub damping_limit: Option<f64>,
     /// Which solution each position's contact solve starts from.
     pub warm_start: WarmStart,
+    /// Relative load change below which a position keeps its last solve instead of being
+    /// solved again (0: every position in every pass). A position solved at the load `F0`
+    /// whose converged result stands keeps it in a later pass whose load `F` has
+    /// `|F - F0| <= reuse_load_change F0`; its friction-table entries are then those of a load
+    /// within that fraction of the final one (default 1e-3, `[solver] reuse_load_change`).
+    pub reuse_load_change: f64,
     /// Dynamics integration settings.
     pub dynamics: SolverSettings,
 }
@@ -115,6 +121,12 @@ pub struct CoupledResult {
     /// Positions (m) whose contact solve did not converge in the last pass, where the
     /// previous pass's converged result was kept.
     pub kept_previous_at: Vec<f64>,
+    /// Positions (m) whose result in the last pass is an earlier pass's solve, kept because
+    /// their load had moved by at most `reuse_load_change` since (the output's `force` is
+    /// the load it was solved at).
+    pub reused_at: Vec<f64>,
+    /// Contact solves performed in each pass (positions minus the reused ones).
+    pub solves_per_pass: Vec<usize>,
     /// Positions (m) whose contact solve gave no result in the last pass (no finite
     /// friction: a moving window whose steady start failed, say) and had no earlier
     /// converged result: their friction-table entries were interpolated from the
@@ -209,6 +221,12 @@ fn fill_missing(table: &mut FrictionTable, missing: &[bool]) -> Result<()> {
     Ok(())
 }
 
+/// True when the load `force` is within the fraction `tolerance` of the load `solved` (N) a
+/// standing result was solved at (never for a NaN or non-positive `solved`).
+fn load_within(force: f64, solved: f64, tolerance: f64) -> bool {
+    solved > 0.0 && (force - solved).abs() <= tolerance * solved
+}
+
 /// Eq. 1: `Σ|F^k - F^(k-1)| / Σ F^k`.
 fn residual(new: &[f64], old: &[f64]) -> f64 {
     let num: f64 = new.iter().zip(old).map(|(a, b)| (a - b).abs()).sum();
@@ -236,6 +254,15 @@ pub fn simulate_coupled<M: ContactModel>(
             "solver.coupling_tolerance",
             settings.tolerance,
             "must be > 0",
+        ));
+    }
+    if !(settings.reuse_load_change.is_finite()
+        && (0.0..=0.1).contains(&settings.reuse_load_change))
+    {
+        return Err(CimtError::invalid(
+            "solver.reuse_load_change",
+            settings.reuse_load_change,
+            "must be in [0, 0.1]",
         ));
     }
     if settings.max_iterations == 0 {
@@ -274,6 +301,10 @@ pub fn simulate_coupled<M: ContactModel>(
     let mut limited = Vec::new();
     let mut kept = Vec::new();
     let mut interpolated = Vec::new();
+    // The load each position's standing result was solved at (NaN: none to reuse).
+    let mut solved_force = vec![f64::NAN; n];
+    let mut reused = Vec::new();
+    let mut solves_per_pass = Vec::new();
     let mut residual_converged = false;
     let mut iterations = 0;
     let mut force = loads(&result, &current, &s);
@@ -297,12 +328,25 @@ pub fn simulate_coupled<M: ContactModel>(
             .collect();
         let done = std::sync::atomic::AtomicUsize::new(0);
         kept.clear();
+        let previous = std::mem::take(&mut outputs);
+        let reuse: Vec<bool> = (0..n)
+            .map(|k| {
+                previous
+                    .get(k)
+                    .is_some_and(|p| p.converged && has_result(p))
+                    && load_within(force[k], solved_force[k], settings.reuse_load_change)
+            })
+            .collect();
+        solves_per_pass.push(reuse.iter().filter(|r| !**r).count());
         let t1 = Instant::now();
         let solved: Vec<Result<(PositionOutput, Option<M::State>)>> = inputs
             .par_iter()
             .zip(states.par_iter())
-            .map(|(inp, warm)| {
-                let r = if inp.force <= 0.0 {
+            .enumerate()
+            .map(|(k, (inp, warm))| {
+                let r = if reuse[k] {
+                    Ok((previous[k].clone(), None))
+                } else if inp.force <= 0.0 {
                     Ok((
                         PositionOutput::unloaded(inp, contact.bulk_temperature()),
                         None,
@@ -320,10 +364,21 @@ pub fn simulate_coupled<M: ContactModel>(
             })
             .collect();
         stages.contact += t1.elapsed().as_secs_f64();
-        let previous = std::mem::take(&mut outputs);
         outputs = Vec::with_capacity(n);
+        reused.clear();
         for (k, r) in solved.into_iter().enumerate() {
             let (mut out, state) = r?;
+            if reuse[k] {
+                reused.push(out.s);
+                out.seconds = 0.0;
+                outputs.push(out);
+                continue;
+            }
+            solved_force[k] = if out.converged && has_result(&out) {
+                inputs[k].force
+            } else {
+                f64::NAN
+            };
             // A failed solve is no information about the load: keep the previous pass's
             // converged result at that position (flagged), rather than feed noise back.
             if let Some(p) = previous.get(k).filter(|p| p.converged && !out.converged) {
@@ -332,6 +387,8 @@ pub fn simulate_coupled<M: ContactModel>(
                     out.note, out.force
                 );
                 stages.contact_cpu += out.seconds;
+                // The kept result is the one solved at the earlier load.
+                solved_force[k] = p.force;
                 out = p.clone();
                 out.note = note;
                 out.seconds = 0.0;
@@ -412,6 +469,8 @@ pub fn simulate_coupled<M: ContactModel>(
         damping_limited_at: limited,
         unconverged_at,
         kept_previous_at: kept,
+        reused_at: reused,
+        solves_per_pass,
         interpolated_at: interpolated,
         dynamics: result,
         stage_seconds: stages,
@@ -429,6 +488,21 @@ mod tests {
         assert_eq!(force_at(&path, 1.5), 20.0);
         assert_eq!(force_at(&path, 2.5), 0.0);
         assert!((residual(&[10.0, 20.0], &[11.0, 18.0]) - 0.1).abs() < 1e-15);
+    }
+
+    /// A load within the fraction of the load solved at reuses it, on either side; beyond it,
+    /// or with no standing solve (NaN, or an unloaded one), it does not; 0 reuses only the
+    /// same load.
+    #[test]
+    fn load_reuse_window() {
+        assert!(load_within(1000.9, 1000.0, 1e-3));
+        assert!(load_within(999.1, 1000.0, 1e-3));
+        assert!(!load_within(1001.1, 1000.0, 1e-3));
+        assert!(!load_within(998.9, 1000.0, 1e-3));
+        assert!(!load_within(1000.0, f64::NAN, 1e-3));
+        assert!(!load_within(0.0, 0.0, 1e-3));
+        assert!(load_within(1000.0, 1000.0, 0.0));
+        assert!(!load_within(1000.0 + 1e-9, 1000.0, 0.0));
     }
 
     /// Positions without a result take the linear interpolation of their neighbours in s

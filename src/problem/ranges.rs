@@ -239,6 +239,7 @@ pub const FIELD_RANGES: &[FieldRange] = &[
     count("solver.ehl_max_iterations", 1.0, 1.0e4),
     left_open("solver.coupling_tolerance", 0.0, 0.1, "1"),
     count("solver.max_iterations", 1.0, 1000.0),
+    closed("solver.reuse_load_change", 0.0, 0.1, "1"),
     count("solver.steps_per_mesh_period", 16.0, 1.0e5),
     count("solver.mesh_periods", 1.0, 1.0e5),
     count("solver.transient_periods", 0.0, 1.0e5),

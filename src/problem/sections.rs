@@ -277,6 +277,10 @@ pub struct SolverSection {
     pub coupling_tolerance: f64,
     /// Coupling loop iteration limit. Default 30.
     pub max_iterations: usize,
+    /// Relative load change below which a coupling pass keeps a position's last converged
+    /// solve instead of solving it again (docs/model.md §13; 0: solve every position in
+    /// every pass). Default 1e-3.
+    pub reuse_load_change: f64,
     /// Runge–Kutta (RK4) steps per mesh period of the dynamics, also the output samples per
     /// period. Default 4000 (keeps the RK4 energy error of the paper case, whose fastest mode
     /// is 6.2 kHz at a 450 Hz mesh frequency, below 1e-8 per period; 2000 gives about 1e-7).
@@ -352,6 +356,7 @@ impl Default for SolverSection {
             ehl_max_iterations: None,
             coupling_tolerance: 1e-5,
             max_iterations: 30,
+            reuse_load_change: 1e-3,
             steps_per_mesh_period: 4000,
             mesh_periods: 400,
             transient_periods: 3,

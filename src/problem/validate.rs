@@ -518,6 +518,7 @@ fn solver(s: &SolverSection) -> Result<()> {
     }
     check("solver.coupling_tolerance", s.coupling_tolerance)?;
     check("solver.max_iterations", n(s.max_iterations))?;
+    check("solver.reuse_load_change", s.reuse_load_change)?;
     check("solver.steps_per_mesh_period", n(s.steps_per_mesh_period))?;
     check("solver.mesh_periods", n(s.mesh_periods))?;
     check("solver.transient_periods", n(s.transient_periods))?;

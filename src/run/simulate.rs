@@ -277,6 +277,8 @@ pub struct RunSettings {
     pub coupling_tolerance: f64,
     /// Coupling iteration limit.
     pub max_iterations: usize,
+    /// Relative load change below which a pass keeps a position's last solve.
+    pub reuse_load_change: f64,
     /// The thermal coupling was on.
     pub thermal: bool,
     /// `"ree_eyring"` or `"newtonian"`.
@@ -342,6 +344,11 @@ pub struct Summary {
     /// Positions (s, m) whose last solve gave no result at all and had no earlier one: the
     /// friction table took the interpolation of the neighbouring positions there.
     pub interpolated_at: Vec<f64>,
+    /// Positions (s, m) whose result in the last pass is an earlier pass's solve, kept
+    /// because their load had moved by at most `settings.reuse_load_change` since.
+    pub reused_at: Vec<f64>,
+    /// Contact solves in each coupling pass (positions minus the reused ones).
+    pub solves_per_pass: Vec<usize>,
     /// The settings of the run.
     pub settings: RunSettings,
     /// The grid and the discretisation error estimate of the headline outputs.
@@ -430,6 +437,7 @@ fn summarize(
         positions: pos.len(),
         coupling_tolerance: problem.solver.coupling_tolerance,
         max_iterations: r.iterations.max(problem.solver.max_iterations),
+        reuse_load_change: problem.solver.reuse_load_change,
         thermal: pos.iter().any(|p| p.thermal_iterations > 0),
         rheology: match tehl.rheology() {
             crate::lubrication::Rheology::Newtonian => "newtonian",
@@ -464,6 +472,8 @@ fn summarize(
         unconverged_at: r.unconverged_at.clone(),
         kept_previous_at: r.kept_previous_at.clone(),
         interpolated_at: r.interpolated_at.clone(),
+        reused_at: r.reused_at.clone(),
+        solves_per_pass: r.solves_per_pass.clone(),
         settings,
         discretization: RunDiscretization::grid(tehl.nodes().0, tehl.nodes().1, pos, None),
         stage_seconds: Timing {

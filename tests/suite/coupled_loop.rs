@@ -30,6 +30,7 @@ fn settings(problem: &Problem, positions: usize) -> CoupledSettings {
         max_iterations: problem.solver.max_iterations,
         damping_limit: None,
         warm_start: WarmStart::FirstPass,
+        reuse_load_change: 0.0,
         dynamics: problem.dynamics_settings(),
     }
 }
@@ -84,6 +85,65 @@ fn smooth_paper_case_converges_identically_on_one_and_two_threads() {
     for (k, p) in one.positions.iter().enumerate() {
         assert_eq!(one.table.f_s[k], -p.f_s);
     }
+}
+
+/// A pass keeps the solve of a position whose load moved by at most `reuse_load_change`
+/// since it was solved: on the smooth paper case (8 positions, 192 nodes) the later passes
+/// solve fewer positions, and the answer stays within that fraction of the run that solves
+/// every position in every pass (mean |mu| and OLOA RMS to 1e-3 relative, the tolerance's
+/// own size: a table entry solved at a load within 0.1 % of the final one). Out of range
+/// it is refused naming the field.
+#[test]
+fn settled_positions_keep_their_solve_and_the_answer() {
+    let problem = small_problem(TextureSpec::Smooth);
+    let model = dynamics(&problem);
+    let tehl = LineTehl::new(&problem, LineTehlOptions::of(&problem)).unwrap();
+    let every = simulate_coupled(&model, &tehl, &settings(&problem, 8), &|_| {}).unwrap();
+    let reuse_settings = CoupledSettings {
+        reuse_load_change: 1e-3,
+        ..settings(&problem, 8)
+    };
+    let reuse = simulate_coupled(&model, &tehl, &reuse_settings, &|_| {}).unwrap();
+    assert!(
+        every.converged && reuse.converged,
+        "{:?} {:?}",
+        every.residual_history,
+        reuse.residual_history
+    );
+    assert_eq!(every.solves_per_pass, vec![8; every.iterations]);
+    assert!(every.reused_at.is_empty());
+    let solves: usize = reuse.solves_per_pass.iter().sum();
+    assert_eq!(reuse.solves_per_pass.len(), reuse.iterations);
+    assert_eq!(reuse.solves_per_pass[0], 8);
+    assert!(
+        solves < 8 * reuse.iterations,
+        "no position reused: {:?}",
+        reuse.solves_per_pass
+    );
+    let mean = |r: &CoupledResult| {
+        r.positions.iter().map(|p| p.mu.abs()).sum::<f64>() / r.positions.len() as f64
+    };
+    let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
+    assert!(
+        rel(mean(&reuse), mean(&every)) < 1e-3,
+        "mean |mu| {} vs {}",
+        mean(&reuse),
+        mean(&every)
+    );
+    let (a, b) = (
+        reuse.dynamics.summary.x_p.rms,
+        every.dynamics.summary.x_p.rms,
+    );
+    assert!(rel(a, b) < 1e-3, "OLOA rms {a} vs {b}");
+    let bad = CoupledSettings {
+        reuse_load_change: 0.5,
+        ..settings(&problem, 8)
+    };
+    let err = simulate_coupled(&model, &tehl, &bad, &|_| {}).unwrap_err();
+    assert!(
+        err.to_string().contains("solver.reuse_load_change"),
+        "{err}"
+    );
 }
 
 /// With the contact model replaced by a fixed table, the loop adds nothing: its dynamics is
