@@ -334,6 +334,14 @@ impl LineTehl {
     }
 }
 
+/// Re-warm-up of a moving position's later thermal windows, as a fraction of the warm-up:
+/// a thermal window whose rise is near the first window's resumes from that window's march
+/// state this far before the window ([`WindowSettings::rewarm`],
+/// [`crate::lubrication::thermal_window::RESUME_RISE_CHANGE`]) instead of marching the whole
+/// warm-up from the steady start (docs/model.md §13; the moving paper case on 256 nodes:
+/// 102.8 s instead of 116.3 s on 2 cores, its means within 4e-7).
+pub const THERMAL_REWARM: f64 = 0.5;
+
 impl LineTehl {
     /// A position with moving textures: each textured flank's texture moves with its own
     /// surface speed over a warm-up of one domain transit at the slower speed and a window of
@@ -365,6 +373,7 @@ impl LineTehl {
             warmup,
             doubling_tolerance: Some(WINDOW_MEAN_TOLERANCE),
             max_doublings: MAX_WINDOW_DOUBLINGS,
+            rewarm: Some(THERMAL_REWARM * warmup),
             ..WindowSettings::default()
         };
         let mut def = FftLineDeformation::hertzian(n, settings.dx())?;
@@ -379,6 +388,7 @@ impl LineTehl {
                 WindowStart {
                     temperature_rise: &[],
                     warm: warm_solution,
+                    resume: None,
                 },
                 |_| {},
             )?;

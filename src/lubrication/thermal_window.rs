@@ -24,6 +24,31 @@ use super::transient::{
 };
 use crate::error::Result;
 
+/// Largest change of the temperature rise (K, at any node) from the rise of a kept march
+/// state for which a window resumed from that state ([`WindowStart::resume`]) is an answer
+/// of the coupling: a re-warm-up of half the warm-up keeps about 4 % of a stale state's
+/// difference (`tests/suite/lubrication_transient.rs`), so such a window is within a few
+/// hundredths of a kelvin's worth of rise of a full march, below the coupling tolerance's
+/// own. Far from the fixed point any kept state is resumed (those windows only steer the
+/// iteration); near it (the previous window's residual below [`NEAR_FIXED_POINT`]
+/// tolerances) only a state within this bound, else the window marches its whole warm-up and
+/// its state is kept instead; and a window resumed from a farther state is never accepted
+/// as the converged one.
+pub const RESUME_RISE_CHANGE: f64 = 0.5;
+
+/// Residual of the previous thermal window, in coupling tolerances, below which a window
+/// resumes only a state within [`RESUME_RISE_CHANGE`] of its rise.
+pub const NEAR_FIXED_POINT: f64 = 10.0;
+
+/// Largest change (K, over the nodes) between two temperature rises `a` and `b` (an empty
+/// rise is zero; a kept state's [`MarchState::temperature_rise`](super::transient::MarchState::temperature_rise) against a window's rise).
+fn rise_change(a: &[f64], b: &[f64]) -> f64 {
+    let at = |v: &[f64], i: usize| v.get(i).copied().unwrap_or(0.0);
+    (0..a.len().max(b.len()))
+        .map(|i| (at(a, i) - at(b, i)).abs())
+        .fold(0.0, f64::max)
+}
+
 /// A thermally coupled moving-texture window.
 #[derive(Debug, Clone)]
 pub struct ThermalWindowSolution {
@@ -49,12 +74,19 @@ struct Pass {
     window: WindowResult,
     surface: Vec<f64>,
     target: Vec<f64>,
+    /// The rise the window was solved with, K.
+    rise: Vec<f64>,
+    /// Marched from the steady start, or resumed from a state within
+    /// [`RESUME_RISE_CHANGE`] of its rise: may be the coupling's answer.
+    fresh: bool,
 }
 
 /// Solves the window of `textures` with the flash temperature fed back from the window-mean
 /// frictional heat (module doc), starting from the rise `initial_rise` (K per node; empty:
 /// zero) and warm-starting the first window's steady start from `warm` when given. Later
-/// windows warm-start from the previous window's steady start.
+/// windows warm-start from the previous window's steady start and, with
+/// [`WindowSettings::rewarm`], resume its kept march state by the rule of
+/// [`RESUME_RISE_CHANGE`].
 #[allow(clippy::too_many_arguments)]
 pub fn solve_thermal_window<D: LineDeformation>(
     contact: &LineContact,
@@ -81,6 +113,17 @@ pub fn solve_thermal_window<D: LineDeformation>(
         None::<Pass>,
         |rise, previous| {
             let start_from = previous.map(|p| &p.window.initial).or(first_warm.as_ref());
+            let near = previous.is_some_and(|p| {
+                let r = p
+                    .target
+                    .iter()
+                    .zip(&p.rise)
+                    .fold(0.0, |a: f64, (g, t)| a.max((g - t).abs()));
+                r < NEAR_FIXED_POINT * thermal.tolerance
+            });
+            let kept = previous.and_then(|p| p.window.resume_state.as_ref());
+            let change = kept.map_or(f64::INFINITY, |m| rise_change(&m.temperature_rise, rise));
+            let resume = kept.filter(|_| !near || change <= RESUME_RISE_CHANGE);
             let mut q_sum = vec![0.0; n];
             let mut mid_sum = vec![0.0; n];
             let zeros = vec![0.0; n];
@@ -94,6 +137,7 @@ pub fn solve_thermal_window<D: LineDeformation>(
                 WindowStart {
                     temperature_rise: rise,
                     warm: start_from,
+                    resume,
                 },
                 |sol| {
                     dx = sol.x[1] - sol.x[0];
@@ -134,14 +178,17 @@ pub fn solve_thermal_window<D: LineDeformation>(
                     .collect();
                 (surface, target)
             };
+            let fresh = !w.resumed || change <= RESUME_RISE_CHANGE;
             Ok(Pass {
                 window: w,
                 surface,
                 target,
+                rise: rise.to_vec(),
+                fresh,
             })
         },
         |p| Ok((p.surface.clone(), p.target.clone())),
-        |p| p.window.converged_all,
+        |p| p.window.converged_all && p.fresh,
     )?;
     let max_rise = out.surface.iter().cloned().fold(0.0, f64::max);
     Ok(ThermalWindowSolution {
@@ -153,4 +200,19 @@ pub fn solve_thermal_window<D: LineDeformation>(
         last_change: out.last_change,
         converged: out.converged,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The change is the largest over the nodes; an empty rise counts as zero on either side.
+    #[test]
+    fn rise_change_is_the_largest_over_the_nodes() {
+        let kept = [1.0, 2.0, 3.0];
+        assert_eq!(rise_change(&kept, &[1.2, 2.0, 3.5]), 0.5);
+        assert!((rise_change(&kept, &[1.0, 2.7, 3.0]) - 0.7).abs() < 1e-12);
+        assert_eq!(rise_change(&kept, &[]), 3.0);
+        assert_eq!(rise_change(&[], &[0.1, -0.4, 0.3]), 0.4);
+    }
 }

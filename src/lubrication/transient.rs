@@ -144,6 +144,13 @@ pub struct WindowSettings {
     pub contact_constraint: bool,
     /// Where each step's Newton solve starts (default [`StepStart::Advected`]).
     pub step_start: StepStart,
+    /// Re-warm-up of a resumed window, s (default `None`: no march state is kept). With
+    /// `Some(r)`, `r < warmup`, the march keeps its state `r` before the window starts
+    /// ([`WindowResult::resume_state`]), and a later window of the same contact, grid,
+    /// textures and time step started from it ([`WindowStart::resume`]) marches only `r` of
+    /// warm-up: a thermal iteration whose temperature rise changed a little (the state's
+    /// memory of the old rise decays over the re-warm-up, docs/model.md §13).
+    pub rewarm: Option<f64>,
 }
 
 /// The start of a time step's Newton solve.
@@ -204,8 +211,26 @@ impl Default for WindowSettings {
             max_doublings: 3,
             contact_constraint: true,
             step_start: StepStart::Advected,
+            rewarm: None,
         }
     }
+}
+
+/// The march of a window at one time step, to resume a later window from
+/// ([`WindowStart::resume`], [`WindowSettings::rewarm`]).
+#[derive(Debug, Clone)]
+pub struct MarchState {
+    /// Steps marched from t = 0 (the state is at `step * dt`).
+    pub step: usize,
+    /// Time step of the march, s.
+    pub dt: f64,
+    /// The solution at `step * dt`.
+    pub solution: LineSolution,
+    /// Mass per area one step earlier, kg/m^2 per node (the second-order time scheme's
+    /// older level; empty at step 0).
+    pub older_mass_per_area: Vec<f64>,
+    /// The temperature rise the march was solved with, K per node (empty: none).
+    pub temperature_rise: Vec<f64>,
 }
 
 /// The outputs of one time step.
@@ -336,7 +361,8 @@ pub struct WindowResult {
     pub initial: LineSolution,
     /// The solution at the last step (the initial one if there are no steps).
     pub last: LineSolution,
-    /// Time steps marched before the window ([`WindowSettings::warmup`]).
+    /// Time steps marched before the window ([`WindowSettings::warmup`]; the re-warm-up
+    /// only when [`WindowResult::resumed`]).
     pub warmup_steps: usize,
     /// The time scheme of the steps.
     pub scheme: TimeScheme,
@@ -379,6 +405,12 @@ pub struct WindowResult {
     pub doublings: usize,
     /// The solver work of the march.
     pub effort: MarchEffort,
+    /// The march state a later window can resume from ([`WindowSettings::rewarm`]): the one
+    /// this window resumed from, else the one it kept; `None` without `rewarm`.
+    pub resume_state: Option<MarchState>,
+    /// True when this window resumed from [`WindowStart::resume`] (its warm-up was the
+    /// re-warm-up only).
+    pub resumed: bool,
 }
 
 /// Largest relative change of the means of h_c, the friction and C_m between the first half
@@ -607,6 +639,10 @@ pub struct WindowStart<'a> {
     /// the previous window's `initial`); `None`: continuation in the texture amplitude from
     /// the smooth solution. A warm start that fails falls back to the continuation.
     pub warm: Option<&'a LineSolution>,
+    /// A march state to resume from (a previous window's [`WindowResult::resume_state`]):
+    /// the march starts at its step instead of t = 0 when its time step equals this
+    /// window's and its step is within the warm-up; otherwise it is ignored.
+    pub resume: Option<&'a MarchState>,
 }
 
 /// [`solve_window`] from `start`, calling `observe` with the solution of every window step
@@ -683,6 +719,26 @@ pub fn solve_window_from<D: LineDeformation>(
     }
     let nsteps = (duration / dt - 1e-9).ceil().max(0.0) as usize;
     let nwarm = (window.warmup / dt - 1e-9).ceil().max(0.0) as usize;
+    // The step whose state a later window may resume from, and whether this one resumes.
+    let save_step = match window.rewarm {
+        Some(r) if r.is_finite() && r >= 0.0 => {
+            Some(nwarm.saturating_sub((r / dt - 1e-9).ceil().max(0.0) as usize))
+        }
+        Some(r) => {
+            return Err(CimtError::invalid(
+                "window.rewarm",
+                r,
+                "must be finite and >= 0 s",
+            ));
+        }
+        None => None,
+    };
+    let resume = start.resume.filter(|m| {
+        save_step.is_some()
+            && m.step <= nwarm
+            && m.solution.pressure.len() == settings.nodes
+            && (m.dt - dt).abs() <= 1e-12 * dt
+    });
     let x: Vec<f64> = (0..settings.nodes)
         .map(|i| (settings.x_start + i as f64 * settings.dx()) * b)
         .collect();
@@ -727,16 +783,28 @@ pub fn solve_window_from<D: LineDeformation>(
         ..settings.clone()
     };
     let mut steps = Vec::with_capacity(nsteps);
-    let mut prev = initial.clone();
-    let mut older: Vec<f64> = Vec::new();
+    let (mut k, mut prev, mut older) = match resume {
+        Some(m) => (m.step, m.solution.clone(), m.older_mass_per_area.clone()),
+        None => (0, initial.clone(), Vec::new()),
+    };
+    let first_step = k;
+    let mut resume_state = resume.cloned();
     let mut converged_all = initial.converged();
     let (mut mean_change, mut doublings) = (f64::NAN, 0);
     let mut effort = MarchEffort::default();
     if converged_all {
-        let mut k = 0;
         let mut end = nwarm + nsteps;
         loop {
             while k < end {
+                if resume_state.is_none() && save_step == Some(k) {
+                    resume_state = Some(MarchState {
+                        step: k,
+                        dt,
+                        solution: prev.clone(),
+                        older_mass_per_area: older.clone(),
+                        temperature_rise: start.temperature_rise.to_vec(),
+                    });
+                }
                 k += 1;
                 let t = k as f64 * dt;
                 let squeeze = Squeeze {
@@ -823,12 +891,13 @@ pub fn solve_window_from<D: LineDeformation>(
             doublings += 1;
         }
     }
+    let resumed = resume.is_some();
     let col = |f: fn(&StepSummary) -> f64| Spread::of(&steps.iter().map(f).collect::<Vec<_>>());
     Ok(WindowResult {
         dt,
         duration: steps.len() as f64 * dt,
         ramp_steps,
-        warmup_steps: nwarm,
+        warmup_steps: nwarm - first_step.min(nwarm),
         scheme: window.scheme,
         h_central: col(|s| s.h_central),
         h_min: col(|s| s.h_min),
@@ -852,6 +921,8 @@ pub fn solve_window_from<D: LineDeformation>(
         initial,
         last: prev,
         steps,
+        resume_state,
+        resumed,
     })
 }
 

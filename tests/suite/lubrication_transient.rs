@@ -509,3 +509,85 @@ fn moving_window_in_contact_keeps_the_film_non_negative() {
         with.last.load_error
     );
 }
+
+/// A window resumed from a kept march state ([`WindowSettings::rewarm`]) marches only the
+/// re-warm-up, and forgets over it most of the temperature rise the state was marched with:
+/// the thermal iteration of a moving window resumes a window from an earlier window's state
+/// when their rises are close (docs/model.md §13). Both flanks carry sines (50 nm, about 100
+/// and 70 µm) at 30 % slide-to-roll, 256 nodes; the re-warm-up is half the warm-up (one
+/// domain transit at the slower speed). A state marched at the bulk temperature, resumed
+/// with a uniform 1 K rise, keeps less than 8 % of the two rises' difference of the window
+/// means of the central film and of mu (measured 4.0 % and 1.6 %; a quarter of the warm-up
+/// keeps 19 % and 13 %), while that difference is over 1 % (3.4 % and 1.1 %); resumed at
+/// the same rise it repeats the full march to 1e-8.
+#[test]
+fn resumed_window_forgets_a_stale_temperature_rise() {
+    use cimt::lubrication::FftLineDeformation;
+    use cimt::lubrication::transient::{WindowStart, solve_window_from};
+    let c = contact(0.3);
+    let s = settings(256);
+    let b = c.hertz().unwrap().half_width;
+    let dx = s.dx() * b;
+    let cells = (100e-6 / dx).round() as usize;
+    let textures = [
+        sine(50e-9, cells, dx, c.u1),
+        sine(50e-9, (0.7 * cells as f64).round() as usize, dx, c.u2),
+    ];
+    let warmup = (s.x_end - s.x_start) * b / c.u2;
+    let w = WindowSettings {
+        warmup,
+        duration: Some(textures[0].period() / c.u1),
+        rewarm: Some(0.5 * warmup),
+        ..Default::default()
+    };
+    let mut d = FftLineDeformation::hertzian(s.nodes, s.dx()).unwrap();
+    let rise = vec![1.0; s.nodes];
+    let mut run = |temperature_rise: &[f64], resume| {
+        let r = solve_window_from(
+            &c,
+            &s,
+            &textures,
+            &w,
+            &mut d,
+            WindowStart {
+                temperature_rise,
+                warm: None,
+                resume,
+            },
+            |_| {},
+        )
+        .unwrap();
+        assert!(r.converged_all);
+        r
+    };
+    let cold = run(&[], None);
+    let state = cold.resume_state.clone().expect("a kept state");
+    let hot = run(&rise, None);
+    let hot_resumed = run(&rise, Some(&state));
+    let repeat = run(&[], Some(&state));
+    let rel = |a: f64, b: f64| (a / b - 1.0).abs();
+    let kept = |f: fn(&cimt::lubrication::transient::WindowResult) -> f64| {
+        (f(&hot_resumed) - f(&hot)).abs() / (f(&cold) - f(&hot)).abs()
+    };
+    let (kept_h, kept_mu) = (kept(|r| r.h_central.mean), kept(|r| r.mu.mean));
+    let rewarm_steps = (0.5 * warmup / cold.dt - 1e-9).ceil() as usize;
+    println!(
+        "warm-up {} / resumed {} steps; rise changes h_c by {:.2e}, mu by {:.2e}; the resumed \
+         window keeps {kept_h:.3} and {kept_mu:.3} of it; repeat {:.2e}",
+        cold.warmup_steps,
+        hot_resumed.warmup_steps,
+        rel(hot.h_central.mean, cold.h_central.mean),
+        rel(hot.mu.mean, cold.mu.mean),
+        rel(repeat.mu.mean, cold.mu.mean)
+    );
+    assert!(!cold.resumed && hot_resumed.resumed);
+    assert_eq!(hot_resumed.warmup_steps, rewarm_steps);
+    assert_eq!(state.step, cold.warmup_steps - rewarm_steps);
+    assert_eq!(hot_resumed.steps.len(), hot.steps.len());
+    assert!(hot_resumed.effort.steps < hot.effort.steps);
+    assert!(rel(hot.h_central.mean, cold.h_central.mean) > 0.01);
+    assert!(rel(hot.mu.mean, cold.mu.mean) > 0.005);
+    assert!(kept_h < 0.08 && kept_mu < 0.08, "{kept_h} {kept_mu}");
+    assert!(rel(repeat.h_central.mean, cold.h_central.mean) < 1e-8);
+    assert!(rel(repeat.mu.mean, cold.mu.mean) < 1e-8);
+}
