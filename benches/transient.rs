@@ -26,7 +26,7 @@ fn bench_step(c: &mut Criterion) {
     let b = contact.hertz().unwrap().half_width;
     let mut group = c.benchmark_group("transient_step_fft");
     group.sample_size(10);
-    for &n in &[256usize, 1024] {
+    for &n in &[256usize, 1024, 2048] {
         let settings = LineSolverSettings {
             nodes: n,
             couette: CouetteScheme::FirstOrder,

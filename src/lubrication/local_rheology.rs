@@ -133,20 +133,20 @@ impl<'a> LocalRheology<'a> {
             };
         }
         let (eta_p, dln_eta_p_dp) = l.viscosity_and_dln_dp(pp, t);
-        let eta = self.eta_bar_from(eta_p, p, h);
-        let eps = rho * h.powi(3) / (eta * self.lambda);
-        let (dln_eta_dp, dln_eta_dh) = match self.rheology {
-            Rheology::Newtonian => (dln_eta_p_dp * self.p_h, 0.0),
-            // At u_s = 0 the log-slopes are exactly (1, 0): see the module doc.
+        // The flow viscosity as `eta_bar_from` gives it, with its log-slopes from the same
+        // evaluation. At u_s = 0 the log-slopes are exactly (1, 0): see the module doc.
+        let (eta, (dln_eta_dp, dln_eta_dh)) = match self.rheology {
+            Rheology::Newtonian => (eta_p / l.eta0, (dln_eta_p_dp * self.p_h, 0.0)),
             Rheology::ReeEyring => {
-                let (s_eta, s_h) = l.effective_viscosity_log_slopes(
+                let (e, s_eta, s_h) = self.uncapped.uncapped_viscosity_and_log_slopes(
                     eta_p,
                     self.sliding_speed,
                     h.max(1e-12) * self.h_scale,
                 );
-                (dln_eta_p_dp * self.p_h * s_eta, s_h / h)
+                (e / l.eta0, (dln_eta_p_dp * self.p_h * s_eta, s_h / h))
             }
         };
+        let eps = rho * h.powi(3) / (eta * self.lambda);
         Local {
             rho,
             drho,

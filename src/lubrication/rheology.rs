@@ -301,6 +301,32 @@ impl Lubricant {
         (1.0 + psi, -psi)
     }
 
+    /// The Ree–Eyring flow viscosity without a limiting shear stress and its log-slopes in
+    /// one evaluation: `(eta#, d ln eta#/d ln eta, d ln eta#/d ln h)` for low-shear viscosity
+    /// `eta` (Pa s), sliding speed `u_s` (m/s) and film `h` (m): the values of
+    /// [`Lubricant::effective_viscosity`] (with no cap) and
+    /// [`Lubricant::effective_viscosity_log_slopes`], bit for bit, from one `asinh` and one
+    /// square root instead of two each (the Reynolds coefficient of every node in every
+    /// residual evaluation needs both).
+    pub fn uncapped_viscosity_and_log_slopes(&self, eta: f64, u_s: f64, h: f64) -> (f64, f64, f64) {
+        if u_s == 0.0 || h <= 0.0 {
+            return (eta, 1.0, 0.0);
+        }
+        let g = eta * u_s.abs() / (self.tau0 * h);
+        if g < 1e-4 {
+            let psi = -g * g / 3.0;
+            return (eta * (1.0 - g * g / 6.0), 1.0 + psi, -psi);
+        }
+        let root = (1.0 + g * g).sqrt();
+        let a = if g > 1e150 {
+            g.asinh()
+        } else {
+            (g + g * g / (1.0 + root)).ln_1p()
+        };
+        let psi = g / (root * a) - 1.0;
+        (eta * (a / g), 1.0 + psi, -psi)
+    }
+
     /// Ree–Eyring effective viscosity eta# (paper Eq. 15), Pa s: `eta# = tau_e h / |u_s|` with
     /// `tau_e` from [`Lubricant::shear_stress`]; equals `eta` when `u_s = 0` or `h <= 0`.
     pub fn effective_viscosity(&self, eta: f64, u_s: f64, h: f64, p: f64) -> f64 {
@@ -351,6 +377,34 @@ mod tests {
 
     /// The analytic log-slopes against central differences of `effective_viscosity` in
     /// ln eta and ln h, across the Newtonian, transition and shear-thinning ranges of g.
+    #[test]
+    fn one_evaluation_equals_the_two_bit_for_bit() {
+        let l = Lubricant {
+            limiting_shear: LimitingShear::None,
+            ..Lubricant::default()
+        };
+        let (u, h) = (0.7, 2e-7);
+        for k in -20..=330 {
+            // g from 1e-10 to 1e165, through the series and the large-argument branches.
+            let eta = 10f64.powf(k as f64 / 2.0) * l.tau0 * h / u;
+            let (e, se, sh) = l.uncapped_viscosity_and_log_slopes(eta, u, h);
+            assert_eq!(e, l.effective_viscosity(eta, u, h, 1e9), "k {k}");
+            assert_eq!(
+                (se, sh),
+                l.effective_viscosity_log_slopes(eta, u, h),
+                "k {k}"
+            );
+        }
+        assert_eq!(
+            l.uncapped_viscosity_and_log_slopes(0.3, 0.0, h),
+            (0.3, 1.0, 0.0)
+        );
+        assert_eq!(
+            l.uncapped_viscosity_and_log_slopes(0.3, u, 0.0),
+            (0.3, 1.0, 0.0)
+        );
+    }
+
     #[test]
     fn effective_viscosity_log_slopes_match_differences() {
         let l = Lubricant {

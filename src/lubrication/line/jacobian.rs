@@ -270,20 +270,31 @@ impl StructuredJacobian {
         let np = self.c.len();
         let mut lu = BandLu::zeros(np, w, w);
         let width = lu.width;
+        // The kernel at the signed offsets (col + 1) - node of the band, -(w + 2) ..= w + 1
+        // (node = r + o - 1 for o in 0..4, |col - r| <= w), at index offset + w + 2: each
+        // row's entries are then one contiguous run of it.
+        let reach = w + 2;
+        let kernel_at = |d: usize| kernel.get(d).copied().unwrap_or(0.0);
+        let signed: Vec<f64> = (0..2 * reach + 1)
+            .map(|j| kernel_at(j.abs_diff(reach)))
+            .collect();
         for r in 0..np {
             let lo = r.saturating_sub(w);
             let hi = (r + w).min(np - 1);
             // Row r holds column col at offset col + w - r.
             let row = &mut lu.ab[r * width + lo + w - r..=r * width + hi + w - r];
+            let len = hi - lo + 1;
             for o in 0..4 {
                 let bo = self.b[r][o];
                 if bo == 0.0 || r + o < 1 {
                     continue;
                 }
-                // Film node r + o - 1 against pressure node col + 1.
+                // Film node r + o - 1 against pressure node col + 1: offset lo + 1 - node
+                // at the row's first column.
                 let node = r + o - 1;
-                for (col, v) in (lo..=hi).zip(row.iter_mut()) {
-                    *v += bo * kernel[node.abs_diff(col + 1)];
+                let first = lo + 1 + reach - node;
+                for (v, k) in row.iter_mut().zip(&signed[first..first + len]) {
+                    *v += bo * k;
                 }
             }
             for o in 0..4 {

@@ -142,17 +142,92 @@ impl BandLu {
 
     /// Solves `A x = b` in place.
     pub(super) fn solve(&self, b: &mut [f64]) {
-        if self.kl == 4 && self.ku == 4 {
+        if self.kl == 4 && self.ku == 4 && self.n > 16 {
+            self.solve_4_4(b);
+        } else if self.kl == 4 && self.ku == 4 {
             self.solve_fixed::<4, 8>(b);
         } else {
             self.solve_general(b);
         }
     }
 
+    /// [`BandLu::solve_fixed`] for the preconditioner's (4, 4) band with the rows being
+    /// worked on held in registers: the forward sweep carries the four partly eliminated
+    /// entries below the pivot, the back substitution the eight entries just solved, so the
+    /// serial chain through the rows does not pass through memory (a store and a reload per
+    /// row). The same operations in the same order as `solve_fixed`: equal to it bit for
+    /// bit.
+    fn solve_4_4(&self, b: &mut [f64]) {
+        const KL: usize = 4;
+        const KLU: usize = 8;
+        let n = self.n;
+        debug_assert!(self.kl == KL && self.kl + self.ku == KLU && b.len() == n && n > 2 * KLU);
+        // Forward: w = b[j..j + 4], partly eliminated; b[j + 4] not touched yet.
+        let mut w = [b[0], b[1], b[2], b[3]];
+        for j in 0..n - KL {
+            let mut fresh = b[j + KL];
+            let p = self.piv[j];
+            if p != j {
+                match p - j {
+                    1 => w.swap(0, 1),
+                    2 => w.swap(0, 2),
+                    3 => w.swap(0, 3),
+                    _ => std::mem::swap(&mut w[0], &mut fresh),
+                }
+            }
+            let bj = w[0];
+            let l: &[f64; KL] = self.lower[j * KL..(j + 1) * KL].try_into().unwrap();
+            b[j] = bj;
+            w = [
+                w[1] - l[0] * bj,
+                w[2] - l[1] * bj,
+                w[3] - l[2] * bj,
+                fresh - l[3] * bj,
+            ];
+        }
+        b[n - KL..].copy_from_slice(&w);
+        for j in n - KL..n {
+            let p = self.piv[j];
+            if p != j {
+                b.swap(j, p);
+            }
+            let bj = b[j];
+            for (br, l) in b[j + 1..].iter_mut().zip(&self.lower[j * KL..]) {
+                *br -= l * bj;
+            }
+        }
+        // Back: the last KLU rows as in `solve_fixed`, then x = b[j + 1..j + 9] in registers.
+        for j in (n - KLU..n).rev() {
+            let k = self.idx(j, j);
+            let last = n - 1;
+            let s = b[j]
+                - self.ab[k + 1..=k + last - j]
+                    .iter()
+                    .zip(&b[j + 1..=last])
+                    .map(|(a, x)| a * x)
+                    .sum::<f64>();
+            b[j] = s * self.inv_diag[j];
+        }
+        let start = n - KLU - 1;
+        let mut x: [f64; KLU] = b[start + 1..start + 1 + KLU].try_into().unwrap();
+        for j in (0..=start).rev() {
+            let k = self.idx(j, j);
+            let u: &[f64; KLU] = self.ab[k + 1..k + 1 + KLU].try_into().unwrap();
+            let mut acc = [0.0; 4];
+            for m in 1..KLU {
+                acc[m % 4] += u[m] * x[m];
+            }
+            let far = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+            let xj = (b[j] - far - u[0] * x[0]) * self.inv_diag[j];
+            b[j] = xj;
+            x = [xj, x[0], x[1], x[2], x[3], x[4], x[5], x[6]];
+        }
+    }
+
     /// [`BandLu::solve`] for `kl = KL`, `kl + ku = KLU` (the preconditioner's band): the rows
     /// away from the last `KLU` as fixed-length loops, the back substitution's sum split so
     /// that only its last term waits for the row just solved.
-    fn solve_fixed<const KL: usize, const KLU: usize>(&self, b: &mut [f64]) {
+    pub(super) fn solve_fixed<const KL: usize, const KLU: usize>(&self, b: &mut [f64]) {
         let n = self.n;
         debug_assert!(self.kl == KL && self.kl + self.ku == KLU && b.len() == n);
         for j in 0..n {

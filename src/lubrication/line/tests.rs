@@ -361,3 +361,38 @@ fn start_residual_is_the_solvers_first_residual() {
     };
     assert!(start_residual(&problem, &settings, &mut d, &coarse).is_err());
 }
+
+/// The (4, 4) band solve with its rows in registers is the fixed-size solve bit for bit, with
+/// and without row interchanges, on the smallest system it takes and on a long one.
+#[test]
+fn register_band_solve_equals_the_fixed_size_solve() {
+    for n in [17, 2048] {
+        for diag in [10.0, 1e-3] {
+            let mut lu = BandLu::zeros(n, 4, 4);
+            for r in 0..n {
+                for c in r.saturating_sub(4)..=(r + 4).min(n - 1) {
+                    let v = if r == c {
+                        diag
+                    } else {
+                        ((r * 7 + c * 13) as f64).sin()
+                    };
+                    lu.set(r, c, v);
+                }
+            }
+            lu.factor();
+            assert!(lu.ok);
+            let swaps = lu.piv.iter().enumerate().filter(|(j, p)| j != *p).count();
+            assert_eq!(
+                swaps == 0,
+                diag > 1.0,
+                "n {n}, diagonal {diag}: {swaps} swaps"
+            );
+            let b: Vec<f64> = (0..n).map(|k| 1.0 + k as f64 * 0.1).collect();
+            let mut x = b.clone();
+            lu.solve(&mut x);
+            let mut y = b.clone();
+            lu.solve_fixed::<4, 8>(&mut y);
+            assert_eq!(x, y, "n {n}, diagonal {diag}");
+        }
+    }
+}
