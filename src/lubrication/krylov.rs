@@ -45,10 +45,17 @@ pub fn gmres(
     let mut z = vec![0.0; n];
     let mut r = vec![0.0; n];
     let mut rel;
+    // From a zero start the first residual is `b` itself: no product for it (one of the
+    // six or seven a Newton step of the line solver spends).
+    let zero_start = x.iter().all(|v| *v == 0.0);
     loop {
-        apply(x, &mut w);
-        for i in 0..n {
-            r[i] = b[i] - w[i];
+        if zero_start && iterations == 0 {
+            r.copy_from_slice(b);
+        } else {
+            apply(x, &mut w);
+            for i in 0..n {
+                r[i] = b[i] - w[i];
+            }
         }
         let beta = norm(&r);
         rel = beta / bnorm;
