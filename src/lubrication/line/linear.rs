@@ -151,6 +151,33 @@ impl BandLu {
         }
     }
 
+    /// One step of the forward sweep of any band: row `j`'s interchange, then its multipliers
+    /// applied to the rows below it (at most `kl`, fewer at the end).
+    fn forward_row(&self, b: &mut [f64], j: usize) {
+        let p = self.piv[j];
+        if p != j {
+            b.swap(j, p);
+        }
+        let bj = b[j];
+        let last = (j + self.kl).min(self.n - 1);
+        for (br, l) in b[j + 1..=last].iter_mut().zip(&self.lower[j * self.kl..]) {
+            *br -= l * bj;
+        }
+    }
+
+    /// One row of the back substitution of any band: `x_j` from the solved entries
+    /// `j + 1 ..= last`.
+    fn back_row(&self, b: &mut [f64], j: usize, last: usize) {
+        let k = self.idx(j, j);
+        let s = b[j]
+            - self.ab[k + 1..=k + last - j]
+                .iter()
+                .zip(&b[j + 1..=last])
+                .map(|(a, x)| a * x)
+                .sum::<f64>();
+        b[j] = s * self.inv_diag[j];
+    }
+
     /// [`BandLu::solve_fixed`] for the preconditioner's (4, 4) band with the rows being
     /// worked on held in registers: the forward sweep carries the four partly eliminated
     /// entries below the pivot, the back substitution the eight entries just solved, so the
@@ -187,26 +214,11 @@ impl BandLu {
         }
         b[n - KL..].copy_from_slice(&w);
         for j in n - KL..n {
-            let p = self.piv[j];
-            if p != j {
-                b.swap(j, p);
-            }
-            let bj = b[j];
-            for (br, l) in b[j + 1..].iter_mut().zip(&self.lower[j * KL..]) {
-                *br -= l * bj;
-            }
+            self.forward_row(b, j);
         }
         // Back: the last KLU rows as in `solve_fixed`, then x = b[j + 1..j + 9] in registers.
         for j in (n - KLU..n).rev() {
-            let k = self.idx(j, j);
-            let last = n - 1;
-            let s = b[j]
-                - self.ab[k + 1..=k + last - j]
-                    .iter()
-                    .zip(&b[j + 1..=last])
-                    .map(|(a, x)| a * x)
-                    .sum::<f64>();
-            b[j] = s * self.inv_diag[j];
+            self.back_row(b, j, n - 1);
         }
         let start = n - KLU - 1;
         let mut x: [f64; KLU] = b[start + 1..start + 1 + KLU].try_into().unwrap();
@@ -231,43 +243,35 @@ impl BandLu {
         let n = self.n;
         debug_assert!(self.kl == KL && self.kl + self.ku == KLU && b.len() == n);
         for j in 0..n {
+            if j + KL >= n {
+                self.forward_row(b, j);
+                continue;
+            }
             let p = self.piv[j];
             if p != j {
                 b.swap(j, p);
             }
             let bj = b[j];
-            if j + KL < n {
-                let l: &[f64; KL] = self.lower[j * KL..(j + 1) * KL].try_into().unwrap();
-                let t: &mut [f64; KL] = (&mut b[j + 1..j + 1 + KL]).try_into().unwrap();
-                for k in 0..KL {
-                    t[k] -= l[k] * bj;
-                }
-            } else {
-                for (br, l) in b[j + 1..].iter_mut().zip(&self.lower[j * KL..]) {
-                    *br -= l * bj;
-                }
+            let l: &[f64; KL] = self.lower[j * KL..(j + 1) * KL].try_into().unwrap();
+            let t: &mut [f64; KL] = (&mut b[j + 1..j + 1 + KL]).try_into().unwrap();
+            for k in 0..KL {
+                t[k] -= l[k] * bj;
             }
         }
         for j in (0..n).rev() {
+            if j + KLU >= n {
+                self.back_row(b, j, n - 1);
+                continue;
+            }
             let k = self.idx(j, j);
-            let s = if j + KLU < n {
-                let u: &[f64; KLU] = self.ab[k + 1..k + 1 + KLU].try_into().unwrap();
-                let x: &[f64; KLU] = b[j + 1..j + 1 + KLU].try_into().unwrap();
-                let mut acc = [0.0; 4];
-                for m in 1..KLU {
-                    acc[m % 4] += u[m] * x[m];
-                }
-                let far = (acc[0] + acc[1]) + (acc[2] + acc[3]);
-                b[j] - far - u[0] * x[0]
-            } else {
-                let last = n - 1;
-                b[j] - self.ab[k + 1..=k + last - j]
-                    .iter()
-                    .zip(&b[j + 1..=last])
-                    .map(|(a, x)| a * x)
-                    .sum::<f64>()
-            };
-            b[j] = s * self.inv_diag[j];
+            let u: &[f64; KLU] = self.ab[k + 1..k + 1 + KLU].try_into().unwrap();
+            let x: &[f64; KLU] = b[j + 1..j + 1 + KLU].try_into().unwrap();
+            let mut acc = [0.0; 4];
+            for m in 1..KLU {
+                acc[m % 4] += u[m] * x[m];
+            }
+            let far = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+            b[j] = (b[j] - far - u[0] * x[0]) * self.inv_diag[j];
         }
     }
 
@@ -289,15 +293,7 @@ impl BandLu {
             }
         }
         for j in (0..n).rev() {
-            let k = self.idx(j, j);
-            let last = (j + kl + ku).min(n - 1);
-            let s = b[j]
-                - self.ab[k + 1..=k + last - j]
-                    .iter()
-                    .zip(&b[j + 1..=last])
-                    .map(|(a, x)| a * x)
-                    .sum::<f64>();
-            b[j] = s * self.inv_diag[j];
+            self.back_row(b, j, (j + kl + ku).min(n - 1));
         }
     }
 }
