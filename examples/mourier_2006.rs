@@ -73,6 +73,7 @@ fn main() -> anyhow::Result<()> {
     let mut nodes = 129usize;
     let mut out = PathBuf::from("docs/mourier-2006");
     let mut only: Option<String> = None;
+    let mut only_form: Option<String> = None;
     let mut cavitation = Cavitation::Reynolds;
     let mut couette = CouetteScheme::SecondOrder;
     let mut args = std::env::args().skip(1);
@@ -81,12 +82,14 @@ fn main() -> anyhow::Result<()> {
             "--nodes" => nodes = args.next().unwrap_or_default().parse()?,
             "--out" => out = PathBuf::from(args.next().unwrap_or_default()),
             "--group" => only = args.next(),
+            "--form" => only_form = args.next(),
             "--jfo" => cavitation = Cavitation::MassConserving,
             "--first-order" => couette = CouetteScheme::FirstOrder,
+            "--limited" => couette = CouetteScheme::Limited,
             other => {
                 anyhow::bail!(
-                    "unknown argument {other} (use --nodes N, --out DIR, --group ID, --jfo, \
-                     --first-order)"
+                    "unknown argument {other} (use --nodes N, --out DIR, --group ID, --form rim|cut, \
+                     --jfo, --first-order, --limited)"
                 )
             }
         }
@@ -110,7 +113,10 @@ fn main() -> anyhow::Result<()> {
             .iter()
             .map(|s| s.dimple_x)
             .fold(f64::NEG_INFINITY, f64::max);
-        for &(form, cut) in forms {
+        for &(form, cut) in forms
+            .iter()
+            .filter(|(f, _)| only_form.as_ref().is_none_or(|o| o == f))
+        {
             let settings = RunSettings {
                 nodes,
                 cut,
@@ -267,6 +273,7 @@ fn report(
     let (flag2, scheme) = match couette {
         CouetteScheme::FirstOrder => (" --first-order", "first-order"),
         CouetteScheme::SecondOrder => ("", "second-order"),
+        CouetteScheme::Limited => (" --limited", "limited (van Leer, TVD) second-order"),
     };
     let mut md = String::new();
     let _ = writeln!(

@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use crate::error::{CimtError, Result};
 use crate::lubrication::area::{
-    AreaContact, AreaProblem, AreaSolution, AreaSolver, AreaSolverSettings,
+    AreaContact, AreaProblem, AreaSolution, AreaSolver, AreaSolverSettings, Cavitation,
 };
 use crate::lubrication::area_thermal::solve_thermal_area;
 use crate::lubrication::area_transient::amplitude_ramp;
@@ -120,7 +120,7 @@ pub fn strip_takes_pattern(name: &str) -> bool {
 
 /// The area solver settings of a gear strip with `options`: `options.nodes` by `[solver] ny`
 /// nodes, the `[solver]` domain and cavitation model, the rheology, the Couette scheme of a
-/// `textured` contact (first order) or a smooth one, the Newton limit and tolerance (the
+/// `textured` contact or a smooth one ([`area_couette_scheme`]), the Newton limit and tolerance (the
 /// solver's defaults when not given).
 pub fn strip_solver_settings(
     problem: &Problem,
@@ -136,9 +136,21 @@ pub fn strip_solver_settings(
         x_start: -problem.solver.domain_inlet,
         x_end: problem.solver.domain_outlet,
         rheology: options.rheology(),
-        couette: CouetteScheme::for_texture(textured),
+        couette: area_couette_scheme(textured, problem.solver.cavitation),
         cavitation: problem.solver.cavitation,
         ..defaults
+    }
+}
+
+/// The Couette scheme of an area contact: second order when smooth; when textured, the
+/// limited scheme under mass-conserving cavitation (second order, and monotone at the
+/// texture's walls, where JFO's film fraction ruptures and reforms: validated on Mourier's
+/// dimples, `docs/mourier-2006.md`), else the first-order scheme of textured line contacts,
+/// so that a strip of a profile texture stays the line model.
+pub fn area_couette_scheme(textured: bool, cavitation: Cavitation) -> CouetteScheme {
+    match (textured, cavitation) {
+        (true, Cavitation::MassConserving) => CouetteScheme::Limited,
+        _ => CouetteScheme::for_texture(textured),
     }
 }
 

@@ -11,6 +11,7 @@
 //! `(rho h - rho h_prev)/dt`.
 
 use super::area::{AreaContact, AreaProblem, AreaSolution, AreaSolver, AreaSqueeze};
+use super::couette::face_mass;
 use super::line::CouetteScheme;
 use super::transient::{RAMP_MIN_STEP, Spread, StepSummary};
 use crate::error::{CimtError, Result};
@@ -322,11 +323,12 @@ pub fn area_mass_balance(
     }
     let couette_face = |j: usize, i: usize| -> f64 {
         let r = j * nx;
-        match couette {
-            CouetteScheme::SecondOrder if i >= 1 => 1.5 * g[r + i] - 0.5 * g[r + i - 1],
-            CouetteScheme::SecondOrder => 0.5 * (g[r] + g[r + 1]),
-            CouetteScheme::FirstOrder => g[r + i],
-        }
+        face_mass(
+            couette,
+            i.checked_sub(1).map(|u| g[r + u]),
+            g[r + i],
+            g[r + i + 1],
+        )
     };
     // x flux through the face between columns i and i+1 of row j, per unit y.
     let flux_x = |j: usize, i: usize| -> f64 {

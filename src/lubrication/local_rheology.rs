@@ -18,7 +18,7 @@
 //! The limiting shear stress caps the traction only (see [`film_shear_stress`]), not the
 //! flow factor: its kink would stall the Newton iteration.
 
-use super::line::{CouetteScheme, Rheology};
+use super::line::Rheology;
 use super::rheology::{LimitingShear, Lubricant};
 
 /// Film properties at a node in Hertzian units.
@@ -154,15 +154,6 @@ impl<'a> LocalRheology<'a> {
             deps_dp: eps * (drho / rho - dln_eta_dp),
             deps_dh: eps * (3.0 / h - dln_eta_dh),
         }
-    }
-}
-
-/// Couette upwind coefficients (c0, c1, c2) on (rhoH_i, rhoH_{i-1}, rhoH_{i-2}) at the node
-/// `i` along x (first order at the first interior node).
-pub(super) fn couette_coefficients(scheme: CouetteScheme, i: usize) -> (f64, f64, f64) {
-    match scheme {
-        CouetteScheme::SecondOrder if i >= 2 => (1.5, -2.0, 0.5),
-        _ => (1.0, -1.0, 0.0),
     }
 }
 

@@ -15,8 +15,10 @@
 //!   path, with [`krylov`] (GMRES) as its inner solver, and [`area_transient`]: moving
 //!   textures on it (time marching, means and spread), [`area_thermal`]: its flash-temperature
 //!   coupling;
+//! * `couette` (crate-internal): the upwind Couette term in flux form (first order, second
+//!   order, limited) and its derivatives, shared by the line and area models;
 //! * `local_rheology` (crate-internal): the per-node rheology (temperature, Ree–Eyring
-//!   viscosity and its slopes, Poiseuille and Couette coefficients, film shear stress) that
+//!   viscosity and its slopes, Poiseuille coefficients, film shear stress) that
 //!   the line and area models share;
 //! * [`mourier2006`]: the published single-dimple ball-on-disc case (data in
 //!   `data/mourier-2006/`), the real-world check of the transient point-contact solver;
@@ -25,6 +27,7 @@
 pub mod area;
 pub mod area_thermal;
 pub mod area_transient;
+mod couette;
 pub mod deformation;
 pub mod film_formulas;
 pub mod iso_scuffing;

@@ -22,8 +22,8 @@
 //! Mass conservation is checked per step from the solution fields in SI units with the
 //! solver's own flux discretization ([`step_mass_balance`]).
 
+use super::couette::face_mass;
 use super::deformation::LineDeformation;
-use super::line::CouetteScheme;
 use super::line::{
     self, LineContact, LineProblem, LineSolution, LineSolverSettings, Squeeze, TimeScheme,
 };
@@ -499,7 +499,8 @@ pub fn amplitude_ramp<D: LineDeformation>(
 /// and the transport term `T_i` of `step.scheme`:
 /// - implicit Euler: `dx (g_i - g_i^old)/dt` plus the upwind Couette flux difference of
 ///   `settings.couette` at the new level (`u_e G_{i+1/2}`, first order `g_i`; second order
-///   `1.5 g_i - 0.5 g_{i-1}` and `(g_0 + g_1)/2` at the inlet face), `g = rho h`
+///   `1.5 g_i - 0.5 g_{i-1}` and `(g_0 + g_1)/2` at the inlet face; limited `g_i` plus half
+///   van Leer's slope), `g = rho h`
 ///   ([`LineSolution::mass_per_area`]);
 /// - characteristic: `(dx/dt) (a0_i g_i - known_i)` ([`Squeeze::transport_parts`]), which at
 ///   one cell per step is the storage `dx (g_i - g_i^old)/dt` plus the old level's upwind
@@ -532,11 +533,12 @@ pub fn step_mass_balance(
         .collect();
     let couette = |i: usize| -> f64 {
         // Couette flux through face i + 1/2 at the new level (implicit Euler).
-        match settings.couette {
-            CouetteScheme::SecondOrder if i >= 1 => 1.5 * g[i] - 0.5 * g[i - 1],
-            CouetteScheme::SecondOrder => 0.5 * (g[0] + g[1]),
-            CouetteScheme::FirstOrder => g[i],
-        }
+        face_mass(
+            settings.couette,
+            i.checked_sub(1).map(|u| g[u]),
+            g[i],
+            g[i + 1],
+        )
     };
     let poiseuille = |i: usize| -> f64 {
         -0.5 * (eps[i] + eps[i + 1]) * (cur.pressure[i + 1] - cur.pressure[i]) / dx

@@ -505,6 +505,7 @@ fn mass_conserving_cavitation_from_the_problem_file() {
     args.extend(common);
     let v = run_ok(&args);
     assert_eq!(v["cavitation"], "mass-conserving");
+    assert_eq!(v["couette"], "second_order", "a smooth contact");
     let theta_min = num(&v, "film_fraction_min");
     assert!((0.0..0.9).contains(&theta_min), "{theta_min}");
     let (shape, theta) = npy_shape(&fields.join("film_fraction.npy"));

@@ -36,6 +36,20 @@ fn mourier() -> AreaContact {
     }
 }
 
+/// The paper's pitch-point line contact (1.95e5 N/m, R = 11.4 mm, E' = 229 GPa, u = 2.5 and
+/// 1.86 m/s, the default oil at 40 °C).
+fn pitch_point_line() -> LineContact {
+    LineContact {
+        load_per_length: 1.95e5,
+        radius: 11.4e-3,
+        e_reduced: 229e9,
+        u1: 2.5,
+        u2: 1.86,
+        lubricant: Lubricant::default(),
+        temperature: 313.15,
+    }
+}
+
 fn point_settings(n: usize, x_start: f64) -> AreaSolverSettings {
     AreaSolverSettings {
         nx: n,
@@ -316,15 +330,7 @@ fn mourier_smooth_contact_matches_measured_film() {
 /// line solver's on the same x grid. Paper case at the pitch point with sliding and Ree–Eyring.
 #[test]
 fn uniform_strip_reproduces_the_line_solver() {
-    let lc = LineContact {
-        load_per_length: 1.95e5,
-        radius: 11.4e-3,
-        e_reduced: 229e9,
-        u1: 2.5,
-        u2: 1.86,
-        lubricant: Lubricant::default(),
-        temperature: 313.15,
-    };
+    let lc = pitch_point_line();
     let nodes = 257;
     let ls = LineSolverSettings {
         nodes,
@@ -576,15 +582,7 @@ fn moving_sine_strip(
     f64,
 ) {
     use cimt::lubrication::area_transient::{MovingMap, MovingMaps};
-    let lc = LineContact {
-        load_per_length: 1.95e5,
-        radius: 11.4e-3,
-        e_reduced: 229e9,
-        u1: 2.5,
-        u2: 1.86,
-        lubricant: Lubricant::default(),
-        temperature: 313.15,
-    };
+    let lc = pitch_point_line();
     let (n, wl) = (400usize, 200e-6);
     let heights: Vec<f64> = (0..n * 4)
         .map(|k| amplitude * (2.0 * std::f64::consts::PI * (k % n) as f64 / n as f64).sin())
@@ -687,8 +685,8 @@ fn mass_conserving_cavitation_equals_the_reynolds_condition_on_a_smooth_contact(
 /// A deep sine texture (2 µm, 200 µm, on the faster flank) moving through a strip of the
 /// paper's pitch-point contact ruptures and reforms inside the contact inlet (min film fraction
 /// 0.60–0.72 upstream of x = 0.9 b). Under JFO every implicit-Euler step conserves mass over
-/// the whole interior, ruptured zones included, to 1e-9 relative (measured at most 5e-10), for
-/// both upwind schemes; the Reynolds condition's solution of the same steps, put through the
+/// the whole interior, ruptured zones included, to 1e-9 relative (measured at most 5e-10; the
+/// limited scheme 1.1e-12), for the three upwind schemes; the Reynolds condition's solution of the same steps, put through the
 /// same balance, loses or makes 190–360 % of the inflow (it is not mass-conserving where
 /// P = 0).
 #[test]
@@ -702,7 +700,11 @@ fn mass_conserving_cavitation_conserves_mass_through_rupture_and_reformation() {
         steps: 5,
         warmup_steps: 0,
     };
-    for couette in [CouetteScheme::FirstOrder, CouetteScheme::SecondOrder] {
+    for couette in [
+        CouetteScheme::FirstOrder,
+        CouetteScheme::SecondOrder,
+        CouetteScheme::Limited,
+    ] {
         // The whole-interior balance of every step (the JFO box), for both models.
         let balance = |cavitation: Cavitation| {
             let s = AreaSolverSettings {
@@ -757,5 +759,49 @@ fn mass_conserving_cavitation_conserves_mass_through_rupture_and_reformation() {
         for e in &errors {
             assert!(*e > 0.5, "{couette:?}: Reynolds-condition balance {e:.2e}");
         }
+    }
+}
+
+/// Under JFO the limited Couette scheme keeps the second-order accuracy of the smooth film:
+/// on the paper's pitch-point strip (smooth, Newtonian, sliding, ruptured outlet) the central
+/// film's successive differences over 129, 257 and 513 nodes shrink by 2^p with an observed
+/// order p of 1.7 to 2.3 (measured 1.94; against 2,049 nodes the errors are -6.3e-3, -1.6e-3,
+/// -4.2e-4), where the first-order scheme's is below 1.2 (measured 0.82, errors +3.2e-2,
+/// +1.6e-2, +7.1e-3).
+#[test]
+fn limited_couette_scheme_is_second_order_on_a_smooth_mass_conserving_film() {
+    use cimt::lubrication::line::CouetteScheme;
+    let lc = pitch_point_line();
+    let c = AreaContact::strip(&lc, 40e-6);
+    for (couette, orders) in [
+        (CouetteScheme::Limited, 1.7..2.3),
+        (CouetteScheme::FirstOrder, 0.0..1.2),
+    ] {
+        let films: Vec<f64> = [129usize, 257, 513]
+            .iter()
+            .map(|&nx| {
+                let s = AreaSolverSettings {
+                    nx,
+                    ny: 4,
+                    rheology: Rheology::Newtonian,
+                    couette,
+                    cavitation: Cavitation::MassConserving,
+                    ..Default::default()
+                };
+                let sol = solve(&c, &s);
+                let theta_min = sol.film_fraction.iter().fold(1.0f64, |a, &t| a.min(t));
+                assert!(
+                    theta_min < 0.9,
+                    "{couette:?} {nx}: no rupture ({theta_min})"
+                );
+                sol.central_film
+            })
+            .collect();
+        let order = ((films[1] - films[0]) / (films[2] - films[1])).log2();
+        eprintln!("{couette:?}: central films {films:?}, observed order {order:.3}");
+        assert!(
+            orders.contains(&order),
+            "{couette:?}: observed order {order:.3} outside {orders:?}"
+        );
     }
 }

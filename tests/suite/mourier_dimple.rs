@@ -71,7 +71,8 @@ fn mourier_dimple_pattern_is_the_reference_profile() {
 
 /// `cimt ehl FILE --transient` on the shipped dimple problem, coarsened (65 x 65 nodes, a
 /// 30 um dimple so that 65 nodes resolve it, its centre at the grid's first column) marches
-/// the film of the reference march `run_group` with the same dimple, scheme and cavitation:
+/// the film of the reference march `run_group` with the same dimple, scheme (the limited
+/// one, which the JSON names) and cavitation:
 /// the centre-line film of the last step (the dimple at the outlet, its wake in the contact)
 /// agrees to 1e-9 of the central film. The window is one domain transit, 64 steps.
 #[test]
@@ -95,6 +96,8 @@ fn dimple_window_from_the_command_line_is_the_reference_march() {
     )
     .unwrap();
     assert!(run.failure.is_none(), "{:?}", run.failure);
+    let json = serde_json::to_value(&run.report).unwrap();
+    assert_eq!(json["couette"], "limited", "a textured JFO contact");
     let EhlFields::Area(sol, _) = &run.fields else {
         panic!("area fields expected")
     };
@@ -115,7 +118,7 @@ fn dimple_window_from_the_command_line_is_the_reference_march() {
     let settings = RunSettings {
         nodes,
         cut: false,
-        couette: CouetteScheme::FirstOrder,
+        couette: CouetteScheme::Limited,
         cavitation: Cavitation::MassConserving,
     };
     let reference = mourier2006::run_group(&group, &settings, x0 + 61.5 * dx, |_, _| {}).unwrap();

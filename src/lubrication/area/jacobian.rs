@@ -4,7 +4,7 @@
 
 use super::AreaSolver;
 use super::model::{Evaluation, Model};
-use crate::lubrication::local_rheology::couette_coefficients;
+use crate::lubrication::couette::couette_row;
 
 /// The derivatives of one Reynolds row with respect to P and H at its stencil nodes.
 #[derive(Debug, Clone, Copy, Default)]
@@ -64,7 +64,14 @@ impl AreaSolver {
                 let (kn, ks) = (g.j_shift(j, 1) * g.nx + i, g.j_shift(j, -1) * g.nx + i);
                 let l = &ev.locals;
                 let h = &ev.h;
-                let (c0, c1, c2) = couette_coefficients(m.settings.couette, i);
+                let mass = |q: usize| ev.theta[q] * l[q].rho * h[q];
+                let upstream2 = if i >= 2 { mass(k - 2) } else { 0.0 };
+                let [c2, c1, c0, c3] = couette_row(
+                    m.settings.couette,
+                    i,
+                    [upstream2, mass(k - 1), mass(k), mass(k + 1)],
+                )
+                .weights;
                 let exp = 0.5 * (l[k].eps + l[k + 1].eps);
                 let exm = 0.5 * (l[k].eps + l[k - 1].eps);
                 let eyp = 0.5 * (l[k].eps + l[kn].eps);
@@ -95,10 +102,19 @@ impl AreaSolver {
                 row.dh[2] = 0.5 * l[k].deps_dh * ((gxp - gxm) / g.dx + cy * (gyp - gym));
                 row.dh[3] = 0.5 * cy * l[kn].deps_dh * gyp;
                 row.dh[4] = -0.5 * cy * l[ks].deps_dh * gym;
-                // Couette and squeeze parts, `-c theta rho H` at (i-1, i, i-2). A cavitated
-                // node's unknown is its film fraction (P = 0 there): its column is
-                // `-c rho H`, and it has no pressure (nor elastic) part.
-                for (o, c) in [(1usize, c1), (2, c0 + k_sq), (5, c2)] {
+                if jfo {
+                    // A cavitated node's P is 0 whatever its film fraction: no Poiseuille part.
+                    for o in 0..6 {
+                        let q = row.nodes[o];
+                        if q != NONE && phi[q] < 0.0 {
+                            row.dp[o] = 0.0;
+                        }
+                    }
+                }
+                // Couette and squeeze parts, `-c theta rho H` at (i-1, i, i-2, i+1). A
+                // cavitated node's unknown is its film fraction: its column is `-c rho H`,
+                // and it has no pressure (nor elastic) part.
+                for (o, c) in [(1usize, c1), (2, c0 + k_sq), (5, c2), (0, c3)] {
                     if c == 0.0 {
                         continue;
                     }
@@ -106,16 +122,9 @@ impl AreaSolver {
                     let th = ev.theta[q];
                     row.dh[o] -= c * th * l[q].rho;
                     if jfo && phi[q] < 0.0 {
-                        row.dp[o] = -c * l[q].rho * h[q];
+                        row.dp[o] -= c * l[q].rho * h[q];
                     } else {
                         row.dp[o] -= c * th * l[q].drho * h[q];
-                    }
-                }
-                if jfo {
-                    for o in [0usize, 3, 4] {
-                        if phi[row.nodes[o]] < 0.0 {
-                            row.dp[o] = 0.0;
-                        }
                     }
                 }
                 row.pressurized = !(jfo && phi[k] < 0.0);

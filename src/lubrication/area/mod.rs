@@ -241,9 +241,9 @@ pub enum Cavitation {
     /// everywhere, so mass is conserved through rupture and reformation. Solved in the
     /// universal variable `phi` (`P = max(phi, 0)`, `theta = 1 + min(phi, 0)`), from the
     /// Reynolds-condition solution with its ruptured zones filled by Couette transport. The
-    /// film fraction is transported by the Couette scheme: the first-order one is monotone;
-    /// with the second-order one (not monotone) Newton stalled on Mourier's 7 µm dimple at
-    /// 129^2, where the first-order scheme marched through.
+    /// film fraction is transported by the Couette scheme: the first-order and the limited
+    /// ones are monotone; with the second-order one (not monotone) Newton stalled on
+    /// Mourier's 7 µm dimple at 129^2, where the other two marched through.
     MassConserving,
 }
 
@@ -265,7 +265,8 @@ pub struct AreaSolverSettings {
     pub y_half: f64,
     /// Rheology (default Ree–Eyring; without sliding both are Newtonian).
     pub rheology: Rheology,
-    /// Couette upwind scheme (default second order).
+    /// Couette upwind scheme (default second order; textured gear and ball-on-disc contacts
+    /// under JFO use the limited one).
     pub couette: CouetteScheme,
     /// Cavitation model (default the Reynolds condition `P >= 0`).
     pub cavitation: Cavitation,

@@ -5,7 +5,8 @@
 
 use super::grid::Grid;
 use super::{AreaProblem, AreaSolver, AreaSolverSettings, Cavitation};
-use crate::lubrication::local_rheology::{Local, LocalRheology, couette_coefficients};
+use crate::lubrication::couette::{couette_row, couette_self_weight};
+use crate::lubrication::local_rheology::{Local, LocalRheology};
 
 /// State of one Newton iterate.
 pub(super) struct Evaluation {
@@ -107,12 +108,14 @@ impl AreaSolver {
                 let exm = 0.5 * (l[k].eps + l[k - 1].eps);
                 let eyp = 0.5 * (l[k].eps + l[kn].eps);
                 let eym = 0.5 * (l[k].eps + l[ks].eps);
-                let (c0, c1, c2) = couette_coefficients(m.settings.couette, i);
                 let mass = |k: usize| theta[k] * l[k].rho * h[k];
-                let mut couette = c0 * mass(k) + c1 * mass(k - 1);
-                if c2 != 0.0 {
-                    couette += c2 * mass(k - 2);
-                }
+                let upstream2 = if i >= 2 { mass(k - 2) } else { 0.0 };
+                let mut couette = couette_row(
+                    m.settings.couette,
+                    i,
+                    [upstream2, mass(k - 1), mass(k), mass(k + 1)],
+                )
+                .value;
                 if let Some((ks_, old)) = m.squeeze.as_ref() {
                     couette += ks_ * (mass(k) - old[k]);
                 }
@@ -150,7 +153,7 @@ impl AreaSolver {
                 if m.mass_conserving() {
                     // The film-fraction column of a cavitated node (the same scale in both
                     // states, so the scaled residual stays continuous across the switch).
-                    v += (couette_coefficients(m.settings.couette, i).0 + k_sq)
+                    v += (couette_self_weight(m.settings.couette, i) + k_sq)
                         * l[k].rho
                         * ev.h[k].max(0.0);
                 }

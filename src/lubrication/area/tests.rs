@@ -81,38 +81,43 @@ fn newton_error_estimate_bounds_the_true_error() {
 /// The matrix-free Jacobian (exact kernel) equals a central finite difference of the
 /// Reynolds rows, for a textured point contact and a textured strip with sliding and
 /// Ree–Eyring, including the H0 column and the load row; under both cavitation models
-/// (JFO with a ruptured outlet, theta 0.6..0.8, so both kinds of column are checked).
+/// (JFO with a ruptured outlet, theta 0.6..0.8, so both kinds of column are checked), and
+/// with the limited Couette scheme under JFO.
 #[test]
 fn jacobian_product_matches_finite_differences() {
-    for (cavitation, geometry, load, ny) in [Cavitation::Reynolds, Cavitation::MassConserving]
-        .into_iter()
-        .flat_map(|cav| {
-            [
-                (
-                    AreaGeometry::Point {
-                        radius_x: 0.01,
-                        radius_y: 0.02,
-                    },
-                    50.0,
-                    17,
-                ),
-                (
-                    AreaGeometry::Strip {
-                        radius: 0.0114,
-                        width: 60e-6,
-                    },
-                    1.95e5,
-                    6,
-                ),
-            ]
-            .map(|(geo, load, ny)| (cav, geo, load, ny))
-        })
-    {
+    for (couette, (cavitation, geometry, load, ny)) in [
+        (CouetteScheme::SecondOrder, Cavitation::Reynolds),
+        (CouetteScheme::SecondOrder, Cavitation::MassConserving),
+        (CouetteScheme::Limited, Cavitation::MassConserving),
+    ]
+    .into_iter()
+    .flat_map(|(couette, cav)| {
+        [
+            (
+                AreaGeometry::Point {
+                    radius_x: 0.01,
+                    radius_y: 0.02,
+                },
+                50.0,
+                17,
+            ),
+            (
+                AreaGeometry::Strip {
+                    radius: 0.0114,
+                    width: 60e-6,
+                },
+                1.95e5,
+                6,
+            ),
+        ]
+        .map(|(geo, load, ny)| (couette, (cav, geo, load, ny)))
+    }) {
         let c = contact(geometry, load);
         let settings = AreaSolverSettings {
             nx: 21,
             ny,
             cavitation,
+            couette,
             ..Default::default()
         };
         let mut solver = AreaSolver::new(&c, &settings).unwrap();
@@ -183,7 +188,7 @@ fn jacobian_product_matches_finite_differences() {
         }
         assert!(
             worst < 1e-5,
-            "{geometry:?}: worst relative error {worst:.3e}"
+            "{couette:?}, {cavitation:?}, {geometry:?}: worst relative error {worst:.3e}"
         );
     }
 }

@@ -145,7 +145,11 @@ impl StructuredJacobian {
                 Row::Reynolds => {}
             }
             let l = &ev.locals;
-            let (c0, c1, c2) = m.couette_coefficients(i);
+            let mass = |k: usize| l[k].rho * ev.h[k];
+            let upstream2 = if i >= 2 { mass(i - 2) } else { 0.0 };
+            let [c2, c1, c0, c3] = m
+                .couette_row(i, [upstream2, mass(i - 1), mass(i), mass(i + 1)])
+                .weights;
             let ep = 0.5 * (l[i].eps + l[i + 1].eps);
             let em = 0.5 * (l[i].eps + l[i - 1].eps);
             let gp = p[i + 1] - p[i];
@@ -153,6 +157,9 @@ impl StructuredJacobian {
             // Direct pressure derivatives.
             let mut dp = [0.0f64; 4]; // P_{i-2}, P_{i-1}, P_i, P_{i+1}
             dp[3] = ep / dx + 0.5 * l[i + 1].deps_dp * gp / dx;
+            if c3 != 0.0 {
+                dp[3] -= c3 * l[i + 1].drho * ev.h[i + 1];
+            }
             let k_sq = m.squeeze.as_ref().map_or(0.0, |q| q.k * q.a0[i]);
             dp[2] = -(ep + em) / dx + 0.5 * l[i].deps_dp * (gp - gm) / dx
                 - (c0 + k_sq) * l[i].drho * ev.h[i];
@@ -163,6 +170,9 @@ impl StructuredJacobian {
             // Film derivatives.
             let mut dh = [0.0f64; 4];
             dh[3] = 0.5 * l[i + 1].deps_dh * gp / dx;
+            if c3 != 0.0 {
+                dh[3] -= c3 * l[i + 1].rho;
+            }
             dh[2] = 0.5 * l[i].deps_dh * (gp - gm) / dx - (c0 + k_sq) * l[i].rho;
             dh[1] = -0.5 * l[i - 1].deps_dh * gm / dx - c1 * l[i - 1].rho;
             if c2 != 0.0 {

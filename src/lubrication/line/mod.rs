@@ -176,6 +176,11 @@ pub enum CouetteScheme {
     /// Second-order backward difference (smooth cases).
     #[default]
     SecondOrder,
+    /// Second-order upwind face values with van Leer's limiter (total variation
+    /// diminishing): second order where the film mass is smooth, first order at its extrema
+    /// and jumps, so a film fraction it transports stays within [0, 1] (see the module
+    /// `couette`). Under the characteristic time scheme its time-level feet are first order.
+    Limited,
 }
 
 impl CouetteScheme {

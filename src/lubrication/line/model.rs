@@ -4,9 +4,10 @@
 
 use super::{LineContact, LineProblem, LineSolverSettings, Squeeze, TimeScheme};
 use crate::error::Result;
+use crate::lubrication::couette::{CouetteRow, couette_row};
 use crate::lubrication::deformation::LineDeformation;
 use crate::lubrication::film_formulas::HertzLine;
-use crate::lubrication::local_rheology::{Local, LocalRheology, couette_coefficients};
+use crate::lubrication::local_rheology::{Local, LocalRheology};
 
 /// Hertzian scales of a contact.
 #[derive(Debug, Clone, Copy)]
@@ -122,12 +123,13 @@ impl SqueezeTerm {
 }
 
 impl Model<'_> {
-    /// Couette upwind coefficients at node `i`: none when the characteristic time scheme
-    /// carries the Couette term, else those of the settings' scheme.
-    pub(super) fn couette_coefficients(&self, i: usize) -> (f64, f64, f64) {
+    /// The Couette difference of node `i` of the film masses `rho_bar H` at i-2 .. i+1: none
+    /// when the characteristic time scheme carries the Couette term, else the settings'
+    /// scheme's.
+    pub(super) fn couette_row(&self, i: usize, m: [f64; 4]) -> CouetteRow {
         match &self.squeeze {
-            Some(q) if q.characteristic => (0.0, 0.0, 0.0),
-            _ => couette_coefficients(self.settings.couette, i),
+            Some(q) if q.characteristic => CouetteRow::NONE,
+            _ => couette_row(self.settings.couette, i, m),
         }
     }
 }
@@ -163,11 +165,11 @@ pub(super) fn evaluate<D: LineDeformation>(
     for i in 1..n - 1 {
         let ep = 0.5 * (locals[i].eps + locals[i + 1].eps);
         let em = 0.5 * (locals[i].eps + locals[i - 1].eps);
-        let (c0, c1, c2) = m.couette_coefficients(i);
-        let mut couette = c0 * locals[i].rho * h[i] + c1 * locals[i - 1].rho * h[i - 1];
-        if c2 != 0.0 {
-            couette += c2 * locals[i - 2].rho * h[i - 2];
-        }
+        let mass = |k: usize| locals[k].rho * h[k];
+        let upstream2 = if i >= 2 { mass(i - 2) } else { 0.0 };
+        let mut couette = m
+            .couette_row(i, [upstream2, mass(i - 1), mass(i), mass(i + 1)])
+            .value;
         if let Some(q) = m.squeeze.as_ref() {
             couette += q.k * (q.a0[i] * locals[i].rho * h[i] - q.known[i]);
         }

@@ -329,6 +329,7 @@ fn jacobian_matches_finite_differences() {
     check_jacobian(Rheology::Newtonian, CouetteScheme::SecondOrder);
     check_jacobian(Rheology::Newtonian, CouetteScheme::FirstOrder);
     check_jacobian(Rheology::ReeEyring, CouetteScheme::SecondOrder);
+    check_jacobian(Rheology::ReeEyring, CouetteScheme::Limited);
 }
 
 /// The start residual is the residual the solver's convergence test reads: below its

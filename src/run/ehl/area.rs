@@ -36,7 +36,7 @@ use crate::lubrication::area_transient::{
     AreaWindow, AreaWindowResult, MovingMap, MovingMaps, amplitude_ramp, solve_area_window,
 };
 use crate::lubrication::film_formulas::{hamrock_dowson_point_central, hamrock_dowson_point_min};
-use crate::lubrication::line::TimeScheme;
+use crate::lubrication::line::{CouetteScheme, TimeScheme};
 use crate::lubrication::thermal::ThermalSettings;
 use crate::lubrication::transient::{Spread, StepSummary};
 use crate::lubrication::{LimitingShear, Rheology};
@@ -75,6 +75,9 @@ pub struct AreaReport {
     pub preconditioner: AreaPreconditioner,
     /// Cavitation model: "reynolds" (p >= 0) or "mass-conserving" (JFO).
     pub cavitation: Cavitation,
+    /// Upwind scheme of the Couette term: "first_order", "second_order" (smooth contacts) or
+    /// "limited" (van Leer, textured contacts under JFO).
+    pub couette: CouetteScheme,
     /// Smallest film fraction theta over the grid (1 under the Reynolds condition; below 1
     /// where a JFO film is ruptured).
     pub film_fraction_min: f64,
@@ -590,6 +593,7 @@ fn solve_and_report(
         krylov_iterations: sol.krylov_iterations,
         preconditioner: sol.preconditioner,
         cavitation: sol.cavitation,
+        couette: case.settings.couette,
         film_fraction_min: sol.film_fraction.iter().fold(1.0f64, |a, &t| a.min(t)),
         h_central: head.h_central,
         h_min: head.h_min,
