@@ -375,8 +375,9 @@ mod tests {
         assert_eq!(asinh(0.0), 0.0);
     }
 
-    /// The analytic log-slopes against central differences of `effective_viscosity` in
-    /// ln eta and ln h, across the Newtonian, transition and shear-thinning ranges of g.
+    /// The one-asinh evaluation of the viscosity and its log-slopes equals the separate
+    /// `effective_viscosity` and `effective_viscosity_log_slopes` bit for bit, for g from
+    /// 1e-10 to 1e165, and is Newtonian without sliding or film.
     #[test]
     fn one_evaluation_equals_the_two_bit_for_bit() {
         let l = Lubricant {
@@ -405,6 +406,8 @@ mod tests {
         );
     }
 
+    /// The analytic log-slopes against central differences of `effective_viscosity` in
+    /// ln eta and ln h, across the Newtonian, transition and shear-thinning ranges of g.
     #[test]
     fn effective_viscosity_log_slopes_match_differences() {
         let l = Lubricant {
