@@ -7,6 +7,9 @@
 //! (the table).
 //!
 //! `cargo run --release --example mourier_2006 -- [--nodes 129] [--out docs/mourier-2006]`
+//!
+//! The runs (one per group and dimple form) march side by side, one per rayon thread
+//! (`RAYON_NUM_THREADS` to limit them); their results do not depend on the order.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -18,6 +21,7 @@ use cimt::lubrication::mourier2006::{
     self, CentreLine, FilmComparison, RunSettings, compare_film, compare_pressure, interpolate,
     load_case, plateau, read_profile,
 };
+use rayon::prelude::*;
 
 #[derive(serde::Serialize)]
 struct SnapshotResult {
@@ -97,8 +101,9 @@ fn main() -> anyhow::Result<()> {
     std::fs::create_dir_all(&out)?;
     let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/mourier-2006");
     let groups = load_case(&data)?;
-    let mut snaps = Vec::new();
-    let mut runs = Vec::new();
+    // One march per (group, form); the marches are independent and single-threaded, so
+    // they run side by side (rayon, one per core), and the comparisons follow in order.
+    let mut jobs = Vec::new();
     for g in groups
         .iter()
         .filter(|g| only.as_ref().is_none_or(|id| &g.id == id))
@@ -108,47 +113,62 @@ fn main() -> anyhow::Result<()> {
         } else {
             &[("rim", false)]
         };
-        let last = g
-            .snapshots
-            .iter()
-            .map(|s| s.dimple_x)
-            .fold(f64::NEG_INFINITY, f64::max);
         for &(form, cut) in forms
             .iter()
             .filter(|(f, _)| only_form.as_ref().is_none_or(|o| o == f))
         {
+            jobs.push((g, form, cut));
+        }
+    }
+    let started = std::time::Instant::now();
+    let marches: Vec<anyhow::Result<CentreLine>> = jobs
+        .par_iter()
+        .map(|&(g, form, cut)| {
             let settings = RunSettings {
                 nodes,
                 cut,
                 cavitation,
                 couette,
             };
+            let last = g
+                .snapshots
+                .iter()
+                .map(|s| s.dimple_x)
+                .fold(f64::NEG_INFINITY, f64::max);
             eprintln!("{} ({form}): marching {nodes}^2 ...", g.id);
             let hist = mourier2006::run_group(g, &settings, last + 5e-6, |k, n| {
                 if k % 25 == 0 || k == n {
-                    eprintln!("  step {k}/{n}");
+                    eprintln!("  {} ({form}): step {k}/{n}", g.id);
                 }
             })?;
-            let a = mourier2006::contact(g.u_mean, g.srr).hertz_scales()?.0;
-            let outlet = hist.film[0]
-                .iter()
-                .zip(&hist.x)
-                .filter(|(_, x)| **x > 0.5 * a && **x < 1.2 * a)
-                .fold(f64::INFINITY, |m, (h, _)| m.min(*h));
-            runs.push(RunResult {
-                group: g.id.clone(),
-                form,
-                nodes,
-                steps: hist.dimple_x.len() - 1,
-                seconds: hist.seconds,
-                converged: hist.converged,
-                mass_balance_error: hist.mass_balance_error,
-                plateau_nm: plateau(&hist.x, &hist.film[0], a) * 1e9,
-                centre_line_outlet_min_nm: outlet * 1e9,
-            });
-            for s in &g.snapshots {
-                snaps.push(compare_snapshot(g, form, s, &hist, &out)?);
-            }
+            Ok(hist)
+        })
+        .collect();
+    let wall_seconds = started.elapsed().as_secs_f64();
+    let threads = rayon::current_num_threads();
+    let mut snaps = Vec::new();
+    let mut runs = Vec::new();
+    for (&(g, form, _), hist) in jobs.iter().zip(marches) {
+        let hist = hist?;
+        let a = mourier2006::contact(g.u_mean, g.srr).hertz_scales()?.0;
+        let outlet = hist.film[0]
+            .iter()
+            .zip(&hist.x)
+            .filter(|(_, x)| **x > 0.5 * a && **x < 1.2 * a)
+            .fold(f64::INFINITY, |m, (h, _)| m.min(*h));
+        runs.push(RunResult {
+            group: g.id.clone(),
+            form,
+            nodes,
+            steps: hist.dimple_x.len() - 1,
+            seconds: hist.seconds,
+            converged: hist.converged,
+            mass_balance_error: hist.mass_balance_error,
+            plateau_nm: plateau(&hist.x, &hist.film[0], a) * 1e9,
+            centre_line_outlet_min_nm: outlet * 1e9,
+        });
+        for s in &g.snapshots {
+            snaps.push(compare_snapshot(g, form, s, &hist, &out)?);
         }
     }
     // summary.json: one row per compared snapshot, the numbers a script reads first; the
@@ -164,11 +184,23 @@ fn main() -> anyhow::Result<()> {
     )?;
     std::fs::write(
         out.join("runs.json"),
-        serde_json::to_string_pretty(&serde_json::json!({ "nodes": nodes, "runs": runs }))?,
+        serde_json::to_string_pretty(&serde_json::json!({
+            "nodes": nodes,
+            "wall_seconds": wall_seconds,
+            "threads": threads,
+            "runs": runs
+        }))?,
     )?;
     std::fs::write(
         out.join("README.md"),
-        report(&runs, &snaps, nodes, cavitation, couette),
+        report(
+            &runs,
+            &snaps,
+            nodes,
+            cavitation,
+            couette,
+            (wall_seconds, threads),
+        ),
     )?;
     eprintln!("wrote {}", out.display());
     Ok(())
@@ -261,6 +293,7 @@ fn report(
     nodes: usize,
     cavitation: Cavitation,
     couette: CouetteScheme,
+    (wall_seconds, threads): (f64, usize),
 ) -> String {
     let (flag, cav) = match cavitation {
         Cavitation::Reynolds => (
@@ -305,6 +338,12 @@ fn report(
             r.centre_line_outlet_min_nm
         );
     }
+    let _ = writeln!(
+        md,
+        "\nAll {} runs: {wall_seconds:.0} s wall time, side by side on {threads} threads \
+         (each run single-threaded; \"wall s\" is each run's own).",
+        runs.len()
+    );
     let _ = writeln!(
         md,
         "\nData: plateau 209–212 nm (SRR 0, measured and simulated; SRR -0.5 simulated), \
