@@ -137,3 +137,46 @@ fn dimple_window_from_the_command_line_is_the_reference_march() {
     // And the dimple did pass: the film is not the smooth one's.
     assert!(reference.converged);
 }
+
+/// The deep dimple (7 µm, SRR 0) against the measured film of Mourier et al. (2006), by the
+/// case's protocol (`data/mourier-2006/`), with the model the command line uses for it (JFO
+/// cavitation, the limited Couette term) on 129² nodes, the dimple cut off at 1.2 R.
+///
+/// The tolerances are what this grid reaches, not the published agreement: on 129² the film
+/// RMS is 7.6 nm before the dimple arrives (snapshot 1), 138.6 nm at snapshot 3 and 92.0 nm
+/// at snapshot 4, and 257² halves the last two (docs/mourier-2006.md: the comparison is
+/// grid-limited). Each bound is the 129² value plus 8 to 12 %, so a change of the cavitation
+/// or of the Couette term fails it: the Reynolds condition gives 222 and 212 nm there, the
+/// plain second-order term does not march through the dimple at all. About 3 min (70 of the
+/// run's 85 steps).
+#[test]
+fn deep_dimple_film_against_the_measured_film() {
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/mourier-2006");
+    let groups = mourier2006::load_case(&data).unwrap();
+    let group = groups.iter().find(|g| g.id == "ssr0_exp").unwrap();
+    let snapshot = |n: usize| group.snapshots.iter().find(|s| s.number == n).unwrap();
+    let settings = RunSettings {
+        nodes: 129,
+        cut: true,
+        couette: CouetteScheme::Limited,
+        cavitation: Cavitation::MassConserving,
+    };
+    let hist =
+        mourier2006::run_group(group, &settings, snapshot(4).dimple_x + 5e-6, |_, _| {}).unwrap();
+    assert!(hist.converged, "every step must converge");
+    assert!(
+        hist.mass_balance_error <= 1e-9,
+        "mass balance {:e}",
+        hist.mass_balance_error
+    );
+    for (n, bound_nm) in [(1, 8.5), (3, 150.0), (4, 100.0)] {
+        let s = snapshot(n);
+        let (h, _) = hist.at(s.dimple_x).unwrap();
+        let (dx, dh) = mourier2006::read_profile(&s.film_file, 1e-9).unwrap();
+        let rms_nm = mourier2006::compare_film(&hist.x, &h, &dx, &dh).rms * 1e9;
+        assert!(
+            rms_nm <= bound_nm,
+            "snapshot {n}: film RMS {rms_nm:.1} nm against the measured film (bound {bound_nm} nm)"
+        );
+    }
+}
