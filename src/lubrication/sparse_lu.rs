@@ -1,7 +1,8 @@
 //! A reusable sparse LU (faer, partial pivoting, COLAMD column ordering) for a sparsity
 //! pattern that rarely changes: the symbolic analysis is done once per pattern, each numeric
 //! factorization and every solve reuse it and their scratch memory, sequentially
-//! (`Par::Seq`: the callers already run contacts in parallel). Used for the preconditioner of the area EHL solver.
+//! (`Par::Seq`: the callers already run contacts in parallel). Used for the preconditioner
+//! of the area EHL solver.
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::lu::partial_pivoting::factor::PartialPivLuParams;

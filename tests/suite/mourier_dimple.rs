@@ -147,8 +147,8 @@ fn dimple_window_from_the_command_line_is_the_reference_march() {
 /// at snapshot 4, and 257² halves the last two (docs/mourier-2006.md: the comparison is
 /// grid-limited). Each bound is the 129² value plus 8 to 12 %, so a change of the cavitation
 /// or of the Couette term fails it: the Reynolds condition gives 222 and 212 nm there, the
-/// plain second-order term does not march through the dimple at all. About 3 min (70 of the
-/// run's 85 steps).
+/// plain second-order term does not march through the dimple at all. About 2.5 min (70 of
+/// the run's 85 steps).
 #[test]
 fn deep_dimple_film_against_the_measured_film() {
     let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/mourier-2006");
