@@ -36,8 +36,12 @@ impl CouetteRow {
 /// The relative film-mass difference per cell, squared, below which the limiter blends
 /// smoothly into the first-order scheme: the ramp's width is `e = LIMITER_FLAT m_i^2` (see
 /// [`van_leer`]), so the scheme is the same in any unit of the mass (the solvers' Hertzian
-/// units and the SI units of the mass balances).
-const LIMITER_FLAT: f64 = 1e-12;
+/// units and the SI units of the mass balances). 1e-9 rather than the first 1e-12: the ramp
+/// then covers the round-off differences behind a rupture boundary, where the other
+/// difference is the boundary's jump, and Newton needs about half the work on Mourier's
+/// dimple (81 s against 139 s at 129^2), while the smooth film keeps its observed order of
+/// 1.94 (the slope's relative bias `e/(2ab)` is 5e-4 there).
+const LIMITER_FLAT: f64 = 1e-9;
 
 /// Van Leer's limited slope of the differences `a` (upwind) and `b` (downwind) with the ramp
 /// width `e`, and its derivatives with respect to `a`, `b` and `e`: `2 r(ab)/(a + b)` with
