@@ -52,9 +52,11 @@ writes pressure.npy and film.npy (float64, shape (ny, nx), Pa and m; temperature
 when thermal), fields.csv and the pressure/film plots of the grid row at the middle of the y \
 range, and film_map.png. Newton limit 60 per grid level; [solver] newtonian = true \
 selects the Newtonian film like --newtonian (all models). [solver] cavitation = \
-\"mass-conserving\" (strip and point only) replaces the Reynolds condition p >= 0 by JFO: a \
-film fraction theta carries the ruptured film (\"cavitation\", \"film_fraction_min\" in the \
-JSON, film_fraction.npy with --fields). --transient \
+\"mass-conserving\" (strip and point only; their default for a texture that varies across \
+the face, such as dimples) replaces the Reynolds condition p >= 0 by JFO: a film fraction \
+theta carries the ruptured film (\"cavitation\", \"film_fraction_min\" in the JSON, \
+film_fraction.npy with --fields); cavitation = \"reynolds\" keeps the Reynolds condition. \
+--transient \
 with them: each textured flank's map (generated on the solver grid, rows periodic in y for \
 the strip) moves at its own surface speed, isothermal implicit Euler, one cell per step at \
 the entrainment speed, over the window of the line model (one profile period passing, else \

@@ -119,7 +119,7 @@ pub fn strip_takes_pattern(name: &str) -> bool {
 }
 
 /// The area solver settings of a gear strip with `options`: `options.nodes` by `[solver] ny`
-/// nodes, the `[solver]` domain and cavitation model, the rheology, the Couette scheme of a
+/// nodes, the `[solver]` domain, the cavitation model (`SolverSection::cavitation_for`), the rheology, the Couette scheme of a
 /// `textured` contact or a smooth one (`area_couette_scheme`), the Newton limit and
 /// tolerance (the solver's defaults when not given).
 pub fn strip_solver_settings(
@@ -128,6 +128,9 @@ pub fn strip_solver_settings(
     textured: bool,
 ) -> AreaSolverSettings {
     let defaults = AreaSolverSettings::default();
+    let cavitation = problem
+        .solver
+        .cavitation_for(&problem.texture.spec, textured);
     AreaSolverSettings {
         nx: options.nodes,
         ny: problem.solver.ny,
@@ -136,8 +139,8 @@ pub fn strip_solver_settings(
         x_start: -problem.solver.domain_inlet,
         x_end: problem.solver.domain_outlet,
         rheology: options.rheology(),
-        couette: area_couette_scheme(textured, problem.solver.cavitation),
-        cavitation: problem.solver.cavitation,
+        couette: area_couette_scheme(textured, cavitation),
+        cavitation,
         ..defaults
     }
 }

@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 use super::per_gear::PerGear;
 use crate::lubrication::area::Cavitation;
 use crate::lubrication::line::TimeScheme;
+use crate::texture::TextureSpec;
 
 /// `[gear]`: the spur pair's basic design data (Table 1 of the paper).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -301,11 +302,13 @@ pub struct SolverSection {
     pub isothermal: bool,
     /// Ree–Eyring shear thinning off (Newtonian film shear). Default false.
     pub newtonian: bool,
-    /// Cavitation model of the strip and point models: `"reynolds"` (`p >= 0`, the default)
-    /// or `"mass-conserving"` (JFO: a film fraction carries the ruptured film, so deep
-    /// textures that rupture and refill the film inside the contact conserve oil). The line
-    /// model has the Reynolds condition only.
-    pub cavitation: Cavitation,
+    /// Cavitation model of the strip and point models: `"reynolds"` (`p >= 0`) or
+    /// `"mass-conserving"` (JFO: a film fraction carries the ruptured film, so deep textures
+    /// that rupture and refill the film inside the contact conserve oil). Absent: chosen by
+    /// [`SolverSection::cavitation_for`] (mass-conserving for a texture that varies across
+    /// the face, else Reynolds). The line model has the Reynolds condition only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cavitation: Option<Cavitation>,
     /// Time scheme of the line model's moving-texture window (`cimt ehl --transient`):
     /// `"characteristic"` (default: Couette and squeeze along the characteristic, after a
     /// warm-up of one domain transit at the slower surface speed, the window doubled until its
@@ -319,6 +322,25 @@ pub struct SolverSection {
     /// moves with its own surface speed; every position is a time window whose means feed the
     /// dynamics; line model only).
     pub texture_motion: TextureMotion,
+}
+
+impl SolverSection {
+    /// The cavitation model of an area (strip or point) solve of a contact with `texture`,
+    /// `textured` false when the texture is off (`--smooth`): `[solver] cavitation` when
+    /// given; otherwise mass-conserving (JFO, with the limited Couette term) for a texture
+    /// that varies across the face ([`TextureSpec::varies_across_face`]: dimples and the other
+    /// two-dimensional patterns rupture and refill the film around each feature, the case
+    /// validated on Mourier's dimples), and the Reynolds condition for a smooth contact or a
+    /// profile texture (which keeps a strip of a profile the line model's solution).
+    pub fn cavitation_for(&self, texture: &TextureSpec, textured: bool) -> Cavitation {
+        self.cavitation.unwrap_or({
+            if textured && texture.varies_across_face() {
+                Cavitation::MassConserving
+            } else {
+                Cavitation::Reynolds
+            }
+        })
+    }
 }
 
 /// How the flanks' textures move in the coupled loop (`[solver] texture_motion`).
@@ -364,7 +386,7 @@ impl Default for SolverSection {
             mesh_damping_ratio: None,
             isothermal: false,
             newtonian: false,
-            cavitation: Cavitation::Reynolds,
+            cavitation: None,
             time_scheme: TimeScheme::Characteristic,
             texture_motion: TextureMotion::Stationary,
         }

@@ -51,7 +51,9 @@ pub(super) fn validate(p: &Problem) -> Result<()> {
     texture(&p.texture)?;
     solver(&p.solver)?;
     let point = p.contact.as_ref().map(|c| c.kind) == Some(ContactKind::Point);
-    if p.solver.cavitation == Cavitation::MassConserving && p.solver.model == Model::Line && !point
+    if p.solver.cavitation == Some(Cavitation::MassConserving)
+        && p.solver.model == Model::Line
+        && !point
     {
         return Err(CimtError::invalid(
             "solver.cavitation",

@@ -176,6 +176,28 @@ impl TextureSpec {
         }
     }
 
+    /// True when the pattern varies across the face (along y) as well as along the rolling
+    /// direction: dimple lattices, elliptic dimples, chevrons, the two-dimensional random
+    /// fields (`fractal-wm`, `self-affine`), the Sierpinski carpet, the single Mourier dimple
+    /// and grooves inclined to the rolling direction (`angle_deg` other than 0). Profiles
+    /// (random, sine, semi-ellipse), grooves across the rolling direction and a smooth flank
+    /// do not. Such a texture ruptures and refills the film around each feature, so the area
+    /// models solve it with mass-conserving cavitation unless told otherwise
+    /// ([`crate::problem::SolverSection::cavitation_for`]).
+    pub fn varies_across_face(&self) -> bool {
+        match self {
+            TextureSpec::Dimples { .. }
+            | TextureSpec::EllipticDimples { .. }
+            | TextureSpec::Chevrons { .. }
+            | TextureSpec::FractalWm { .. }
+            | TextureSpec::SelfAffine { .. }
+            | TextureSpec::Sierpinski { .. }
+            | TextureSpec::MourierDimple { .. } => true,
+            TextureSpec::Grooves { angle_deg, .. } => *angle_deg != 0.0,
+            _ => false,
+        }
+    }
+
     /// True for the patterns drawn from a seed (`random`, `fractal-wm`, `self-affine`):
     /// two seeds give two realizations; the other patterns ignore the seed.
     pub fn is_stochastic(&self) -> bool {

@@ -217,7 +217,13 @@ mod accelerated {
 
 /// The strip model at gear position B of problems/paper-dimples-strip.toml on a 256 x 32 grid,
 /// where the damped coupling stalled (60 iterations, residual still 35 K, relaxation cut to
-/// 1/16): it converges within 20 iterations (measured 15) and `cimt ehl` exits 0.
+/// 1/16): it converges within 20 iterations (measured 15) and `cimt ehl` exits 0. Dimples
+/// vary across the face, so the strip solves them with mass-conserving cavitation and the
+/// limited Couette term by default; the film ruptures inside the dimples (film fraction 0.38
+/// measured, asserted within 0.2-0.6) and the central film is within 0.5 % of the same
+/// position on 512 x 64 nodes (1.16666 µm, 351 s; here 1.16456 µm, 0.18 % off, the
+/// second-order convergence of the grid study in docs/model.md §7: 1.1557, 1.1646, 1.1667 µm
+/// on 128 x 16, 256 x 32, 512 x 64).
 #[test]
 fn dimpled_strip_at_b_on_256_by_32_converges() {
     let dir = tempfile::tempdir().unwrap();
@@ -260,4 +266,14 @@ fn dimpled_strip_at_b_on_256_by_32_converges() {
     let change = j["thermal_last_change"].as_f64().unwrap();
     assert!(it <= 20, "{it} iterations");
     assert!(change < 0.05, "residual {change} K");
+    assert_eq!(j["cavitation"], "mass-conserving");
+    assert_eq!(j["couette"], "limited");
+    let theta = j["film_fraction_min"].as_f64().unwrap();
+    assert!((0.2..0.6).contains(&theta), "film fraction {theta}");
+    let h = j["h_central"].as_f64().unwrap();
+    let fine = 1.16666e-6;
+    assert!(
+        ((h - fine) / fine).abs() < 5e-3,
+        "central film {h:.5e} m against {fine:.5e} m on 512 x 64"
+    );
 }

@@ -810,3 +810,63 @@ proptest! {
         let _ = Problem::from_toml_str(&String::from_utf8_lossy(&bytes));
     }
 }
+
+/// The cavitation model of an area solve follows the texture unless `[solver] cavitation`
+/// says otherwise: mass-conserving (JFO) for a texture that varies across the face (the
+/// shipped dimple strip, inclined grooves), the Reynolds condition for a profile (the paper
+/// case's sine, grooves across the rolling direction), a smooth flank and `--smooth`; an
+/// explicit choice wins either way and survives the round trip through TOML.
+#[test]
+fn cavitation_follows_the_texture_unless_stated() {
+    use cimt::lubrication::area::Cavitation::{MassConserving, Reynolds};
+    let dimples = Problem::load(problems_dir().join("paper-dimples-strip.toml")).unwrap();
+    assert_eq!(dimples.solver.cavitation, None);
+    let spec = &dimples.texture.spec;
+    assert_eq!(dimples.solver.cavitation_for(spec, true), MassConserving);
+    assert_eq!(dimples.solver.cavitation_for(spec, false), Reynolds);
+    let sine = Problem::load(problems_dir().join("paper-case.toml")).unwrap();
+    assert_eq!(
+        sine.solver.cavitation_for(&sine.texture.spec, true),
+        Reynolds
+    );
+    let smooth = Problem::load(problems_dir().join("paper-smooth.toml")).unwrap();
+    assert_eq!(
+        smooth.solver.cavitation_for(&smooth.texture.spec, true),
+        Reynolds
+    );
+    let grooves = |angle: f64| TextureSpec::Grooves {
+        width: 20e-6,
+        depth: 1e-6,
+        pitch: 80e-6,
+        angle_deg: angle,
+        rq: None,
+    };
+    assert_eq!(sine.solver.cavitation_for(&grooves(0.0), true), Reynolds);
+    assert_eq!(
+        sine.solver.cavitation_for(&grooves(30.0), true),
+        MassConserving
+    );
+    // Stated: the file's choice, whatever the texture.
+    let text = std::fs::read_to_string(problems_dir().join("paper-dimples-strip.toml"))
+        .unwrap()
+        .replacen("[solver]\n", "[solver]\ncavitation = \"reynolds\"\n", 1);
+    let stated = Problem::from_toml_str(&text).unwrap();
+    assert_eq!(stated.solver.cavitation, Some(Reynolds));
+    assert_eq!(
+        stated.solver.cavitation_for(&stated.texture.spec, true),
+        Reynolds
+    );
+    let back = Problem::from_toml_str(&stated.to_toml_string().unwrap()).unwrap();
+    assert_eq!(back.solver.cavitation, Some(Reynolds));
+    let text = PAPER_CASE_TOML.replacen(
+        "model = \"line\"",
+        "model = \"strip\"\ncavitation = \"mass-conserving\"",
+        1,
+    );
+    assert_ne!(text, PAPER_CASE_TOML);
+    let stated = Problem::from_toml_str(&text).unwrap();
+    assert_eq!(
+        stated.solver.cavitation_for(&stated.texture.spec, true),
+        MassConserving
+    );
+}

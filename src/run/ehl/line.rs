@@ -436,7 +436,7 @@ pub(super) fn run_line(
     options: &EhlOptions,
     started: Instant,
 ) -> Result<EhlRun> {
-    if problem.solver.cavitation == Cavitation::MassConserving {
+    if problem.solver.cavitation == Some(Cavitation::MassConserving) {
         return Err(CimtError::invalid(
             "solver.cavitation",
             "\"mass-conserving\"",
