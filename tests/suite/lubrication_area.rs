@@ -805,3 +805,69 @@ fn limited_couette_scheme_is_second_order_on_a_smooth_mass_conserving_film() {
         );
     }
 }
+
+/// The inexact solve an outer fixed point may ask for (`AreaSolver::set_inexact`: residual
+/// 1e-6, P to 1e-5 p_H) on a textured JFO strip whose film ruptures behind each trough
+/// (pitch-point line contact with sliding, a 0.6 µm sine of 100 µm along x, 129 x 4,
+/// Newtonian, limited Couette term): it takes fewer Newton iterations than the exact solve
+/// (measured 15 against 25) and its pressure is within 1e-4 of the peak pressure of the
+/// exact one (measured 1.6e-6); an exact solve started from it meets the exact cold
+/// solution to 1e-7 of the peak pressure (measured 8e-9) and 1e-6 in the film fraction (the
+/// film fraction's own tolerance; measured 2e-8).
+#[test]
+fn inexact_area_solve_is_close_and_an_exact_solve_from_it_is_exact() {
+    use cimt::lubrication::line::CouetteScheme;
+    let lc = pitch_point_line();
+    let c = AreaContact::strip(&lc, 40e-6);
+    let s = AreaSolverSettings {
+        nx: 129,
+        ny: 4,
+        rheology: Rheology::Newtonian,
+        couette: CouetteScheme::Limited,
+        cavitation: Cavitation::MassConserving,
+        ..Default::default()
+    };
+    let mut solver = AreaSolver::new(&c, &s).unwrap();
+    let x = solver.x();
+    let ny = solver.y().len();
+    let texture: Vec<f64> = (0..x.len() * ny)
+        .map(|k| 0.6e-6 * (2.0 * std::f64::consts::PI * x[k % x.len()] / 100e-6).sin())
+        .collect();
+    let problem = AreaProblem {
+        contact: c.clone(),
+        texture,
+        temperature_rise: Vec::new(),
+        squeeze: None,
+    };
+    let exact = solver.solve(&problem, None).unwrap();
+    assert!(exact.converged());
+    let theta_min = exact.film_fraction.iter().cloned().fold(1.0f64, f64::min);
+    assert!(theta_min < 0.9, "no rupture: min theta {theta_min}");
+    let mut fresh = AreaSolver::new(&c, &s).unwrap();
+    fresh.set_inexact(true);
+    let loose = fresh.solve(&problem, None).unwrap();
+    assert!(loose.converged());
+    let peak = exact.pressure.iter().cloned().fold(0.0f64, f64::max);
+    let gap = |a: &[f64], b: &[f64]| {
+        a.iter()
+            .zip(b)
+            .fold(0.0f64, |m, (u, v)| m.max((u - v).abs()))
+    };
+    let d_loose = gap(&loose.pressure, &exact.pressure) / peak;
+    eprintln!(
+        "Newton iterations: exact {}, inexact {}; inexact pressure off by {d_loose:.2e} of the peak",
+        exact.iterations, loose.iterations
+    );
+    assert!(loose.iterations < exact.iterations);
+    assert!(d_loose < 1e-4, "inexact pressure off by {d_loose:.2e}");
+    fresh.set_inexact(false);
+    let again = fresh.solve(&problem, Some(&loose)).unwrap();
+    assert!(again.converged());
+    let d_again = gap(&again.pressure, &exact.pressure) / peak;
+    let d_theta = gap(&again.film_fraction, &exact.film_fraction);
+    eprintln!(
+        "exact from inexact: pressure {d_again:.2e} of the peak, film fraction {d_theta:.2e}"
+    );
+    assert!(d_again < 1e-7, "pressure off by {d_again:.2e}");
+    assert!(d_theta < 1e-6, "film fraction off by {d_theta:.2e}");
+}

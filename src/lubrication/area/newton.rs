@@ -2,6 +2,7 @@
 //! the backtracking line search and, under JFO cavitation, the bounded non-monotone watchdog.
 
 use super::model::{Evaluation, Model};
+use super::solver::{INEXACT_RESIDUAL, INEXACT_TOLERANCE};
 use super::{AreaPreconditioner, AreaProblem, AreaSolver, AreaSolverSettings, Cavitation};
 use crate::error::Result;
 use crate::lubrication::line::SolveStatus;
@@ -9,6 +10,15 @@ use crate::lubrication::line::SolveStatus;
 /// Residual target of a transient (squeeze) step: its mass balance against the previous step
 /// holds to about the residual, and the window's per-step check asks for 1e-9.
 pub(super) const TRANSIENT_RESIDUAL: f64 = 1e-12;
+/// Convergence of the film fraction of the ruptured nodes under JFO (the update of `theta`
+/// between Newton iterations, with the same contraction estimate as the pressure's). Looser
+/// than the pressure's tolerance because the discrete equations determine `theta` less
+/// sharply there: a ruptured zone's film mass is flat along x, so the limited Couette term's
+/// differences sit inside its flat ramp, where the rows are quadratic in them and Newton only
+/// halves `theta`'s error per iteration while the residual falls fourfold and then reaches
+/// its round-off floor (the dimpled gear strip at B, 256 x 32: `theta` updates of 1e-4 at
+/// residuals of 1e-9, and 46 % of the Newton iterations spent below 1e-9).
+pub(super) const FILM_FRACTION_TOLERANCE: f64 = 1e-6;
 /// Non-monotone (watchdog) full steps a JFO solve may take when its line search fails.
 pub(super) const JFO_WATCHDOG: usize = 8;
 /// Largest growth of the merit a watchdog step may cause.
@@ -50,7 +60,7 @@ impl AreaSolver {
         let merit = |f: &[f64]| f.iter().map(|v| v * v).sum::<f64>().sqrt();
         let mut fnorm = norm(&f);
         let mut fmerit = merit(&f);
-        let mut update = f64::INFINITY;
+        let (mut update, mut theta_update) = (f64::INFINITY, 0.0f64);
         let mut status = SolveStatus::MaxIterations;
         let (mut iterations, mut krylov, mut factorizations) = (0, 0, 0);
         for _ in 0..settings.max_iterations {
@@ -165,7 +175,16 @@ impl AreaSolver {
             }
             let accepted = chosen.is_some();
             if let Some((pt, h0t, evt)) = chosen {
-                update = (0..n).fold(0.0f64, |a, k| a.max((pt[k] - p[k]).abs()));
+                // The pressure's update (nodes pressurized before or after the step) and the
+                // film fraction's (nodes ruptured on both sides of it).
+                (update, theta_update) = (0..n).fold((0.0f64, 0.0f64), |(u, v), k| {
+                    let d = (pt[k] - p[k]).abs();
+                    if pt[k] < 0.0 && p[k] < 0.0 {
+                        (u, v.max(d))
+                    } else {
+                        (u.max(d), v)
+                    }
+                });
                 p = pt;
                 h0 = h0t;
                 ev = evt;
@@ -190,17 +209,31 @@ impl AreaSolver {
             // next update 1.5e-9), so the step that would only confirm it is saved. A slowly
             // contracting residual (ratio >= 1/2) falls back to the update itself.
             let ratio = fnorm / fnorm_before;
-            let error = if ratio < 0.5 {
-                update * ratio / (1.0 - ratio)
-            } else {
-                update
+            let extrapolated = |u: f64| {
+                if ratio < 0.5 {
+                    u * ratio / (1.0 - ratio)
+                } else {
+                    u
+                }
             };
-            let target = if problem.squeeze.is_some() {
-                TRANSIENT_RESIDUAL.min(self.residual_target)
+            let (error, theta_error) = (extrapolated(update), extrapolated(theta_update));
+            let (target, tolerance) = if problem.squeeze.is_some() {
+                (
+                    TRANSIENT_RESIDUAL.min(self.residual_target),
+                    settings.tolerance,
+                )
+            } else if self.inexact {
+                (
+                    INEXACT_RESIDUAL.max(self.residual_target),
+                    INEXACT_TOLERANCE.max(settings.tolerance),
+                )
             } else {
-                self.residual_target
+                (self.residual_target, settings.tolerance)
             };
-            if error < settings.tolerance && fnorm < target {
+            if fnorm < target
+                && error < tolerance
+                && theta_error < FILM_FRACTION_TOLERANCE.max(tolerance)
+            {
                 status = SolveStatus::Converged;
                 break;
             }

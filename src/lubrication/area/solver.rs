@@ -37,7 +37,15 @@ pub struct AreaSolver {
     /// tolerance: [`NEWTON_RESIDUAL`] on the grid the caller asked for, looser on the grids
     /// of the grid sequencing, whose solutions only start the next finer grid.
     pub(super) residual_target: f64,
+    /// Solve loosely (`INEXACT_RESIDUAL`, `INEXACT_TOLERANCE`): set by an outer fixed
+    /// point (the thermal coupling) while its own residual is far from its tolerance.
+    pub(super) inexact: bool,
 }
+
+/// Residual target of an inexact solve (see [`AreaSolver::set_inexact`]).
+pub(super) const INEXACT_RESIDUAL: f64 = 1e-6;
+/// Error tolerance of P (units of p_H) of an inexact solve.
+pub(super) const INEXACT_TOLERANCE: f64 = 1e-5;
 
 /// Max-norm Newton residual (scaled rows) a solve must reach to count as converged.
 pub(super) const NEWTON_RESIDUAL: f64 = 1e-8;
@@ -91,7 +99,17 @@ impl AreaSolver {
             coarse_iterations: 0,
             coarse: None,
             residual_target: NEWTON_RESIDUAL,
+            inexact: false,
         })
+    }
+
+    /// Makes the following solves inexact (`true`: scaled residual 1e-6, P error 1e-5 of
+    /// p_H) or exact again (`false`, the default). For an outer
+    /// fixed point whose early iterates only need the film to a few digits: the thermal
+    /// coupling solves loosely while its temperature residual is far above its tolerance,
+    /// and always ends on an exact solve. Transient (squeeze) steps ignore it.
+    pub fn set_inexact(&mut self, inexact: bool) {
+        self.inexact = inexact;
     }
 
     /// The preconditioner the next Newton step uses: the setting, or the sparse LU after a
