@@ -14,7 +14,8 @@ mkdir -p "$OUT"
 $CIMT sweep problems/sweeps/table3-damping.toml -o "$OUT/table3" --quiet || true
 $CIMT sweep problems/sweeps/fig13-rq-torque.toml -o "$OUT/fig13" --quiet || true
 $CIMT sweep problems/sweeps/fig12-wavelength.toml -o "$OUT/fig12" --quiet || true
-# The shipped plans (on 2 cores, 2026-12-20: paper-question 12 min, paper-dimples 15 min).
+# The shipped plans (on 2 cores, 2026-12-20: paper-question 12 min, paper-dimples 15 min;
+# paper-dimples 23 min on 2026-12-24 with mass-conserving cavitation, the strip default for dimples).
 $CIMT optimize problems/plans/paper-question.toml -o "$OUT/paper-question" --no-progress || true
 $CIMT optimize problems/plans/paper-dimples.toml -o "$OUT/paper-dimples" --no-progress || true
 python3 examples/paper_comparison.py "$OUT" docs/paper-comparison.md
