@@ -9,7 +9,7 @@ use super::thermal::{
     ThermalSettings, couple_temperature, film_temperature_target, flash_temperature,
 };
 use crate::error::Result;
-use std::cell::{Cell, RefCell};
+use std::cell::Cell;
 
 /// The thermal coupling solves the film inexactly while its temperature residual exceeds this
 /// multiple of its tolerance (see [`solve_thermal_area`]).
@@ -95,17 +95,14 @@ pub fn solve_thermal_area(
     // Inexact coupling: while the temperature residual of the last iteration is above
     // INEXACT_THERMAL_FACTOR times the tolerance, the EHL solve stops at a loose residual
     // (`AreaSolver::set_inexact`); the coupling only ends on an exact solve.
-    let last_change = Cell::new(f64::INFINITY);
-    let last_rise = RefCell::new(Vec::new());
     let loose = Cell::new(false);
     let out = couple_temperature(
         thermal,
         initial,
         warm.cloned(),
-        |rise, w| {
-            loose.set(last_change.get() > INEXACT_THERMAL_FACTOR * thermal.tolerance);
+        |rise, w, last_residual| {
+            loose.set(last_residual > INEXACT_THERMAL_FACTOR * thermal.tolerance);
             solver.set_inexact(loose.get());
-            *last_rise.borrow_mut() = rise.to_vec();
             prob.temperature_rise = rise.to_vec();
             let r = solver.solve(&prob, w);
             solver.set_inexact(false);
@@ -123,11 +120,6 @@ pub fn solve_thermal_area(
                 u_s,
                 c.lubricant.conductivity,
             );
-            let change = target
-                .iter()
-                .zip(last_rise.borrow().iter())
-                .fold(0.0f64, |a, (g, t)| a.max((g - t).abs()));
-            last_change.set(change);
             Ok((surface, target))
         },
         |s| s.converged() && !loose.get(),

@@ -286,7 +286,7 @@ pub fn solve_thermal_line_with<D: LineDeformation>(
         thermal,
         initial,
         start.cloned(),
-        |rise, warm| {
+        |rise, warm, _| {
             prob.temperature_rise = rise.to_vec();
             line::solve(&prob, settings, deformation, warm)
         },
@@ -369,7 +369,8 @@ pub struct Coupled<S> {
 pub const RESIDUAL_GROWTH_LIMIT: f64 = 2.0;
 
 /// The flash-temperature fixed point shared by the line and area models: solve with the
-/// current rise (`solve(rise, warm)`), evaluate the surface rise and the film rise it implies
+/// current rise (`solve(rise, warm, last_residual)`, the last iteration's residual in K,
+/// infinite before the first, so a solve may be looser far from the fixed point), evaluate the surface rise and the film rise it implies
 /// (`heat(solution) -> (surface, target)`), and update the rise until the fixed-point
 /// residual `max |target - rise|` is below `thermal.tolerance` K (and the solve converged).
 ///
@@ -392,7 +393,7 @@ pub fn couple_temperature<S>(
     thermal: &ThermalSettings,
     mut rise: Vec<f64>,
     start: Option<S>,
-    mut solve: impl FnMut(&[f64], Option<&S>) -> Result<S>,
+    mut solve: impl FnMut(&[f64], Option<&S>, f64) -> Result<S>,
     mut heat: impl FnMut(&S) -> Result<(Vec<f64>, Vec<f64>)>,
     converged: impl Fn(&S) -> bool,
 ) -> Result<Coupled<S>> {
@@ -405,13 +406,15 @@ pub fn couple_temperature<S>(
     let mut beta = thermal.relaxation;
     // (residual max-norm, iterate, residual) of the best iterate so far.
     let mut best: Option<(f64, Vec<f64>, Vec<f64>)> = None;
+    let mut last_residual = f64::INFINITY;
     loop {
-        let sol = solve(&rise, warm.as_ref())?;
+        let sol = solve(&rise, warm.as_ref(), last_residual)?;
         iterations += 1;
         let (surface, target) = heat(&sol)?;
         let f: Vec<f64> = target.iter().zip(&rise).map(|(g, t)| g - t).collect();
         let r = f.iter().fold(0.0, |a: f64, v| a.max(v.abs()));
         history.push(r);
+        last_residual = r;
         let ok = r < thermal.tolerance && converged(&sol);
         if ok || iterations >= thermal.max_iterations || !r.is_finite() {
             return Ok(Coupled {
@@ -472,7 +475,7 @@ mod tests {
             &ts,
             vec![0.0; n],
             None,
-            |rise, _| Ok(rise.to_vec()),
+            |rise, _, _| Ok(rise.to_vec()),
             |x: &Vec<f64>| {
                 let t = map(x);
                 Ok((t.clone(), t))

@@ -74,8 +74,6 @@ struct Pass {
     window: WindowResult,
     surface: Vec<f64>,
     target: Vec<f64>,
-    /// The rise the window was solved with, K.
-    rise: Vec<f64>,
     /// Marched from the steady start, or resumed from a state within
     /// [`RESUME_RISE_CHANGE`] of its rise: may be the coupling's answer.
     fresh: bool,
@@ -111,16 +109,9 @@ pub fn solve_thermal_window<D: LineDeformation>(
         thermal,
         initial,
         None::<Pass>,
-        |rise, previous| {
+        |rise, previous, last_residual| {
             let start_from = previous.map(|p| &p.window.initial).or(first_warm.as_ref());
-            let near = previous.is_some_and(|p| {
-                let r = p
-                    .target
-                    .iter()
-                    .zip(&p.rise)
-                    .fold(0.0, |a: f64, (g, t)| a.max((g - t).abs()));
-                r < NEAR_FIXED_POINT * thermal.tolerance
-            });
+            let near = previous.is_some() && last_residual < NEAR_FIXED_POINT * thermal.tolerance;
             let kept = previous.and_then(|p| p.window.resume_state.as_ref());
             let change = kept.map_or(f64::INFINITY, |m| rise_change(&m.temperature_rise, rise));
             let resume = kept.filter(|_| !near || change <= RESUME_RISE_CHANGE);
@@ -183,7 +174,6 @@ pub fn solve_thermal_window<D: LineDeformation>(
                 window: w,
                 surface,
                 target,
-                rise: rise.to_vec(),
                 fresh,
             })
         },

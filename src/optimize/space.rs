@@ -235,8 +235,6 @@ impl DesignSpace {
     /// grooves across the rolling direction and a smooth flank do not.
     pub fn varies_across_face(&self, pattern: &str) -> bool {
         match pattern {
-            "dimples" | "elliptic-dimples" | "chevrons" | "fractal-wm" | "self-affine"
-            | "sierpinski" | "mourier-dimple" => true,
             "grooves" => {
                 let angle_variable = self.variables.iter().any(|v| v.name == "texture.angle_deg");
                 let fixed_angle = self
@@ -246,7 +244,7 @@ impl DesignSpace {
                     .and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)));
                 angle_variable || fixed_angle.is_some_and(|a| a != 0.0)
             }
-            _ => false,
+            other => crate::texture::pattern_is_two_dimensional(other),
         }
     }
 

@@ -162,6 +162,23 @@ fn scale_to_rq(h: &mut [f64], rq: f64) -> Result<()> {
     Ok(())
 }
 
+/// True for the pattern names (`pattern = "..."`) that vary across the face whatever their
+/// parameters: `dimples`, `elliptic-dimples`, `chevrons`, `fractal-wm`, `self-affine`,
+/// `sierpinski`, `mourier-dimple`. Grooves do when inclined (their angle decides, see
+/// [`TextureSpec::varies_across_face`]); the profiles and `smooth` never do.
+pub fn pattern_is_two_dimensional(name: &str) -> bool {
+    matches!(
+        name,
+        "dimples"
+            | "elliptic-dimples"
+            | "chevrons"
+            | "fractal-wm"
+            | "self-affine"
+            | "sierpinski"
+            | "mourier-dimple"
+    )
+}
+
 impl TextureSpec {
     /// The period of the texture profile along x (the rolling direction), m: the wavelength
     /// of the paper's Cases 1–3 (for Case 1 the correlation wavelength) and the groove pitch;
@@ -186,15 +203,8 @@ impl TextureSpec {
     /// ([`crate::problem::SolverSection::cavitation_for`]).
     pub fn varies_across_face(&self) -> bool {
         match self {
-            TextureSpec::Dimples { .. }
-            | TextureSpec::EllipticDimples { .. }
-            | TextureSpec::Chevrons { .. }
-            | TextureSpec::FractalWm { .. }
-            | TextureSpec::SelfAffine { .. }
-            | TextureSpec::Sierpinski { .. }
-            | TextureSpec::MourierDimple { .. } => true,
             TextureSpec::Grooves { angle_deg, .. } => *angle_deg != 0.0,
-            _ => false,
+            other => pattern_is_two_dimensional(other.name()),
         }
     }
 

@@ -19,7 +19,10 @@ mod spec;
 pub mod stats;
 mod surface;
 
-pub use generate::{HeightScale, MAX_POINTS, MapGrid, WM_DEFAULT_GAMMA, WM_DEFAULT_RIDGES};
+pub use generate::{
+    HeightScale, MAX_POINTS, MapGrid, WM_DEFAULT_GAMMA, WM_DEFAULT_RIDGES,
+    pattern_is_two_dimensional,
+};
 pub use parametric::{dimple_lattice_spacing, max_dimple_density};
 pub use profiles::random_correlation_length;
 pub use spec::{DimpleProfile, Layout, TextureSpec};
