@@ -6,7 +6,7 @@
 
 use super::area::{AreaProblem, AreaSolution, AreaSolver};
 use super::thermal::{
-    ThermalSettings, couple_temperature, film_temperature_target, flash_temperature,
+    SolveQuality, ThermalSettings, couple_temperature, film_temperature_target, flash_temperature,
 };
 use crate::error::Result;
 use std::cell::Cell;
@@ -122,7 +122,11 @@ pub fn solve_thermal_area(
             );
             Ok((surface, target))
         },
-        |s| s.converged() && !loose.get(),
+        |s| match (s.converged(), loose.get()) {
+            (false, _) => SolveQuality::Failed,
+            (true, true) => SolveQuality::Inexact,
+            (true, false) => SolveQuality::Exact,
+        },
     )?;
     let max_rise = out.surface.iter().cloned().fold(0.0, f64::max);
     Ok(ThermalAreaSolution {

@@ -305,7 +305,13 @@ pub fn solve_thermal_line_with<D: LineDeformation>(
             );
             Ok((surface, target))
         },
-        |sol| sol.converged(),
+        |sol| {
+            if sol.converged() {
+                SolveQuality::Exact
+            } else {
+                SolveQuality::Failed
+            }
+        },
     )?;
     let max_rise = out.surface.iter().cloned().fold(0.0, f64::max);
     Ok(ThermalLineSolution {
@@ -343,6 +349,19 @@ pub fn film_temperature_target(
         .collect()
 }
 
+/// How one EHL solve inside [`couple_temperature`] ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SolveQuality {
+    /// The solve missed its own tolerance (for example its Newton limit): the heat it implies
+    /// is not an evaluation of the temperature map, so the iterate is never kept as the best
+    /// one and the coupling steps back from the best iterate instead.
+    Failed,
+    /// The solve met a loose tolerance: it steers the temperature but cannot end the coupling.
+    Inexact,
+    /// The solve met its final tolerance.
+    Exact,
+}
+
 /// The outcome of [`couple_temperature`].
 #[derive(Debug, Clone)]
 pub struct Coupled<S> {
@@ -356,7 +375,7 @@ pub struct Coupled<S> {
     pub iterations: usize,
     /// Fixed-point residual `max |target - rise|` of the last solution, K.
     pub last_change: f64,
-    /// The residual met `thermal.tolerance` and the last solve converged.
+    /// The residual met `thermal.tolerance` and the last solve was [`SolveQuality::Exact`].
     pub converged: bool,
     /// The residual `max |target - rise|` of every iteration, K.
     pub history: Vec<f64>,
@@ -368,34 +387,49 @@ pub struct Coupled<S> {
 /// a factor 2 lets the secant steps through and stops a divergence within one step.
 pub const RESIDUAL_GROWTH_LIMIT: f64 = 2.0;
 
+/// The best iterate of [`couple_temperature`] so far: its residual max-norm, iterate,
+/// residual and solution.
+struct Best<S> {
+    norm: f64,
+    rise: Vec<f64>,
+    residual: Vec<f64>,
+    solution: S,
+}
+
 /// The flash-temperature fixed point shared by the line and area models: solve with the
 /// current rise (`solve(rise, warm, last_residual)`, the last iteration's residual in K,
 /// infinite before the first, so a solve may be looser far from the fixed point), evaluate the surface rise and the film rise it implies
 /// (`heat(solution) -> (surface, target)`), and update the rise until the fixed-point
-/// residual `max |target - rise|` is below `thermal.tolerance` K (and the solve converged).
+/// residual `max |target - rise|` is below `thermal.tolerance` K and the solve was
+/// [`SolveQuality::Exact`] (`quality(solution)`).
 ///
 /// The update is Anderson acceleration of depth `thermal.anderson_depth` (Walker & Ni 2011,
 /// see [`anderson`]) with mixing `thermal.relaxation`; depth 0 is the damped iteration
 /// `rise + relaxation (target - rise)`. Safeguard: when the residual grows beyond
-/// [`RESIDUAL_GROWTH_LIMIT`] times the best one, the history is dropped, the mixing halved
-/// (down to 1/16 of the setting; it doubles back after each decreasing step) and the next
-/// iterate is a damped step from the best iterate. Rises never go below `min(0, target)`.
-/// The returned solution is the one solved with the returned `rise` (no extra solve).
+/// [`RESIDUAL_GROWTH_LIMIT`] times the best one, or the solve [`SolveQuality::Failed`], the
+/// history is dropped, the mixing halved (down to 1/16 of the setting; it doubles back after
+/// each decreasing step) and the next iterate is a damped step from the best iterate, solved
+/// from the best iterate's solution. A failed solve is never the best iterate. After a restart
+/// at the floor mixing another one would repeat it exactly: a grown iterate then becomes the
+/// new base (the coupling goes on from it), and a failed one ends the coupling unconverged. Rises never go below `min(0, target)`. The returned solution is the one solved
+/// with the returned `rise` (no extra solve).
 ///
 /// The map is smooth (no noise floor from the EHL solve tolerance down to 1e-6 K on a line
 /// contact, 1e-4 K on the strip) but strongly nonlinear from a cold start (cold oil: a first
-/// target of 500-600 K) and oscillating (an undamped 2-cycle). The former damping alone, with
+/// target of 500-2,000 K) and oscillating (an undamped 2-cycle). The former damping alone, with
 /// its relaxation halved at every growth of the max-norm change and never restored and the
 /// tolerance checked on the relaxed step, stalled: the 256 x 32 dimpled strip at position B
 /// ended at a 35 K residual after 60 iterations (reported as a 0.66 K change); accelerated it
-/// converges in 15.
-pub fn couple_temperature<S>(
+/// converges in 15. Before failed solves were excluded, one position of a dimpled gear strip
+/// (both flanks, 256 x 32) kept a Newton-limited solve's 158 K as its best, restarted from it
+/// 57 times at the floor mixing with the same 361 K result, and failed the coupled run.
+pub fn couple_temperature<S: Clone>(
     thermal: &ThermalSettings,
     mut rise: Vec<f64>,
     start: Option<S>,
     mut solve: impl FnMut(&[f64], Option<&S>, f64) -> Result<S>,
     mut heat: impl FnMut(&S) -> Result<(Vec<f64>, Vec<f64>)>,
-    converged: impl Fn(&S) -> bool,
+    quality: impl Fn(&S) -> SolveQuality,
 ) -> Result<Coupled<S>> {
     thermal.validate()?;
     let mut warm = start;
@@ -404,9 +438,11 @@ pub fn couple_temperature<S>(
     let mut accel = anderson::Anderson::new(thermal.anderson_depth);
     let floor = thermal.relaxation / 16.0;
     let mut beta = thermal.relaxation;
-    // (residual max-norm, iterate, residual) of the best iterate so far.
-    let mut best: Option<(f64, Vec<f64>, Vec<f64>)> = None;
+    let mut best: Option<Best<S>> = None;
     let mut last_residual = f64::INFINITY;
+    // The current iterate is a restart from the best one at the floor mixing: another restart
+    // would repeat it exactly.
+    let mut floor_restart = false;
     loop {
         let sol = solve(&rise, warm.as_ref(), last_residual)?;
         iterations += 1;
@@ -415,8 +451,14 @@ pub fn couple_temperature<S>(
         let r = f.iter().fold(0.0, |a: f64, v| a.max(v.abs()));
         history.push(r);
         last_residual = r;
-        let ok = r < thermal.tolerance && converged(&sol);
-        if ok || iterations >= thermal.max_iterations || !r.is_finite() {
+        let q = quality(&sol);
+        let ok = r < thermal.tolerance && q == SolveQuality::Exact;
+        let failed = q == SolveQuality::Failed;
+        let setback = best
+            .as_ref()
+            .is_some_and(|b| failed || r > RESIDUAL_GROWTH_LIMIT * b.norm);
+        let stuck = setback && failed && floor_restart;
+        if ok || stuck || iterations >= thermal.max_iterations || !r.is_finite() {
             return Ok(Coupled {
                 solution: sol,
                 surface,
@@ -428,19 +470,36 @@ pub fn couple_temperature<S>(
             });
         }
         let next = match best.as_ref() {
-            Some((rb, xb, fb)) if r > RESIDUAL_GROWTH_LIMIT * rb => {
+            Some(b) if setback && !floor_restart => {
                 beta = (0.5 * beta).max(floor);
-                accel.restart(Some((xb, fb)));
-                xb.iter().zip(fb).map(|(x, f)| x + beta * f).collect()
+                floor_restart = beta <= floor;
+                accel.restart(Some((&b.rise, &b.residual)));
+                warm = Some(b.solution.clone());
+                b.rise
+                    .iter()
+                    .zip(&b.residual)
+                    .map(|(x, f)| x + beta * f)
+                    .collect()
             }
             _ => {
-                if best.as_ref().is_some_and(|b| r < b.0) {
+                floor_restart = false;
+                if setback {
+                    // A grown iterate after a restart at the floor mixing becomes the base.
+                    accel.restart(None);
+                    best = None;
+                } else if best.as_ref().is_some_and(|b| r < b.norm) {
                     beta = (2.0 * beta).min(thermal.relaxation);
                 }
                 let step = accel.step(&rise, &f, beta);
-                if best.as_ref().is_none_or(|b| r < b.0) {
-                    best = Some((r, rise, f));
+                if !failed && best.as_ref().is_none_or(|b| r < b.norm) {
+                    best = Some(Best {
+                        norm: r,
+                        rise,
+                        residual: f,
+                        solution: sol.clone(),
+                    });
                 }
+                warm = Some(sol);
                 step
             }
         };
@@ -449,7 +508,6 @@ pub fn couple_temperature<S>(
             .zip(&target)
             .map(|(t, g)| t.max(g.min(0.0)))
             .collect();
-        warm = Some(sol);
     }
 }
 
@@ -463,6 +521,16 @@ mod tests {
         n: usize,
         depth: usize,
         map: impl Fn(&[f64]) -> Vec<f64>,
+    ) -> Coupled<Vec<f64>> {
+        run_synthetic_with(n, depth, map, |_| SolveQuality::Exact)
+    }
+
+    /// [`run_synthetic`] with the quality of each "solve" given by `quality(rise)`.
+    fn run_synthetic_with(
+        n: usize,
+        depth: usize,
+        map: impl Fn(&[f64]) -> Vec<f64>,
+        quality: impl Fn(&[f64]) -> SolveQuality,
     ) -> Coupled<Vec<f64>> {
         let ts = ThermalSettings {
             max_iterations: 60,
@@ -480,9 +548,68 @@ mod tests {
                 let t = map(x);
                 Ok((t.clone(), t))
             },
-            |_| true,
+            |x: &Vec<f64>| quality(x),
         )
         .unwrap()
+    }
+
+    /// The linear map `target = 600 - 2 rise` (fixed point 200 K) whose "solve" fails above
+    /// 300 K with a garbage heat `target = rise - 20` (a small 20 K residual, like a
+    /// Newton-limited EHL solve). The first step (0.7 x 600 = 420 K) fails. Were the failed
+    /// iterate kept as the best one, every valid iterate below 300 K (residual > 40 K) would
+    /// count as a growth and restart from 420 K, creeping down by the halved mixing times
+    /// 20 K per step, and 60 iterations would not reach 300 K. With failed solves excluded,
+    /// the restart from 0 K lands at 210 K, and the Anderson secant of a linear map gives the
+    /// fixed point at once: converged to 1e-6 K in at most 6 iterations (measured 4), at
+    /// 200 K within 1e-5 K.
+    #[test]
+    fn a_failed_solve_is_never_the_base_of_the_temperature_iteration() {
+        let out = run_synthetic_with(
+            1,
+            4,
+            |x| {
+                if x[0] > 300.0 {
+                    vec![x[0] - 20.0]
+                } else {
+                    vec![600.0 - 2.0 * x[0]]
+                }
+            },
+            |x| {
+                if x[0] > 300.0 {
+                    SolveQuality::Failed
+                } else {
+                    SolveQuality::Exact
+                }
+            },
+        );
+        eprintln!("{} iterations, history {:?}", out.iterations, out.history);
+        assert!(out.converged, "{:?}", out.history);
+        assert!(out.iterations <= 6, "{} iterations", out.iterations);
+        assert!((out.rise[0] - 200.0).abs() < 1e-5, "{:?}", out.rise);
+    }
+
+    /// When every solve but the first fails, the restarts from the one valid iterate halve the
+    /// mixing 0.7 down to its floor 0.7/16 (420, 210, 105, 52.5 and 26.25 K: 5 failed
+    /// solves), and the coupling then ends unconverged after exactly 6 iterations instead of
+    /// repeating the same failed solve to the iteration limit of 60.
+    #[test]
+    fn the_temperature_iteration_stops_when_restarts_cannot_change_the_iterate() {
+        let out = run_synthetic_with(
+            1,
+            4,
+            |x| vec![600.0 - 2.0 * x[0]],
+            |x| {
+                if x[0] > 0.0 {
+                    SolveQuality::Failed
+                } else {
+                    SolveQuality::Exact
+                }
+            },
+        );
+        eprintln!("{} iterations, history {:?}", out.iterations, out.history);
+        assert!(!out.converged);
+        assert_eq!(out.iterations, 6, "{:?}", out.history);
+        assert!((out.rise[0] - 26.25).abs() < 1e-9, "{:?}", out.rise);
     }
 
     /// The coupling on a synthetic linear map `target = A rise + b` (2 nodes, "solution" = the

@@ -16,7 +16,7 @@
 use super::deformation::LineDeformation;
 use super::line::{LineContact, LineSolution, LineSolverSettings};
 use super::thermal::{
-    ThermalSettings, couple_temperature, film_temperature_target, flash_temperature,
+    SolveQuality, ThermalSettings, couple_temperature, film_temperature_target, flash_temperature,
     frictional_heat_flux,
 };
 use super::transient::{
@@ -178,7 +178,15 @@ pub fn solve_thermal_window<D: LineDeformation>(
             })
         },
         |p| Ok((p.surface.clone(), p.target.clone())),
-        |p| p.window.converged_all && p.fresh,
+        // A window whose steps did not all converge still averages the heat of its steps: an
+        // evaluation of the map, not a failure, but not a final one.
+        |p| {
+            if p.window.converged_all && p.fresh {
+                SolveQuality::Exact
+            } else {
+                SolveQuality::Inexact
+            }
+        },
     )?;
     let max_rise = out.surface.iter().cloned().fold(0.0, f64::max);
     Ok(ThermalWindowSolution {
