@@ -9,7 +9,7 @@ use crate::error::{CimtError, Result};
 use crate::lubrication::area::{
     AreaContact, AreaProblem, AreaSolution, AreaSolver, AreaSolverSettings, Cavitation,
 };
-use crate::lubrication::area_thermal::solve_thermal_area;
+use crate::lubrication::area_thermal::{solve_thermal_area, solve_thermal_area_cold};
 use crate::lubrication::area_transient::amplitude_ramp;
 use crate::lubrication::thermal::{SolidThermal, ThermalSettings};
 use crate::lubrication::{CouetteScheme, Lubricant};
@@ -325,10 +325,15 @@ impl StripTehl {
             texture,
             ..AreaProblem::smooth(contact)
         };
+        let thermal = !self.options.isothermal;
+        if thermal && warm.is_none() {
+            let (t, ramp_steps) = solve_thermal_area_cold(&mut solver, &problem, &self.thermal())?;
+            return Ok(TehlSolve::thermal(t, ramp_steps, b_grid, false));
+        }
         let mut ramp_steps = None;
         let start = match warm {
             Some(w) => {
-                if !self.options.isothermal {
+                if thermal {
                     problem.temperature_rise = w.temperature_rise.clone();
                 }
                 Some(w.solution.clone())

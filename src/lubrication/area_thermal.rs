@@ -5,6 +5,7 @@
 //! the shared fixed point [`couple_temperature`].
 
 use super::area::{AreaProblem, AreaSolution, AreaSolver};
+use super::area_transient::amplitude_ramp;
 use super::thermal::{
     SolveQuality, ThermalSettings, couple_temperature, film_temperature_target, flash_temperature,
 };
@@ -14,6 +15,10 @@ use std::cell::Cell;
 /// The thermal coupling solves the film inexactly while its temperature residual exceeds this
 /// multiple of its tolerance (see [`solve_thermal_area`]).
 pub const INEXACT_THERMAL_FACTOR: f64 = 10.0;
+
+/// Fewest x nodes of a level of the thermal start's grid sequence (see
+/// [`solve_thermal_area`]).
+pub const THERMAL_COARSEST_NX: usize = 64;
 
 /// A thermally coupled area solution.
 #[derive(Debug, Clone, PartialEq)]
@@ -76,6 +81,7 @@ pub fn area_flash_temperature(
 /// inexactly ([`AreaSolver::set_inexact`]): those iterates only steer the temperature, and
 /// the coupling ends only on an exact solve. On the dimpled gear strip at B (256 x 32, JFO)
 /// this takes 136 Newton iterations instead of 232 for the same result to 4e-8.
+/// A cold coupling without a warm start is better started by [`solve_thermal_area_cold`].
 pub fn solve_thermal_area(
     solver: &mut AreaSolver,
     problem: &AreaProblem,
@@ -138,4 +144,86 @@ pub fn solve_thermal_area(
         last_change: out.last_change,
         converged: out.converged,
     })
+}
+
+/// A cold thermal solve of `problem` (no warm start), by grid sequencing: when `problem`
+/// has no temperature rise and no squeeze term, the thermal problem is first solved on the
+/// next coarser grid ([`AreaSolver::coarser`], itself started the same way, down to
+/// [`THERMAL_COARSEST_NX`] nodes in x), and its temperature rise and solution, resampled onto
+/// this grid, start the fine coupling. A textured problem is brought to its full amplitude by
+/// [`amplitude_ramp`] on the coarsest level only; where no coarser level exists or its
+/// coupling fails, on this grid. Returns the solution and the ramp's amplitude steps (`None`
+/// for a smooth problem).
+///
+/// On the dimpled gear strip at B (256 x 32, JFO) the fine grid needs 10 coupling iterations
+/// instead of 15. The largest residual left by the resampling, about 100 K, is the mid-film
+/// shear heating inside the dimples, which the coarser grid samples differently.
+pub fn solve_thermal_area_cold(
+    solver: &mut AreaSolver,
+    problem: &AreaProblem,
+    thermal: &ThermalSettings,
+) -> Result<(ThermalAreaSolution, Option<usize>)> {
+    thermal.validate()?;
+    if let Some(start) = coarse_thermal_start(solver, problem, thermal)? {
+        let p = AreaProblem {
+            temperature_rise: start.rise,
+            ..problem.clone()
+        };
+        let t = solve_thermal_area(solver, &p, thermal, Some(&start.solution))?;
+        return Ok((t, start.ramp_steps));
+    }
+    let textured = problem.texture.iter().any(|&d| d != 0.0);
+    let (start, ramp_steps) = if textured {
+        let (sol, steps) = amplitude_ramp(solver, problem)?;
+        (sol.converged().then_some(sol), Some(steps))
+    } else {
+        (None, None)
+    };
+    let t = solve_thermal_area(solver, problem, thermal, start.as_ref())?;
+    Ok((t, ramp_steps))
+}
+
+/// A fine-grid start resampled from a coarser grid's converged thermal coupling.
+struct CoarseStart {
+    /// Film temperature rise, K per node of the fine grid.
+    rise: Vec<f64>,
+    /// Warm start on the fine grid ([`AreaSolver::warm_start_from`]).
+    solution: AreaSolution,
+    /// Amplitude steps of the coarsest level's ramp (`None`: smooth).
+    ramp_steps: Option<usize>,
+}
+
+/// The start of [`solve_thermal_area_cold`] from the next coarser grid: the temperature rise
+/// and solution of the coarse coupling resampled onto `solver`'s grid, and the ramp steps of
+/// the coarsest level. `None` when the problem is not cold, the grid cannot be coarsened or
+/// the coarse coupling did not converge.
+fn coarse_thermal_start(
+    solver: &AreaSolver,
+    problem: &AreaProblem,
+    thermal: &ThermalSettings,
+) -> Result<Option<CoarseStart>> {
+    if !problem.temperature_rise.is_empty() || problem.squeeze.is_some() {
+        return Ok(None);
+    }
+    let Some(mut coarse) = solver.coarser(&problem.contact)? else {
+        return Ok(None);
+    };
+    if coarse.x().len() < THERMAL_COARSEST_NX {
+        return Ok(None);
+    }
+    let cp = AreaProblem {
+        contact: problem.contact.clone(),
+        texture: coarse.resample_from(solver, &problem.texture),
+        temperature_rise: Vec::new(),
+        squeeze: None,
+    };
+    let (t, ramp_steps) = solve_thermal_area_cold(&mut coarse, &cp, thermal)?;
+    if !t.converged {
+        return Ok(None);
+    }
+    Ok(Some(CoarseStart {
+        rise: solver.resample_from(&coarse, &t.film_temperature_rise),
+        solution: solver.warm_start_from(&coarse, &t.area),
+        ramp_steps,
+    }))
 }

@@ -871,3 +871,102 @@ fn inexact_area_solve_is_close_and_an_exact_solve_from_it_is_exact() {
     assert!(d_again < 1e-7, "pressure off by {d_again:.2e}");
     assert!(d_theta < 1e-6, "film fraction off by {d_theta:.2e}");
 }
+
+/// The cold thermal start by grid sequencing (`solve_thermal_area_cold`: the coupling first
+/// converged on the next coarser grid, its temperature rise and film resampled onto this one)
+/// reaches the same thermal solution as the plain start (the amplitude ramp on this grid, then
+/// the coupling from zero rise) in fewer fine-grid coupling iterations: dimpled strip with
+/// mass-conserving cavitation, Ree–Eyring, 20 % slide-to-roll.
+#[test]
+fn sequenced_cold_thermal_start_reaches_the_plain_start_solution() {
+    use cimt::lubrication::area_thermal::{solve_thermal_area, solve_thermal_area_cold};
+    use cimt::lubrication::area_transient::amplitude_ramp;
+    use cimt::lubrication::line::CouetteScheme;
+    use cimt::lubrication::thermal::ThermalSettings;
+    let lc = LineContact {
+        u1: 2.18 * 1.1,
+        u2: 2.18 * 0.9,
+        ..pitch_point_line()
+    };
+    let c = AreaContact::strip(&lc, 40e-6);
+    let s = AreaSolverSettings {
+        nx: 129,
+        ny: 8,
+        rheology: Rheology::ReeEyring,
+        couette: CouetteScheme::Limited,
+        cavitation: Cavitation::MassConserving,
+        ..Default::default()
+    };
+    let ts = ThermalSettings {
+        tolerance: 0.05,
+        max_iterations: 60,
+        ..ThermalSettings::default()
+    };
+    let mut plain = AreaSolver::new(&c, &s).unwrap();
+    let (x, y) = (plain.x(), plain.y());
+    // Spherical-cap dimples, 30 um across and 0.5 um deep, one per 40 um strip row and every
+    // 80 um along x, the row centred on the strip.
+    let (radius, depth, pitch) = (15e-6, 0.5e-6, 80e-6);
+    let texture: Vec<f64> = (0..x.len() * y.len())
+        .map(|k| {
+            let xr = x[k % x.len()].rem_euclid(pitch) - 0.5 * pitch;
+            let r2 = (xr * xr + y[k / x.len()].powi(2)) / (radius * radius);
+            if r2 < 1.0 { depth * (1.0 - r2) } else { 0.0 }
+        })
+        .collect();
+    let problem = AreaProblem {
+        texture,
+        ..AreaProblem::smooth(c.clone())
+    };
+    let (ramped, _) = amplitude_ramp(&mut plain, &problem).unwrap();
+    assert!(ramped.converged());
+    let reference = solve_thermal_area(&mut plain, &problem, &ts, Some(&ramped)).unwrap();
+    let mut sequenced = AreaSolver::new(&c, &s).unwrap();
+    let (cold, ramp_steps) = solve_thermal_area_cold(&mut sequenced, &problem, &ts).unwrap();
+    assert!(reference.converged && cold.converged);
+    let rel = |a: f64, b: f64| (a / b - 1.0).abs();
+    let (mu_a, mu_b) = (
+        cold.area.friction_coefficient,
+        reference.area.friction_coefficient,
+    );
+    let theta_min = cold
+        .area
+        .film_fraction
+        .iter()
+        .cloned()
+        .fold(1.0f64, f64::min);
+    eprintln!(
+        "coupling iterations: plain {}, sequenced {} (coarse ramp {ramp_steps:?}); mu {mu_b:.6} \
+         vs {mu_a:.6}; h_c {:.4e} vs {:.4e} m; T_max {:.3} vs {:.3} K; min theta {theta_min:.3}",
+        reference.iterations,
+        cold.iterations,
+        reference.area.central_film,
+        cold.area.central_film,
+        reference.max_contact_temperature,
+        cold.max_contact_temperature
+    );
+    assert!(
+        theta_min < 0.99,
+        "the dimples cavitate: min theta {theta_min}"
+    );
+    assert!(
+        ramp_steps.is_some(),
+        "a textured cold start reports its ramp"
+    );
+    // Both couplings stop within 0.05 K of the fixed point: the solutions agree far closer
+    // than the 1e-3 held here.
+    assert!(rel(mu_a, mu_b) < 1e-3, "mu {mu_a} vs {mu_b}");
+    assert!(rel(cold.area.central_film, reference.area.central_film) < 1e-3);
+    assert!(
+        (cold.max_contact_temperature - reference.max_contact_temperature).abs() < 0.2,
+        "T_max {} vs {} K",
+        cold.max_contact_temperature,
+        reference.max_contact_temperature
+    );
+    assert!(
+        cold.iterations < reference.iterations,
+        "sequenced {} vs plain {} fine iterations",
+        cold.iterations,
+        reference.iterations
+    );
+}

@@ -5,7 +5,10 @@
 use super::grid::resample_field;
 use super::model::Model;
 use super::newton::NewtonOut;
-use super::{AreaProblem, AreaSolver, AreaSolverSettings, AreaSqueeze, COARSEST, Cavitation};
+use super::{
+    AreaContact, AreaProblem, AreaSolution, AreaSolver, AreaSolverSettings, AreaSqueeze, COARSEST,
+    Cavitation,
+};
 use crate::error::Result;
 use crate::lubrication::film_formulas::{hamrock_dowson_point_central, moes_line_central};
 use crate::lubrication::line::LineContact;
@@ -27,20 +30,8 @@ impl AreaSolver {
     ) -> Result<Option<(Vec<f64>, f64)>> {
         self.coarse_iterations = 0;
         let g = self.g;
-        // Every other node in x (and in a non-periodic y), half the rows of a periodic y:
-        // any grid size, the levels matched by position (bilinear resampling).
-        let nxc = (g.nx - 1) / 2 + 1;
-        if nxc < COARSEST {
+        let Some((nxc, nyc)) = self.coarser_shape() else {
             return Ok(None);
-        }
-        let nyc = if g.periodic_y {
-            if g.ny / 2 >= 4 { g.ny / 2 } else { g.ny }
-        } else {
-            let m = (g.ny - 1) / 2 + 1;
-            if m < COARSEST {
-                return Ok(None);
-            }
-            m
         };
         if self.coarse.is_none() {
             let settings = AreaSolverSettings {
@@ -79,6 +70,67 @@ impl AreaSolver {
         let pc: Vec<f64> = sol.pressure.iter().map(|p| p / self.g.p_h).collect();
         let p = resample_field(&pc, (nxc, nyc), (g.nx, g.ny), periodic);
         Ok(Some((p, sol.h0 / self.g.h_scale())))
+    }
+
+    /// Node counts `(nx, ny)` of the next coarser grid of the grid sequencing: every other
+    /// node in x (and in a non-periodic y), half the rows of a periodic y (kept below 8 rows),
+    /// any grid size, the levels matched by position; `None` below [`COARSEST`] nodes.
+    pub(super) fn coarser_shape(&self) -> Option<(usize, usize)> {
+        let g = self.g;
+        let nxc = (g.nx - 1) / 2 + 1;
+        if nxc < COARSEST {
+            return None;
+        }
+        let nyc = if g.periodic_y {
+            if g.ny / 2 >= 4 { g.ny / 2 } else { g.ny }
+        } else {
+            let m = (g.ny - 1) / 2 + 1;
+            if m < COARSEST {
+                return None;
+            }
+            m
+        };
+        Some((nxc, nyc))
+    }
+
+    /// A solver of `contact` on the next coarser grid of the grid sequencing (every other
+    /// node in x, as the cold start of the film solve uses; the same settings otherwise),
+    /// `None` when this grid cannot be coarsened: the levels of the thermal start
+    /// ([`crate::lubrication::area_thermal::solve_thermal_area_cold`]).
+    pub fn coarser(&self, contact: &AreaContact) -> Result<Option<AreaSolver>> {
+        let Some((nx, ny)) = self.coarser_shape() else {
+            return Ok(None);
+        };
+        let settings = AreaSolverSettings {
+            nx,
+            ny,
+            ..self.settings.clone()
+        };
+        AreaSolver::new(contact, &settings).map(Some)
+    }
+
+    /// A nodal field of `other`'s grid (row-major, x fastest; the same extent) resampled
+    /// bilinearly onto this solver's grid; empty stays empty.
+    pub fn resample_from(&self, other: &AreaSolver, field: &[f64]) -> Vec<f64> {
+        resample_field(
+            field,
+            (other.g.nx, other.g.ny),
+            (self.g.nx, self.g.ny),
+            self.g.periodic_y,
+        )
+    }
+
+    /// A warm start on this grid from a solution `sol` of the coarser solver `coarse`: its
+    /// pressure and film fraction resampled onto this grid and its `h0`. Only those fields
+    /// are meaningful (they are all a warm start reads); the others are the coarse ones.
+    pub fn warm_start_from(&self, coarse: &AreaSolver, sol: &AreaSolution) -> AreaSolution {
+        AreaSolution {
+            x: self.x(),
+            y: self.y(),
+            pressure: self.resample_from(coarse, &sol.pressure),
+            film_fraction: self.resample_from(coarse, &sol.film_fraction),
+            ..sol.clone()
+        }
     }
 
     /// JFO unknowns from a Reynolds-condition solution: `P` where it is pressurized, and in its

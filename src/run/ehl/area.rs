@@ -31,7 +31,7 @@ use crate::lubrication::area::{
     AreaContact, AreaGeometry, AreaPreconditioner, AreaProblem, AreaSolution, AreaSolver,
     AreaSolverSettings, Cavitation,
 };
-use crate::lubrication::area_thermal::solve_thermal_area;
+use crate::lubrication::area_thermal::solve_thermal_area_cold;
 use crate::lubrication::area_transient::{
     AreaWindow, AreaWindowResult, MovingMap, MovingMaps, amplitude_ramp, solve_area_window,
 };
@@ -427,6 +427,13 @@ fn steady_grid(
         texture,
         ..AreaProblem::smooth(case.contact.clone())
     };
+    let half_width = 0.0;
+    if let Some(ts) = &case.thermal {
+        // The cold thermal start ramps the amplitude itself (on its coarsest grid); a failed
+        // ramp shows as the coupling's own failure.
+        let (t, ramp_steps) = solve_thermal_area_cold(solver, &ap, ts)?;
+        return Ok((TehlSolve::thermal(t, ramp_steps, half_width, false), true));
+    }
     let (ramped, ramp_steps) = if case.textured {
         let (sol, steps) = amplitude_ramp(solver, &ap)?;
         (Some(sol), Some(steps))
@@ -434,22 +441,12 @@ fn steady_grid(
         (None, None)
     };
     let ramp_ok = ramped.as_ref().is_none_or(|s| s.converged());
-    let half_width = 0.0;
-    let solve = match &case.thermal {
-        Some(ts) => {
-            let start = ramped.as_ref().filter(|s| s.converged());
-            let t = solve_thermal_area(solver, &ap, ts, start)?;
-            TehlSolve::thermal(t, ramp_steps, half_width, false)
-        }
-        None => {
-            let sol = match ramped.filter(|s| s.converged()) {
-                Some(s) => s,
-                None => solver.solve(&ap, None)?,
-            };
-            let converged = sol.converged();
-            TehlSolve::isothermal(sol, converged, 0, ramp_steps, half_width, false)
-        }
+    let sol = match ramped.filter(|s| s.converged()) {
+        Some(s) => s,
+        None => solver.solve(&ap, None)?,
     };
+    let converged = sol.converged();
+    let solve = TehlSolve::isothermal(sol, converged, 0, ramp_steps, half_width, false);
     Ok((solve, ramp_ok))
 }
 
