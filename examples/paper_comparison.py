@@ -37,6 +37,26 @@ def verdict(ok):
 
 
 
+def landscape(history, design):
+    """For a plan over one variable: the best pattern's search evaluations in order of that
+    variable (the objective's landscape the search saw), infeasible ones marked."""
+    names = list((design.get("values") or {}).keys())
+    if len(names) != 1 or not os.path.exists(history):
+        return []
+    var = names[0]
+    pts = sorted(
+        (num(r, var), num(r, "objective"), r.get("feasible") == "true")
+        for r in rows(history)
+        if r.get("phase") == "search" and r.get("pattern") == design.get("pattern")
+    )
+    if not pts:
+        return []
+    scale, unit = (1e6, " um") if var.split(".")[-1] in ("wavelength", "diameter", "depth") else (1.0, "")
+    return ["- {} search evaluations by {} ({}: objective; * infeasible): {}".format(
+        design.get("pattern"), var.split(".")[-1], unit.strip() or "value",
+        ", ".join("{:.4g}: {:.4g}{}".format(x * scale, y, "" if ok else "*") for x, y, ok in pts))]
+
+
 def optimizer_section(out, findings):
     """The shipped plans' answers (paper-question.toml, paper-dimples.toml) from
     OUT/<plan>/best.json, when the script ran them."""
@@ -78,6 +98,7 @@ def optimizer_section(out, findings):
         ]
         for p in b.get("patterns", []):
             lines.append("- {}: best search objective {:.5g} in {} evaluations".format(p["pattern"], p["best_objective"] or float("nan"), p["evaluations"]))
+        lines += landscape(os.path.join(out, name, "history.csv"), d)
         for w in b.get("warnings", []):
             lines.append("- warning: {}".format(w))
         lines.append("")
@@ -235,11 +256,15 @@ def main(out, target):
         "",
         "- The line model superposes the two flanks' profiles into one stationary composite; with",
         "  sliding the real composite moves. The `--transient` window of `cimt ehl` and the",
-        "  coupled loop's `texture_motion = \"moving\"` do that, but the moving paper case is not",
-        "  yet affordable nor path-independent in the mixed regime (docs/model.md, section 16).",
+        "  coupled loop's `texture_motion = \"moving\"` do that, but the resolved moving paper",
+        "  case is not yet affordable (one moving window at B on 4,096 nodes takes about 3 min,",
+        "  and the coupled run needs one per thermal iteration, position and pass; docs/model.md,",
+        "  section 16).",
         "- The stationary composite is deformed as one steady profile, so the resolved grids carry",
-        "  the load with little or no asperity contact; the moving textures touch (asperity load",
-        "  share about 10 % at B).",
+        "  the load with little or no asperity contact. The moving textures touch on the default",
+        "  grid (asperity load share 10 % at B on 1,536 nodes), but that contact vanishes under",
+        "  refinement (0.35 % on 4,096 nodes) while the window's mean friction rises from 0.163",
+        "  to 0.176 (isothermal, no limiting shear; docs/model.md, section 16).",
         "- Friction: at these pressures the Ree-Eyring film shear without a limiting shear stress",
         "  gives film friction coefficients of 0.08-0.12 near the pitch point, about mu_b = 0.1, so",
         "  asperity contact (mu_b p) does not raise the friction: Case 1, with the largest",

@@ -1,7 +1,7 @@
 #!/bin/sh
 # Regenerates docs/paper-comparison.md: runs the paper's study (Sect. 4.1, Figs. 12-13,
 # Table 3) with the shipped sweep files and writes the comparison. On the texture-following
-# grid (2026-12-20, 2 cores) Table 3 took 2 min and Fig. 13 4 min; Fig. 12's short wavelengths
+# grid (2026-12-24, 2 cores) Table 3 took 1 min and Fig. 13 1.5 min; Fig. 12's short wavelengths
 # need about 3,840 nodes and its first point had not finished after 20 min (the report then
 # says Fig. 12 was not regenerated).
 # Usage: sh examples/paper_comparison.sh [OUT_DIR]   (default out/paper-study)
@@ -14,8 +14,8 @@ mkdir -p "$OUT"
 $CIMT sweep problems/sweeps/table3-damping.toml -o "$OUT/table3" --quiet || true
 $CIMT sweep problems/sweeps/fig13-rq-torque.toml -o "$OUT/fig13" --quiet || true
 $CIMT sweep problems/sweeps/fig12-wavelength.toml -o "$OUT/fig12" --quiet || true
-# The shipped plans (on 2 cores, 2026-12-20: paper-question 12 min, paper-dimples 15 min;
-# paper-dimples 23 min on 2026-12-24 with mass-conserving cavitation, the strip default for dimples).
+# The shipped plans (on 2 cores, 2026-12-24: paper-question 3.4 min, paper-dimples 4.6 min,
+# the latter with mass-conserving cavitation, the strip default for dimples).
 $CIMT optimize problems/plans/paper-question.toml -o "$OUT/paper-question" --no-progress || true
 $CIMT optimize problems/plans/paper-dimples.toml -o "$OUT/paper-dimples" --no-progress || true
 python3 examples/paper_comparison.py "$OUT" docs/paper-comparison.md
