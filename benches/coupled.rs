@@ -4,7 +4,8 @@
 //! The closing notes report these with the machine's core count. The `resolution` group times
 //! one textured thermal line position at B (`cimt ehl problems/paper-case.toml --at B --model
 //! line --nx N`, without the error estimate) from 1,024 to 8,192 nodes: the cost of the
-//! resolved grid (docs/model.md §7, the scalable exact-step fallback).
+//! resolved grid (docs/model.md §7, the scalable exact-step fallback), and the strip model's
+//! dimpled thermal position at B from 128 x 16 to 512 x 64 nodes.
 use cimt::coupled::{ContactModel, LineTehl, LineTehlOptions, PositionInput, simulate_problem};
 use cimt::gear::GearPair;
 use cimt::problem::Problem;
@@ -79,6 +80,26 @@ fn resolution(c: &mut Criterion) {
         g.bench_function(format!("ehl_line_textured_thermal_B_{n}_nodes"), |b| {
             b.iter(|| {
                 let run = run_ehl(black_box(&problem), &options).unwrap();
+                assert!(run.failure.is_none());
+                run
+            })
+        });
+    }
+    // The strip model's resolved dimple position at B (`cimt ehl problems/paper-dimples-strip.toml
+    // --at B --nx N --ny N/8`, thermal, mass-conserving cavitation, cold: grid-sequenced thermal
+    // start, docs/model.md §9), the search fidelity of two-dimensional patterns.
+    let dimples = Problem::load("problems/paper-dimples-strip.toml").unwrap();
+    for n in [128usize, 256, 512] {
+        let options = EhlOptions {
+            at: Some("B".into()),
+            nx: Some(n),
+            ny: Some(n / 8),
+            error_estimate: false,
+            ..EhlOptions::new()
+        };
+        g.bench_function(format!("ehl_strip_dimples_thermal_B_{n}x{}", n / 8), |b| {
+            b.iter(|| {
+                let run = run_ehl(black_box(&dimples), &options).unwrap();
                 assert!(run.failure.is_none());
                 run
             })

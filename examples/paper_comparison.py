@@ -217,13 +217,22 @@ def main(out, target):
             lines.append("| {:.1f} | ".format(L * 1e6) + " | ".join(vals) + " |")
         lines.append("")
         lines.append(
-            "Every point on its own texture-following grid (about 32 nodes per wavelength), so the"
-            " short wavelengths are resolved as well as the long ones; the previous record of this"
-            " file used 256 nodes for all (2 nodes per wavelength at L = 8 um)."
+            "Every point on its own texture-following grid (about 32 nodes per wavelength; the"
+            " previous record of this file used 256 nodes for all, 2 nodes per wavelength at"
+            " L = 8 um). The sweep does not estimate each point's discretisation error;"
+            " `cimt simulate` does, and for Case 1 at L = 8 um (3,840 nodes, 12 positions,"
+            " 2026-12-24) it finds mean friction within 1.3 % of the 1,920-node run but OLOA RMS"
+            " 41 % apart, with asperity contact at every position (load share 0.19): the random"
+            " profile's short waves are in the mixed regime, where the line model is not resolved."
+            " Case 1 is one realization (seed 1) at every L, so its scatter mixes the wavelength"
+            " with the realization; the optimizer's paper question averages three."
         )
         lines.append("")
+        series = {}
+        for c in cases:
+            series[c] = sorted((num(r, "texture.wavelength"), num(r, "mean_friction")) for r in f12 if name_of(r["problem"]) == c)
         for c in cases[1:]:
-            pts = sorted((num(r, "texture.wavelength"), num(r, "mean_friction")) for r in f12 if name_of(r["problem"]) == c)
+            pts = series[c]
             if pts:
                 lbest = min(pts, key=lambda p: p[1])[0]
                 findings.append((
@@ -231,6 +240,36 @@ def main(out, target):
                     10e-6 <= lbest <= 18e-6,
                     "minimum at L = {:.1f} um of the swept 8-32 um".format(lbest * 1e6),
                 ))
+                longer = [v for L, v in pts if L >= 14e-6 - 1e-9]
+                findings.append((
+                    "{}: mean friction rises with L beyond 14 um".format(c),
+                    len(longer) > 1 and all(a < b for a, b in zip(longer, longer[1:])),
+                    ", ".join("{:.0f} um {:.4f}".format(L * 1e6, v) for L, v in pts if L >= 14e-6 - 1e-9),
+                ))
+        s2 = dict(series[cases[1]])
+        s3 = dict(series[cases[2]])
+        common = sorted(set(s2) & set(s3))
+        if len(common) > 1:
+            rel = [(L, abs(s2[L] - s3[L]) / s3[L]) for L in common]
+            findings.append((
+                "Cases 2 and 3 differ least at the shortest L",
+                rel[0][1] <= min(d for _, d in rel),
+                "relative difference of Case 2 from Case 3: " + ", ".join("{:.0f} um {:.1f} %".format(L * 1e6, 100 * d) for L, d in rel),
+            ))
+            long2 = [(L, s2[L], s3[L]) for L in common if L >= 20e-6 - 1e-9]
+            findings.append((
+                "at longer L, Case 2's friction is not less than Case 3's",
+                all(a >= b for _, a, b in long2),
+                ", ".join("{:.0f} um {:.4f} vs {:.4f}".format(L * 1e6, a, b) for L, a, b in long2),
+            ))
+        if series[cases[0]] and series[cases[1]]:
+            spread = lambda pts: max(v for _, v in pts) - min(v for _, v in pts)
+            r1, r2 = spread(series[cases[0]]), spread(series[cases[1]])
+            findings.append((
+                "Case 1 (random) fluctuates sharply with L",
+                r1 > 3 * r2,
+                "range of mean mu over L: Case 1 {:.4f}, Case 2 {:.4f}".format(r1, r2),
+            ))
         lines.append("![mean friction over L](paper-comparison/sweep_mean_friction_fig12.svg)")
         lines.append("")
     p13 = os.path.join(out, "fig13", "results.csv")

@@ -1,9 +1,9 @@
 #!/bin/sh
 # Regenerates docs/paper-comparison.md: runs the paper's study (Sect. 4.1, Figs. 12-13,
 # Table 3) with the shipped sweep files and writes the comparison. On the texture-following
-# grid (2026-12-24, 2 cores) Table 3 took 1 min and Fig. 13 1.5 min; Fig. 12's short wavelengths
-# need about 3,840 nodes and its first point had not finished after 20 min (the report then
-# says Fig. 12 was not regenerated).
+# grid (2026-12-24, 2 cores) Table 3 took 1 min, Fig. 13 1.5 min and Fig. 12 8.6 min (its
+# short wavelengths need up to 3,840 nodes; a sweep that is stopped leaves the report saying
+# Fig. 12 was not regenerated).
 # Usage: sh examples/paper_comparison.sh [OUT_DIR]   (default out/paper-study)
 set -e
 OUT=${1:-out/paper-study}
