@@ -4,7 +4,9 @@ use std::time::Instant;
 
 use crate::error::Result;
 use crate::lubrication::line::{self, LineContact, LineProblem, LineSolution, LineSolverSettings};
-use crate::lubrication::thermal::{SolidThermal, ThermalSettings, solve_thermal_line_with};
+use crate::lubrication::thermal::{
+    SolidThermal, ThermalSettings, solve_thermal_line_cold, solve_thermal_line_with,
+};
 use crate::lubrication::transient::amplitude_ramp;
 use crate::lubrication::{CouetteScheme, FftLineDeformation, Lubricant, Rheology};
 use crate::problem::Problem;
@@ -302,10 +304,16 @@ impl LineTehl {
             ..LineProblem::smooth(contact.clone())
         };
         let mut def = FftLineDeformation::hertzian(n, settings.dx())?;
+        let thermal = !self.options.isothermal;
+        if thermal && warm.is_none() {
+            let (t, ramp_steps) =
+                solve_thermal_line_cold(&lp, &settings, &self.thermal(), &mut def)?;
+            return Ok(TehlSolve::thermal(t, ramp_steps, b_grid, false));
+        }
         let mut ramp_steps = None;
         let start = match warm {
             Some(w) => {
-                if !self.options.isothermal {
+                if thermal {
                     lp.temperature_rise = w.temperature_rise.clone();
                 }
                 Some(w.solution.clone())

@@ -325,6 +325,74 @@ pub fn solve_thermal_line_with<D: LineDeformation>(
     })
 }
 
+/// Fewest nodes of a level of the line model's thermal grid sequence (see
+/// [`solve_thermal_line_cold`]).
+pub const LINE_THERMAL_COARSEST_NODES: usize = 1024;
+
+/// A cold thermal line solve of `problem` (no warm start) by grid sequencing: when `problem`
+/// has no temperature rise and no squeeze term and `settings.grid_sequencing` is on, the
+/// thermal problem is first solved on the next coarser grid (`(nodes - 1)/2 + 1` nodes over
+/// the same domain, itself started the same way, down to [`LINE_THERMAL_COARSEST_NODES`]),
+/// and its temperature rise and pressure, resampled linearly, start the fine coupling. A
+/// textured problem is brought to its full amplitude by
+/// [`super::transient::amplitude_ramp`] on the coarsest level only; where no coarser level
+/// exists or its coupling fails, on this grid. Returns the solution and the ramp's amplitude
+/// steps (`None` for a smooth problem). `deformation` is this grid's operator.
+///
+/// The amplitude ramp is the costly part of a cold textured solve and grows faster than the
+/// grid; on the finer levels the coupling from the resampled start is cheap (textured paper
+/// case at B, 4,096 nodes: the 1,024-node level with its ramp 0.38 s, the 2,048 and 4,096
+/// levels 0.09 and 0.12 s). Thermal textured position at B, 2 cores: 3,072 nodes 1.26 ->
+/// 0.46 s, 4,096 1.08 -> 0.58 s, 8,192 3.49 -> 0.79 s, mu within 3e-5 (at A and D alike; at
+/// 2,048 nodes B is slower, 0.35 -> 0.47 s, A and D faster). Grids below 2,048 nodes are
+/// solved as before.
+pub fn solve_thermal_line_cold<D: LineDeformation>(
+    problem: &LineProblem,
+    settings: &LineSolverSettings,
+    thermal: &ThermalSettings,
+    deformation: &mut D,
+) -> Result<(ThermalLineSolution, Option<usize>)> {
+    thermal.validate()?;
+    let n = settings.nodes;
+    let nc = (n - 1) / 2 + 1;
+    let cold = problem.temperature_rise.is_empty() && problem.squeeze.is_none();
+    if cold && settings.grid_sequencing && nc >= LINE_THERMAL_COARSEST_NODES {
+        let coarse_settings = LineSolverSettings {
+            nodes: nc,
+            ..settings.clone()
+        };
+        let coarse_problem = LineProblem {
+            texture: line::resample(&problem.texture, nc),
+            ..problem.clone()
+        };
+        let mut dc = FftLineDeformation::hertzian(nc, coarse_settings.dx())?;
+        let (t, ramp_steps) =
+            solve_thermal_line_cold(&coarse_problem, &coarse_settings, thermal, &mut dc)?;
+        if t.converged {
+            let fine = LineProblem {
+                temperature_rise: line::resample(&t.film_temperature_rise, n),
+                ..problem.clone()
+            };
+            // Only the pressure and H0 of a warm start are read (the other fields coarse).
+            let warm = LineSolution {
+                pressure: line::resample(&t.line.pressure, n),
+                ..t.line
+            };
+            let t = solve_thermal_line_with(&fine, settings, thermal, deformation, Some(&warm))?;
+            return Ok((t, ramp_steps));
+        }
+    }
+    let textured = problem.texture.iter().any(|&d| d != 0.0);
+    let (start, ramp_steps) = if textured {
+        let (sol, steps) = super::transient::amplitude_ramp(problem, settings, deformation)?;
+        (sol.converged().then_some(sol), Some(steps))
+    } else {
+        (None, None)
+    };
+    let t = solve_thermal_line_with(problem, settings, thermal, deformation, start.as_ref())?;
+    Ok((t, ramp_steps))
+}
+
 /// The temperature rise the viscosity sees, K per node: the surface flash rise plus, when
 /// `thermal.mid_film`, the mid-film shear-heating rise of the film cells (not of the cells
 /// `in_contact`).

@@ -277,3 +277,90 @@ fn dimpled_strip_at_b_on_256_by_32_converges() {
         "central film {h:.5e} m against {fine:.5e} m on 512 x 64"
     );
 }
+
+/// The cold thermal line start by grid sequencing (`solve_thermal_line_cold`: the coupling
+/// first converged on half the nodes, where the texture's amplitude ramp runs, its rise and
+/// pressure resampled onto this grid) reaches the plain start's solution (the ramp and the
+/// coupling on this grid): a sliding contact with a 20 µm sine of 1 µm Rq on 2,048 nodes.
+#[test]
+fn sequenced_cold_thermal_line_start_reaches_the_plain_start_solution() {
+    use cimt::lubrication::FftLineDeformation;
+    use cimt::lubrication::line::{LineContact, LineProblem, LineSolverSettings, Rheology};
+    use cimt::lubrication::thermal::{
+        LINE_THERMAL_COARSEST_NODES, ThermalSettings, solve_thermal_line_cold,
+        solve_thermal_line_with,
+    };
+    use cimt::lubrication::transient::amplitude_ramp;
+    use cimt::problem::Problem;
+    let p = Problem::load(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/paper-case.toml"),
+    )
+    .unwrap();
+    let solids = p.solid_thermal();
+    let c = LineContact {
+        load_per_length: 1.95e5,
+        radius: 11.05e-3,
+        e_reduced: 207e9 / (1.0 - 0.31f64 * 0.31),
+        u1: 1.92,
+        u2: 2.39,
+        lubricant: p.lubricant.lubricant_model().unwrap(),
+        temperature: p.lubricant.temperature,
+    };
+    let s = LineSolverSettings {
+        nodes: 2048,
+        rheology: Rheology::ReeEyring,
+        ..Default::default()
+    };
+    assert!((s.nodes - 1) / 2 + 1 >= LINE_THERMAL_COARSEST_NODES);
+    let b = c.hertz().unwrap().half_width;
+    let rq = 1e-6;
+    let texture: Vec<f64> = (0..s.nodes)
+        .map(|i| {
+            let x = (s.x_start + i as f64 * s.dx()) * b;
+            rq * std::f64::consts::SQRT_2 * (2.0 * std::f64::consts::PI * x / 20e-6).sin()
+        })
+        .collect();
+    let lp = LineProblem {
+        texture,
+        ..LineProblem::smooth(c)
+    };
+    let ts = ThermalSettings {
+        solid1: solids[0],
+        solid2: solids[1],
+        tolerance: 0.05,
+        ..ThermalSettings::default()
+    };
+    let mut d = FftLineDeformation::hertzian(s.nodes, s.dx()).unwrap();
+    let (ramped, _) = amplitude_ramp(&lp, &s, &mut d).unwrap();
+    assert!(ramped.converged());
+    let plain = solve_thermal_line_with(&lp, &s, &ts, &mut d, Some(&ramped)).unwrap();
+    let mut d2 = FftLineDeformation::hertzian(s.nodes, s.dx()).unwrap();
+    let (seq, ramp_steps) = solve_thermal_line_cold(&lp, &s, &ts, &mut d2).unwrap();
+    assert!(plain.converged && seq.converged);
+    let rel = |a: f64, b: f64| (a / b - 1.0).abs();
+    let (mu_s, mu_p) = (
+        seq.line.friction_coefficient,
+        plain.line.friction_coefficient,
+    );
+    let tmax = |t: &cimt::lubrication::thermal::ThermalLineSolution| t.max_contact_temperature;
+    eprintln!(
+        "coupling iterations: plain {}, sequenced {} (coarse ramp {ramp_steps:?}); mu {mu_p:.7} \
+         vs {mu_s:.7}; h_c {:.6e} vs {:.6e} m; T_max {:.3} vs {:.3} K",
+        plain.iterations,
+        seq.iterations,
+        plain.line.central_film,
+        seq.line.central_film,
+        tmax(&plain),
+        tmax(&seq)
+    );
+    assert!(
+        ramp_steps.is_some(),
+        "a textured cold start reports its ramp"
+    );
+    // Both couplings stop within 0.05 K of the fixed point; the solutions agree far closer
+    // than the 1e-3 held here (the grid's own error is about 1 %).
+    assert!(rel(mu_s, mu_p) < 1e-3, "mu {mu_s} vs {mu_p}");
+    assert!(rel(seq.line.central_film, plain.line.central_film) < 1e-3);
+    assert!((tmax(&seq) - tmax(&plain)).abs() < 0.2);
+    assert!(seq.iterations <= plain.iterations);
+}

@@ -264,7 +264,7 @@ pub(super) fn coarse_level<D: LineDeformation>(
 }
 
 /// Linear resampling of a nodal field onto `m` nodes over the same interval (empty stays empty).
-pub(super) fn resample(v: &[f64], m: usize) -> Vec<f64> {
+pub(crate) fn resample(v: &[f64], m: usize) -> Vec<f64> {
     if v.is_empty() {
         return Vec::new();
     }

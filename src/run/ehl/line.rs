@@ -13,7 +13,7 @@ use crate::coupled::{
 use crate::error::{CimtError, Result};
 use crate::lubrication::area::Cavitation;
 use crate::lubrication::line::{self, LineProblem, LineSolution, LineSolverSettings, TimeScheme};
-use crate::lubrication::thermal::solve_thermal_line_with;
+use crate::lubrication::thermal::solve_thermal_line_cold;
 use crate::lubrication::transient::{
     self, MarchEffort, MovingTexture, Spread, WindowResult, WindowSettings, amplitude_ramp,
 };
@@ -309,22 +309,22 @@ fn solve_contact(
         ..LineProblem::smooth(cond.contact.clone())
     };
     let mut def = FftLineDeformation::hertzian(n, settings.dx())?;
+    if !o.isothermal {
+        let ts = thermal_settings(cond.solids);
+        let (t, ramp_steps) = solve_thermal_line_cold(&lp, settings, &ts, &mut def)?;
+        return Ok(TehlSolve::thermal(t, ramp_steps, b, false));
+    }
     let (start, ramp_steps) = if textured {
         let (sol, steps) = amplitude_ramp(&lp, settings, &mut def)?;
         (sol.converged().then_some(sol), Some(steps))
     } else {
         (None, None)
     };
-    if o.isothermal {
-        let sol = line::solve(&lp, settings, &mut def, start.as_ref())?;
-        let converged = sol.converged();
-        return Ok(TehlSolve::isothermal(
-            sol, converged, n, ramp_steps, b, false,
-        ));
-    }
-    let ts = thermal_settings(cond.solids);
-    let t = solve_thermal_line_with(&lp, settings, &ts, &mut def, start.as_ref())?;
-    Ok(TehlSolve::thermal(t, ramp_steps, b, false))
+    let sol = line::solve(&lp, settings, &mut def, start.as_ref())?;
+    let converged = sol.converged();
+    Ok(TehlSolve::isothermal(
+        sol, converged, n, ramp_steps, b, false,
+    ))
 }
 
 /// The `--transient` window (isothermal): each flank's texture moves with its own surface
