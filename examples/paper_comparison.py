@@ -225,7 +225,12 @@ def main(out, target):
             " 41 % apart, with asperity contact at every position (load share 0.19): the random"
             " profile's short waves are in the mixed regime, where the line model is not resolved."
             " Case 1 is one realization (seed 1) at every L, so its scatter mixes the wavelength"
-            " with the realization; the optimizer's paper question averages three."
+            " with the realization; the optimizer's paper question averages three. Its points at"
+            " L = 8 and 12 um are fragile: in two runs of 2026-12-24 whose first coupling pass"
+            " differed by 3e-5 in mu (before and after the line model's grid-sequenced thermal"
+            " start), the first had L = 12 um unconverged and the second L = 8 um (one position's"
+            " last-pass solve failed there, the run says so and exits 1), with mean friction"
+            " 0.0459 and 0.0458 at 12 um and 0.0630 and 0.0639 at 8 um."
         )
         lines.append("")
         series = {}
