@@ -14,7 +14,7 @@ mkdir -p "$OUT"
 $CIMT sweep problems/sweeps/table3-damping.toml -o "$OUT/table3" --quiet || true
 $CIMT sweep problems/sweeps/fig13-rq-torque.toml -o "$OUT/fig13" --quiet || true
 $CIMT sweep problems/sweeps/fig12-wavelength.toml -o "$OUT/fig12" --quiet || true
-# The shipped plans (on 2 cores, 2026-12-24: paper-question 3.4 min, paper-dimples 4.6 min,
+# The shipped plans (on 2 cores, 2026-12-24: paper-question 1.7 min, paper-dimples 4.6 min,
 # the latter with mass-conserving cavitation, the strip default for dimples).
 $CIMT optimize problems/plans/paper-question.toml -o "$OUT/paper-question" --no-progress || true
 $CIMT optimize problems/plans/paper-dimples.toml -o "$OUT/paper-dimples" --no-progress || true
