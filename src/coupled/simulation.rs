@@ -139,6 +139,39 @@ pub struct CoupledResult {
     pub stage_seconds: StageSeconds,
 }
 
+impl CoupledResult {
+    /// Why the run did not converge, in words naming the positions (m) concerned; `None` when
+    /// it converged. `tolerance` is the coupling tolerance of Eq. 1 the run used.
+    pub fn non_convergence(&self, tolerance: f64) -> Option<String> {
+        if self.converged {
+            return None;
+        }
+        Some(if !self.residual_converged {
+            format!(
+                "the coupling residual stayed above {:.1e} after {} iterations (last {:.2e})",
+                tolerance,
+                self.iterations,
+                self.residual_history.last().copied().unwrap_or(f64::NAN)
+            )
+        } else if !self.dynamics.converged {
+            "the last dynamics run did not become periodic".to_string()
+        } else if !self.kept_previous_at.is_empty() {
+            format!(
+                "the contact solve failed in the last pass at {} position(s): s = {:?} m (the \
+                 previous pass's result stood in for it)",
+                self.kept_previous_at.len(),
+                self.kept_previous_at
+            )
+        } else {
+            format!(
+                "the contact solve did not converge at {} position(s): s = {:?} m",
+                self.unconverged_at.len(),
+                self.unconverged_at
+            )
+        })
+    }
+}
+
 /// Stability limit of `C_m` for the explicit fixed-step integrator, N s/m: a damper `C_m` on
 /// the sliding-velocity perturbation `du_s = rho1 theta_p' + x_p' - rho2 theta_g' - x_g'` has
 /// the rate `C_m / m_s` with `1/m_s = rho1^2/J_p + 1/m_p + rho2^2/J_g + 1/m_g`; RK4 is stable

@@ -197,29 +197,9 @@ pub fn run_simulate(
     discretization.grid_rule = problem.grid_rule(problem.solver.model, textured, options.nx);
     summary.discretization = discretization;
     let failure = (!summary.converged).then(|| {
-        let why = if !result.residual_converged {
-            format!(
-                "the coupling residual stayed above {:.1e} after {} iterations (last {:.2e})",
-                settings.tolerance,
-                result.iterations,
-                result.residual_history.last().copied().unwrap_or(f64::NAN)
-            )
-        } else if !result.dynamics.converged {
-            "the last dynamics run did not become periodic".to_string()
-        } else if !result.kept_previous_at.is_empty() {
-            format!(
-                "the contact solve failed in the last pass at {} position(s): s = {:?} m (the \
-                 previous pass's result stood in for it)",
-                result.kept_previous_at.len(),
-                result.kept_previous_at
-            )
-        } else {
-            format!(
-                "the contact solve did not converge at {} position(s): s = {:?} m",
-                result.unconverged_at.len(),
-                result.unconverged_at
-            )
-        };
+        let why = result
+            .non_convergence(settings.tolerance)
+            .unwrap_or_default();
         format!("not converged: {why}")
     });
     let pair_damping = pair_damping(&result);

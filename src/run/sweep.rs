@@ -56,11 +56,15 @@ pub fn run_sweep(
                 let mut row = vec![i.to_string()];
                 row.extend(p.iter().map(|(_, v)| field_cell(v)));
                 let mut nodes = None;
+                let mut why_not = None;
                 let outcome = plan.problem_at(p).and_then(|problem| {
                     let pair = GearPair::new(problem.gear_pair_spec()?)?;
                     let options = LineTehlOptions::of(&problem);
                     nodes = Some(options.nodes);
                     let r = simulate_problem(&problem, options, plan.positions, &|_| {})?;
+                    why_not = r
+                        .non_convergence(problem.solver.coupling_tolerance)
+                        .map(|w| format!("not converged: {w}"));
                     Ok(CoupledMetrics::of(
                         &r,
                         &pair,
@@ -74,13 +78,11 @@ pub fn run_sweep(
                 }
                 row.push(nodes.map(|n| n.to_string()).unwrap_or_default());
                 row.push(started.elapsed().as_secs_f64().to_string());
-                row.push(
-                    outcome
-                        .as_ref()
-                        .err()
-                        .map(|e| e.to_string())
-                        .unwrap_or_default(),
-                );
+                // The error column: the point's error, or why its run did not converge.
+                row.push(match &outcome {
+                    Err(e) => e.to_string(),
+                    Ok(_) => why_not.unwrap_or_default(),
+                });
                 csv.append(&row);
                 progress(&describe(p));
                 row

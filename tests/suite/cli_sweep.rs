@@ -64,6 +64,54 @@ fn torque_sweep_writes_one_converged_row_per_point() {
     assert!(out_dir.join("sweep_mean_friction.svg").is_file());
 }
 
+/// A point whose run does not converge (here: one coupling pass allowed) exits 1 and says
+/// why in its row's `error` column, not only `converged = false`.
+#[test]
+fn an_unconverged_sweep_point_says_why_in_its_row() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = std::fs::read_to_string(root().join("problems/paper-smooth.toml"))
+        .unwrap()
+        .replace(
+            "coupling_tolerance = 1.0e-5",
+            "coupling_tolerance = 1.0e-5\nnx = 128\nehl_positions = 6\nsteps_per_mesh_period = 1000\nmax_iterations = 1",
+        );
+    std::fs::write(dir.path().join("base.toml"), base).unwrap();
+    let plan = dir.path().join("sweep.toml");
+    std::fs::write(
+        &plan,
+        "problem = \"base.toml\"\n[[field]]\nname = \"operating.torque\"\nvalues = [500.0]\n",
+    )
+    .unwrap();
+    let out_dir = dir.path().join("o");
+    let out = cimt()
+        .arg("sweep")
+        .arg(&plan)
+        .arg("-o")
+        .arg(&out_dir)
+        .arg("--quiet")
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let mut reader = csv::Reader::from_path(out_dir.join("results.csv")).unwrap();
+    let header = reader.headers().unwrap().clone();
+    let rows: Vec<csv::StringRecord> = reader.records().map(|r| r.unwrap()).collect();
+    assert_eq!(rows.len(), 1);
+    let cell = |n: &str| &rows[0][header.iter().position(|h| h == n).unwrap()];
+    assert_eq!(cell("converged"), "false");
+    assert!(
+        cell("error").starts_with(
+            "not converged: the coupling residual stayed above 1.0e-5 after 1 iterations"
+        ),
+        "error cell: {:?}",
+        cell("error")
+    );
+}
+
 /// A misspelt field and an empty range exit 2 naming them.
 #[test]
 fn bad_sweep_plans_exit_2_naming_the_field() {
