@@ -302,11 +302,16 @@ wait_gone() {
         echo "$*"
     )" -o %i 2>/dev/null) ]]; do
         ((SECONDS - t0 > JOB_TIMEOUT)) && return 1
-        # Only jobs that can never start are left: no use waiting.
-        [[ -z $(squeue -h -j "$(
+        local reasons
+        reasons=$(squeue -h -j "$(
             IFS=,
             echo "$*"
-        )" -o %r 2>/dev/null | grep -v DependencyNeverSatisfied) ]] && return 1
+        )" -o %r 2>/dev/null)
+        # The jobs left the queue between the two queries: they are done. (Reading the empty
+        # list as "only jobs that can never start" failed a CI run whose array had finished.)
+        [[ -z $reasons ]] && return 0
+        # Only jobs that can never start are left: no use waiting.
+        [[ -z $(grep -v DependencyNeverSatisfied <<<"$reasons") ]] && return 1
         sleep 0.5
     done
 }
