@@ -13,23 +13,30 @@ fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// The smooth paper case (6 positions, 128 nodes, 1000 RK4 steps per mesh period) at 400 and
-/// 600 N m: two converged rows, and the mean mesh force follows the torque (its ratio within
-/// 2 % of 600/400).
-#[test]
-fn torque_sweep_writes_one_converged_row_per_point() {
+/// `cimt sweep --quiet` over the torques `values` (a TOML list body) of the smooth paper case
+/// on a quick grid (128 nodes, 6 positions, 1000 steps a mesh period) with `solver_extra`
+/// appended to its `[solver]` section: the temporary directory, the output directory and
+/// the process output.
+fn quick_torque_sweep(
+    solver_extra: &str,
+    values: &str,
+) -> (tempfile::TempDir, std::path::PathBuf, std::process::Output) {
     let dir = tempfile::tempdir().unwrap();
     let base = std::fs::read_to_string(root().join("problems/paper-smooth.toml"))
         .unwrap()
         .replace(
             "coupling_tolerance = 1.0e-5",
-            "coupling_tolerance = 1.0e-5\nnx = 128\nehl_positions = 6\nsteps_per_mesh_period = 1000",
+            &format!(
+                "coupling_tolerance = 1.0e-5\nnx = 128\nehl_positions = 6\nsteps_per_mesh_period = 1000{solver_extra}"
+            ),
         );
     std::fs::write(dir.path().join("base.toml"), base).unwrap();
     let plan = dir.path().join("sweep.toml");
     std::fs::write(
         &plan,
-        "problem = \"base.toml\"\n[[field]]\nname = \"operating.torque\"\nvalues = [400.0, 600.0]\n",
+        format!(
+            "problem = \"base.toml\"\n[[field]]\nname = \"operating.torque\"\nvalues = [{values}]\n"
+        ),
     )
     .unwrap();
     let out_dir = dir.path().join("o");
@@ -41,6 +48,15 @@ fn torque_sweep_writes_one_converged_row_per_point() {
         .arg("--quiet")
         .output()
         .unwrap();
+    (dir, out_dir, out)
+}
+
+/// The smooth paper case (6 positions, 128 nodes, 1000 RK4 steps per mesh period) at 400 and
+/// 600 N m: two converged rows, and the mean mesh force follows the torque (its ratio within
+/// 2 % of 600/400).
+#[test]
+fn torque_sweep_writes_one_converged_row_per_point() {
+    let (_dir, out_dir, out) = quick_torque_sweep("", "400.0, 600.0");
     assert!(
         out.status.success(),
         "{}",
@@ -68,29 +84,7 @@ fn torque_sweep_writes_one_converged_row_per_point() {
 /// why in its row's `error` column, not only `converged = false`.
 #[test]
 fn an_unconverged_sweep_point_says_why_in_its_row() {
-    let dir = tempfile::tempdir().unwrap();
-    let base = std::fs::read_to_string(root().join("problems/paper-smooth.toml"))
-        .unwrap()
-        .replace(
-            "coupling_tolerance = 1.0e-5",
-            "coupling_tolerance = 1.0e-5\nnx = 128\nehl_positions = 6\nsteps_per_mesh_period = 1000\nmax_iterations = 1",
-        );
-    std::fs::write(dir.path().join("base.toml"), base).unwrap();
-    let plan = dir.path().join("sweep.toml");
-    std::fs::write(
-        &plan,
-        "problem = \"base.toml\"\n[[field]]\nname = \"operating.torque\"\nvalues = [500.0]\n",
-    )
-    .unwrap();
-    let out_dir = dir.path().join("o");
-    let out = cimt()
-        .arg("sweep")
-        .arg(&plan)
-        .arg("-o")
-        .arg(&out_dir)
-        .arg("--quiet")
-        .output()
-        .unwrap();
+    let (_dir, out_dir, out) = quick_torque_sweep("\nmax_iterations = 1", "500.0");
     assert_eq!(
         out.status.code(),
         Some(1),

@@ -147,25 +147,11 @@ mod coupled {
 /// (depth 0) driven to a 1e-4 K residual within 0.01 K (measured 2e-4 K): the fixed point,
 /// not the path, sets the answer.
 mod accelerated {
-    use cimt::lubrication::line::{LineContact, LineProblem, LineSolverSettings};
+    use cimt::lubrication::line::{LineProblem, LineSolverSettings};
     use cimt::lubrication::thermal::{ThermalLineSolution, ThermalSettings, solve_thermal_line};
-    use cimt::problem::Problem;
 
     fn solve(depth: usize, tolerance: f64, max_iterations: usize) -> ThermalLineSolution {
-        let p = Problem::load(
-            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/paper-case.toml"),
-        )
-        .unwrap();
-        let solids = p.solid_thermal();
-        let c = LineContact {
-            load_per_length: 1.95e5,
-            radius: 9e-3,
-            e_reduced: 207e9 / (1.0 - 0.31f64 * 0.31),
-            u1: 3.0,
-            u2: 1.4,
-            lubricant: p.lubricant.lubricant_model().unwrap(),
-            temperature: p.lubricant.temperature,
-        };
+        let (c, solids) = super::paper_line_contact(9e-3, 3.0, 1.4);
         let s = LineSolverSettings {
             nodes: 256,
             ..Default::default()
@@ -278,6 +264,30 @@ fn dimpled_strip_at_b_on_256_by_32_converges() {
     );
 }
 
+/// The paper case's line contact at 1.95e5 N/m with radius `radius` (m) and surface speeds
+/// `u1`, `u2` (m/s): its steel pair, oil and inlet temperature from
+/// `problems/paper-case.toml`, and the two solids' thermal properties.
+fn paper_line_contact(
+    radius: f64,
+    u1: f64,
+    u2: f64,
+) -> (cimt::lubrication::line::LineContact, [SolidThermal; 2]) {
+    let p = cimt::problem::Problem::load(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/paper-case.toml"),
+    )
+    .unwrap();
+    let c = cimt::lubrication::line::LineContact {
+        load_per_length: 1.95e5,
+        radius,
+        e_reduced: 207e9 / (1.0 - 0.31f64 * 0.31),
+        u1,
+        u2,
+        lubricant: p.lubricant.lubricant_model().unwrap(),
+        temperature: p.lubricant.temperature,
+    };
+    (c, p.solid_thermal())
+}
+
 /// The cold thermal line start by grid sequencing (`solve_thermal_line_cold`: the coupling
 /// first converged on half the nodes, where the texture's amplitude ramp runs, its rise and
 /// pressure resampled onto this grid) reaches the plain start's solution (the ramp and the
@@ -285,27 +295,13 @@ fn dimpled_strip_at_b_on_256_by_32_converges() {
 #[test]
 fn sequenced_cold_thermal_line_start_reaches_the_plain_start_solution() {
     use cimt::lubrication::FftLineDeformation;
-    use cimt::lubrication::line::{LineContact, LineProblem, LineSolverSettings, Rheology};
+    use cimt::lubrication::line::{LineProblem, LineSolverSettings, Rheology};
     use cimt::lubrication::thermal::{
         LINE_THERMAL_COARSEST_NODES, ThermalSettings, solve_thermal_line_cold,
         solve_thermal_line_with,
     };
     use cimt::lubrication::transient::amplitude_ramp;
-    use cimt::problem::Problem;
-    let p = Problem::load(
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/paper-case.toml"),
-    )
-    .unwrap();
-    let solids = p.solid_thermal();
-    let c = LineContact {
-        load_per_length: 1.95e5,
-        radius: 11.05e-3,
-        e_reduced: 207e9 / (1.0 - 0.31f64 * 0.31),
-        u1: 1.92,
-        u2: 2.39,
-        lubricant: p.lubricant.lubricant_model().unwrap(),
-        temperature: p.lubricant.temperature,
-    };
+    let (c, solids) = paper_line_contact(11.05e-3, 1.92, 2.39);
     let s = LineSolverSettings {
         nodes: 2048,
         rheology: Rheology::ReeEyring,
