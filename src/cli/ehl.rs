@@ -30,7 +30,7 @@ doubled until the window means change by at most 0.5 % ([solver] time_scheme = \
 window, no warm-up. The headline outputs are the window means and \"window\" holds the \
 steps, duration, warm-up, doublings, mean, min, max, std. Textured contacts are solved by \
 continuation in the texture amplitude. Without [solver] nx or --nx the line grid follows \
-the texture: 32 nodes per shortest feature at the widest contact of the path (at least 256, \
+the texture: 48 nodes per shortest feature at the widest contact of the path (at least 256, \
 at most 16384); smooth contacts and the strip model take 256.
 ISO/TS 6336-20 (gear problems; null for a [contact]): \"iso_flash_temperature\" at the same \
 position (Blok's method as the standard states it, its mu_m and load sharing 1/3..2/3 in A-B and \

@@ -39,7 +39,7 @@ pub struct SimulateArgs {
     /// Output directory (created if missing).
     #[arg(short = 'o', long = "output")]
     pub output: PathBuf,
-    /// Grid nodes of each line solve (overrides `[solver] nx`; default: 32 per shortest
+    /// Grid nodes of each line solve (overrides `[solver] nx`; default: 48 per shortest
     /// texture feature, at least 256; 256 smooth and strip).
     #[arg(long, allow_hyphen_values = true, value_parser = super::flags::solver_nx)]
     pub nx: Option<usize>,

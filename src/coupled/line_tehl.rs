@@ -140,8 +140,10 @@ pub struct LineTehl {
 }
 
 /// The line solver settings of a gear contact with `options`: `[solver]` domain, the
-/// rheology, the Couette scheme of a `textured` contact (first order) or a smooth one (second
-/// order), the Newton limit and tolerance (the solver's defaults when not given).
+/// rheology, the Couette scheme of a `textured` contact or a smooth one
+/// ([`CouetteScheme::for_texture`] with the grid's nodes per feature on the path's widest
+/// static contact, [`Problem::nodes_per_feature`]), the Newton limit and tolerance (the
+/// solver's defaults when not given).
 pub fn line_solver_settings(
     problem: &Problem,
     options: &LineTehlOptions,
@@ -155,7 +157,7 @@ pub fn line_solver_settings(
         x_start: -problem.solver.domain_inlet,
         x_end: problem.solver.domain_outlet,
         rheology: options.rheology(),
-        couette: CouetteScheme::for_texture(textured),
+        couette: CouetteScheme::for_texture(textured, problem.nodes_per_feature(options.nodes)),
         ..defaults
     }
 }

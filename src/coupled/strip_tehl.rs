@@ -140,7 +140,11 @@ pub fn strip_solver_settings(
         x_start: -problem.solver.domain_inlet,
         x_end: problem.solver.domain_outlet,
         rheology: options.rheology(),
-        couette: area_couette_scheme(textured, cavitation),
+        couette: area_couette_scheme(
+            textured,
+            cavitation,
+            problem.nodes_per_feature(options.nodes),
+        ),
         cavitation,
         ..defaults
     }
@@ -149,12 +153,17 @@ pub fn strip_solver_settings(
 /// The Couette scheme of an area contact: second order when smooth; when textured, the
 /// limited scheme under mass-conserving cavitation (second order, and monotone at the
 /// texture's walls, where JFO's film fraction ruptures and reforms: validated on Mourier's
-/// dimples, `docs/mourier-2006.md`), else the first-order scheme of textured line contacts,
-/// so that a strip of a profile texture stays the line model.
-pub fn area_couette_scheme(textured: bool, cavitation: Cavitation) -> CouetteScheme {
+/// dimples, `docs/mourier-2006.md`), else the line model's rule for `nodes_per_feature`
+/// ([`CouetteScheme::for_texture`]), so that a strip of a profile texture stays the line
+/// model.
+pub fn area_couette_scheme(
+    textured: bool,
+    cavitation: Cavitation,
+    nodes_per_feature: Option<f64>,
+) -> CouetteScheme {
     match (textured, cavitation) {
         (true, Cavitation::MassConserving) => CouetteScheme::Limited,
-        _ => CouetteScheme::for_texture(textured),
+        _ => CouetteScheme::for_texture(textured, nodes_per_feature),
     }
 }
 

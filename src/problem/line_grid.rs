@@ -22,12 +22,16 @@ use crate::problem::Problem;
 use crate::problem::sections::Model;
 use crate::texture::TextureSpec;
 
-/// Nodes per shortest texture feature the default grid aims at. The textured thermal line
-/// contact of the paper case at B (first-order Couette, `cimt ehl --at B --nx N`) changes its
-/// friction coefficient by 5.5 %, 1.8 % and 0.7 % from 22 to 44, 88 and 176 nodes per
-/// wavelength: 32 puts the result within about 4 % of the finest, and the coupled paper case
-/// at 1,792 nodes runs in about 20 s on 2 cores.
-pub const NODES_PER_FEATURE: f64 = 32.0;
+/// Nodes per shortest texture feature the default grid aims at. With the limited Couette
+/// scheme, the textured thermal line contact of the paper case at B (`cimt ehl --at B --nx
+/// N`) is within 1.2 % of its 8,192-node friction from 22 nodes per wavelength on. The coupled
+/// paper case's mean friction and OLOA RMS change by 0.8 % and 0.9 % from 1,536 to 3,072 nodes.
+/// The run must also be able to show this with its own estimate from half the nodes. At 32
+/// nodes per feature (1,536 nodes) that estimate is 2.3 % in friction, above the 2 %
+/// resolution tolerance, because the half grid of 16 nodes per feature is outside the
+/// asymptotic range. At 48 (2,304 nodes) it is 1.0 % and 0.9 %, so the run is resolved by its
+/// own measure, in about 9 s on 2 cores with the estimate (docs/model.md §11).
+pub const NODES_PER_FEATURE: f64 = 48.0;
 /// Nodes of the default grid of a smooth line contact (and the fewest of a textured one).
 pub const SMOOTH_NODES: usize = 256;
 /// The default grid's node count is a multiple of this.
@@ -157,6 +161,18 @@ impl Problem {
             needed: Some(needed),
             b_max: Some(b_max),
         }
+    }
+
+    /// Nodes per shortest texture feature that a line or strip grid of `nodes` nodes along x
+    /// puts on the widest static contact of the path (the half-width of the grid rule of
+    /// this module): `feature / (dX b_max)`. None when smooth, when the pattern has no
+    /// feature length, or when the geometry gives no half-width.
+    pub fn nodes_per_feature(&self, nodes: usize) -> Option<f64> {
+        let feature = shortest_feature(&self.texture.spec)?;
+        let b_max = self.b_max()?;
+        let span = self.solver.domain_inlet + self.solver.domain_outlet;
+        let dx = span / (nodes.max(2) - 1) as f64 * b_max;
+        Some(feature / dx).filter(|v| v.is_finite())
     }
 
     /// The largest static Hertz half-width of the line contact, m (None when the geometry

@@ -247,7 +247,7 @@ pub struct SolverSection {
     /// TEHL fidelity. Default `"line"`.
     pub model: Model,
     /// Grid points along x (rolling direction) over the domain. Absent: chosen from the
-    /// texture for the line model (32 nodes per shortest feature at the largest Hertz width,
+    /// texture for the line model (48 nodes per shortest feature at the largest Hertz width,
     /// at least 256; `Problem::line_grid`), 256 for a smooth contact and the strip model.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub nx: Option<usize>,

@@ -5,8 +5,8 @@
 //! loaded positions and the nodes per shortest texture feature at the coarsest of them. The
 //! error estimate is the relative change of the headline outputs (mean friction, OLOA RMS)
 //! from the same run on half the nodes, `|f(N) - f(N/2)| / |f(N)|`, the Richardson estimate
-//! of a first-order scheme (the upwind Couette term of textured contacts; it overstates the
-//! error of a second-order one by 3x). A run is resolved when that estimate is at most
+//! of a first-order scheme (the limited Couette term of textured contacts is first order at
+//! the film's extrema; the estimate overstates the error of a second-order one by 3x). A run is resolved when that estimate is at most
 //! [`RESOLVED_TOLERANCE`] and the coarsest position has at least [`MIN_NODES_PER_FEATURE`]
 //! nodes per feature (the rules of `cimt ehl`, [`crate::run::ehl::discretization`]).
 
@@ -56,7 +56,7 @@ pub struct RunDiscretization {
     /// Grid nodes along y (1 for the line model).
     pub nodes_y: usize,
     /// Where `nodes` came from: `"stated"` (`--nx`, `[solver] nx`), `"texture"` (the line
-    /// model's rule, 32 nodes per shortest feature) or `"default"` (256: smooth, strip).
+    /// model's rule, 48 nodes per shortest feature) or `"default"` (256: smooth, strip).
     pub grid_rule: GridRule,
     /// Largest grid spacing along x over the loaded positions, m (the coarsest position).
     pub dx: f64,

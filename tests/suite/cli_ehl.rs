@@ -714,7 +714,7 @@ fn steady_results_report_their_discretization_and_error_estimate() {
     assert!((e - reported).abs() < 1e-12, "{e} vs {reported}");
     assert!(reported < 0.02);
 
-    // The default grid follows the texture: at least 32 nodes per wavelength at B (the
+    // The default grid follows the texture: at least 48 nodes per wavelength at B (the
     // rule's widest contact is at least as wide as B's).
     let default = run_ok(&[
         problem("paper-case.toml").to_str().unwrap(),
@@ -726,7 +726,7 @@ fn steady_results_report_their_discretization_and_error_estimate() {
     let d = &default["discretization"];
     let per = d["nodes_per_wavelength"].as_f64().unwrap();
     assert!((per - 20e-6 / d["dx"].as_f64().unwrap()).abs() < 1e-9);
-    assert!((32.0..40.0).contains(&per), "{per}");
+    assert!((48.0..56.0).contains(&per), "{per}");
     assert_eq!(d["nodes"].as_u64().unwrap() % 256, 0);
     assert_eq!(d["grid_rule"], "texture");
     // The old default of 256 nodes, stated: under 8 nodes per wavelength is never resolved.
@@ -808,4 +808,39 @@ fn paper_case_window_in_contact_converges_with_non_negative_films() {
          2,027): {e}"
     );
     assert!(e["krylov_products"].as_u64().unwrap() > 0, "{e}");
+}
+
+/// The textured thermal line contact of the shipped paper case at B converges under grid
+/// refinement with the limited Couette scheme that grids of at least 8 nodes per wavelength
+/// take: on 1,024, 2,048 and 4,096 nodes (22 to 88 nodes per wavelength at the widest
+/// contact) the friction coefficients lie within 1.5 % of each other (measured 2026-12-24:
+/// 0.07501, 0.07480, 0.07427, at most 1.0 % apart). The first-order scheme these grids took
+/// before gave 0.08088, 0.07646, 0.07505 (7.8 % apart), and 0.07452 on 8,192 nodes.
+#[test]
+fn textured_line_contact_converges_under_refinement_with_the_limited_scheme() {
+    let mu: Vec<f64> = [1024, 2048, 4096]
+        .iter()
+        .map(|n| {
+            let j = run_ok(&[
+                problem("paper-case.toml").to_str().unwrap(),
+                "--at",
+                "B",
+                "--nx",
+                &n.to_string(),
+                "--no-error-estimate",
+                "--json",
+            ]);
+            assert_eq!(j["couette"], "limited", "{n} nodes");
+            assert_eq!(j["converged"], true, "{n} nodes");
+            num(&j, "mu")
+        })
+        .collect();
+    eprintln!("mu on 1024, 2048, 4096 nodes: {mu:?}");
+    let (lo, hi) = mu
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &m| {
+            (a.min(m.abs()), b.max(m.abs()))
+        });
+    assert!(hi / lo - 1.0 < 0.015, "{mu:?}");
+    assert!((0.06..0.09).contains(&lo), "{mu:?}");
 }

@@ -26,7 +26,7 @@ fn b_max_reference(problem: &Problem) -> f64 {
 }
 
 #[test]
-fn paper_case_grid_puts_32_nodes_on_the_wavelength_at_the_widest_contact() {
+fn paper_case_grid_puts_48_nodes_on_the_wavelength_at_the_widest_contact() {
     let problem = Problem::load("problems/paper-case.toml").unwrap();
     assert_eq!(
         problem.solver.nx, None,
@@ -53,8 +53,8 @@ fn paper_case_grid_puts_32_nodes_on_the_wavelength_at_the_widest_contact() {
         grid.nodes,
         per_feature(grid.nodes)
     );
-    // 256 nodes gave about 5 nodes per wavelength; the rule gives 6 to 8 times as many.
-    assert!(grid.nodes >= 1536 && grid.nodes <= 2048, "{}", grid.nodes);
+    // 256 nodes gave about 5 nodes per wavelength; the rule gives 9 to 10 times as many.
+    assert!(grid.nodes >= 2304 && grid.nodes <= 2560, "{}", grid.nodes);
 }
 
 #[test]
@@ -98,4 +98,46 @@ fn stated_smooth_strip_and_capped_grids() {
     assert_eq!(g.nodes, 16_384);
     assert!(g.capped());
     assert!(!n1.capped());
+}
+
+/// The Couette scheme follows the grid's resolution of the texture: `nodes_per_feature` is
+/// the shortest feature over the spacing on the widest contact (against the independent
+/// half-width above, 0.5 %), and the textured line and strip models take the limited scheme
+/// from 8 nodes per feature (the resolution rule's minimum) and the first-order scheme below;
+/// smooth contacts the second-order scheme.
+#[test]
+fn couette_scheme_follows_the_nodes_per_feature() {
+    use cimt::coupled::{LineTehlOptions, line_solver_settings};
+    use cimt::lubrication::CouetteScheme;
+    use cimt::lubrication::line::LIMITED_MIN_NODES_PER_FEATURE;
+    use cimt::run::resolution::MIN_NODES_PER_FEATURE;
+    assert_eq!(LIMITED_MIN_NODES_PER_FEATURE, MIN_NODES_PER_FEATURE);
+    let problem = Problem::load("problems/paper-case.toml").unwrap();
+    let b = b_max_reference(&problem);
+    let span = problem.solver.domain_inlet + problem.solver.domain_outlet;
+    for nodes in [256, 512, 1536] {
+        let want = 20e-6 * (nodes - 1) as f64 / (span * b);
+        let got = problem.nodes_per_feature(nodes).unwrap();
+        assert!((got / want - 1.0).abs() < 5e-3, "{nodes}: {got} vs {want}");
+    }
+    let scheme = |nodes: usize, textured: bool| {
+        let mut o = LineTehlOptions::of(&problem);
+        o.nodes = nodes;
+        line_solver_settings(&problem, &o, textured).couette
+    };
+    // 8 nodes per feature fall between 256 and 512 nodes on the paper case.
+    assert!(problem.nodes_per_feature(256).unwrap() < 8.0);
+    assert!(problem.nodes_per_feature(512).unwrap() >= 8.0);
+    assert_eq!(scheme(256, true), CouetteScheme::FirstOrder);
+    assert_eq!(scheme(512, true), CouetteScheme::Limited);
+    assert_eq!(scheme(problem.line_nodes(), true), CouetteScheme::Limited);
+    assert_eq!(scheme(1536, false), CouetteScheme::SecondOrder);
+    let smooth = Problem {
+        texture: cimt::problem::TextureSection {
+            spec: TextureSpec::Smooth,
+            ..problem.texture.clone()
+        },
+        ..problem.clone()
+    };
+    assert_eq!(smooth.nodes_per_feature(1536), None);
 }

@@ -185,16 +185,25 @@ pub enum CouetteScheme {
 }
 
 impl CouetteScheme {
-    /// The scheme of a gear contact: first order when `textured` (robust at texture edges;
-    /// smears the film by about one cell), second order when smooth.
-    pub fn for_texture(textured: bool) -> Self {
-        if textured {
-            CouetteScheme::FirstOrder
-        } else {
-            CouetteScheme::SecondOrder
+    /// The scheme of a gear contact: second order when smooth; when textured, the limited
+    /// scheme where the grid puts at least [`LIMITED_MIN_NODES_PER_FEATURE`] nodes on the
+    /// shortest texture feature (`nodes_per_feature`), else the first-order scheme (robust on
+    /// grids that do not resolve the texture, where the limited scheme's discrete problem
+    /// can have more than one solution in the mixed regime; it smears the film by about one
+    /// cell). A texture without a feature length (None) takes the first-order scheme.
+    pub fn for_texture(textured: bool, nodes_per_feature: Option<f64>) -> Self {
+        match (textured, nodes_per_feature) {
+            (false, _) => CouetteScheme::SecondOrder,
+            (true, Some(n)) if n >= LIMITED_MIN_NODES_PER_FEATURE => CouetteScheme::Limited,
+            (true, _) => CouetteScheme::FirstOrder,
         }
     }
 }
+
+/// Nodes per shortest texture feature from which textured contacts use the limited Couette
+/// scheme ([`CouetteScheme::for_texture`]): the fewest with which a textured result can be
+/// called resolved (`run::ehl::discretization::MIN_NODES_PER_FEATURE`).
+pub const LIMITED_MIN_NODES_PER_FEATURE: f64 = 8.0;
 
 /// How each Newton step's linear system `J s = -F` is solved.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]

@@ -75,8 +75,9 @@ pub struct AreaReport {
     pub preconditioner: AreaPreconditioner,
     /// Cavitation model: "reynolds" (p >= 0) or "mass-conserving" (JFO).
     pub cavitation: Cavitation,
-    /// Upwind scheme of the Couette term: "first_order", "second_order" (smooth contacts) or
-    /// "limited" (van Leer, textured contacts under JFO).
+    /// Upwind scheme of the Couette term: "second_order" (smooth contacts), "limited" (van
+    /// Leer: textured contacts under JFO, and under the Reynolds condition from 8 nodes per
+    /// texture feature) or "first_order" (textured, coarser grids, Reynolds condition).
     pub couette: CouetteScheme,
     /// Smallest film fraction theta over the grid (1 under the Reynolds condition; below 1
     /// where a JFO film is ruptured).

@@ -3,7 +3,8 @@
 //! coarser grid (half the nodes in each direction of the grid).
 //!
 //! The estimate is `|f(N) - f(N/2)| / |f(N)|` for each headline output `f`: for a first-order
-//! scheme (the upwind Couette term of textured contacts) the error of the N-node result is
+//! scheme (the first-order or limited Couette term of textured contacts; the limiter is
+//! first order at the film's extrema) the error of the N-node result is
 //! about the difference to the half-resolution result (Richardson: `e(N) ≈ (f(N) - f(N/2)) /
 //! (2^p - 1)` with `p = 1`); for the second-order smooth scheme it overstates the error by 3x.
 //! A result whose largest estimate exceeds [`RESOLVED_TOLERANCE`], or whose grid has fewer

@@ -12,7 +12,9 @@ use crate::coupled::{
 };
 use crate::error::{CimtError, Result};
 use crate::lubrication::area::Cavitation;
-use crate::lubrication::line::{self, LineProblem, LineSolution, LineSolverSettings, TimeScheme};
+use crate::lubrication::line::{
+    self, CouetteScheme, LineProblem, LineSolution, LineSolverSettings, TimeScheme,
+};
 use crate::lubrication::thermal::solve_thermal_line_cold;
 use crate::lubrication::transient::{
     self, MarchEffort, MovingTexture, Spread, WindowResult, WindowSettings, amplitude_ramp,
@@ -136,6 +138,10 @@ pub struct LineReport {
     pub rheology: &'static str,
     /// The limiting shear stress model.
     pub limiting_shear: LimitingShear,
+    /// The upwind scheme of the Couette term: `"second_order"` (smooth, and the moving
+    /// windows), `"limited"` (textured, at least 8 nodes per texture feature) or
+    /// `"first_order"` (textured on a coarser grid).
+    pub couette: CouetteScheme,
     /// The thermal coupling was on.
     pub thermal: bool,
     /// `"on"` or `"smooth"`.
@@ -574,6 +580,11 @@ pub(super) fn run_line(
             "ree_eyring"
         },
         limiting_shear: cond.contact.lubricant.limiting_shear,
+        couette: if options.transient {
+            crate::coupled::moving::window_settings(&settings).couette
+        } else {
+            settings.couette
+        },
         thermal,
         texture: if textured { "on" } else { "smooth" },
         texture_motion: if options.transient {
@@ -621,8 +632,8 @@ mod tests {
     use super::*;
     use crate::lubrication::transient::{StepStart, StepSummary};
 
-    /// The first 200 steps of the paper case's `--transient` window at B (1,536 nodes, both
-    /// flanks' 1 µm sines sliding through a film of the sines' size). Started from the
+    /// The first 200 steps of the paper case's `--transient` window at B (1,536 nodes, the
+    /// default grid of 32 nodes per wavelength where it was measured; both flanks' 1 µm sines sliding through a film of the sines' size). Started from the
     /// previous solution, the steps where a ridge enters contact are the hardest; with a
     /// Newton budget of 24 iterations (the default is 80) some of them fail and are rescued
     /// by the shifted-texture retry (measured: 5 of 200; with 20 some are not rescued, with
@@ -639,7 +650,7 @@ mod tests {
         let problem = Problem::load(path).unwrap();
         let options = EhlOptions::new();
         let cond = conditions(&problem, Some("B")).unwrap();
-        let nodes = problem.solver_nodes(Model::Line, true);
+        let nodes = 1536;
         let o = tehl_options(&problem, &options, nodes);
         let settings = line_solver_settings(&problem, &o, true);
         let case = window_case(&problem, &cond, &settings, true, options.seed).unwrap();
