@@ -455,11 +455,30 @@ pub const RAMP_MIN_STEP: f64 = 1.0 / 256.0;
 /// up to 0.25 after a success, halved after a failure down to [`RAMP_MIN_STEP`]), each solve
 /// warm-started from the previous. Returns the last solution (converged at f = 1, or the
 /// failed attempt) and the number of converged amplitude steps.
+///
+/// Under the limited Couette scheme the ramp runs with the first-order scheme, whose discrete
+/// problem is smoother where the growing texture first touches, and the full-amplitude
+/// problem is then solved with the limited scheme from the ramp's solution (the two differ
+/// by a few per cent in the film). Ramping the limited scheme itself took hours on the random
+/// texture at L = 8 µm (Fig. 12's Case 1, 5,760 nodes): Newton's steps needed the wide-band
+/// fallback at every amplitude.
 pub fn amplitude_ramp<D: LineDeformation>(
     lp: &LineProblem,
     settings: &LineSolverSettings,
     def: &mut D,
 ) -> Result<(LineSolution, usize)> {
+    if settings.couette == line::CouetteScheme::Limited {
+        let first_order = LineSolverSettings {
+            couette: line::CouetteScheme::FirstOrder,
+            ..settings.clone()
+        };
+        let (start, steps) = amplitude_ramp(lp, &first_order, def)?;
+        if !start.converged() {
+            return Ok((start, steps));
+        }
+        let sol = line::solve(lp, settings, def, Some(&start))?;
+        return Ok((sol, steps));
+    }
     let smooth = LineProblem {
         texture: Vec::new(),
         ..lp.clone()
