@@ -10,6 +10,14 @@ import os
 import shutil
 import sys
 
+# Measured separately with `cimt simulate` (the sweep does not estimate errors); update when
+# the model changes.
+CASE1_L8 = (
+    "`cimt simulate` of that point (5,888 nodes, 12 positions, 2026-12-24, 2 cores, 9.9 min"
+    " with the estimate) finds mean friction 0.0580, 2.2 % from the 2,944-node run, and OLOA"
+    " RMS 50 % apart, so it reports the point as not resolved."
+)
+
 
 def rows(path):
     with open(path, newline="") as f:
@@ -130,8 +138,9 @@ def main(out, target):
         "script, not the file). Settings: the shipped problem files (Tables 1-2, 135 mm centre",
         "distance, 500 N m, 1000 r/min, Rq = 1 um, L = 20 um unless swept), line TEHL model,",
         "thermal, Ree-Eyring, stationary composite texture, the default grid that follows the",
-        "texture (32 nodes per wavelength at the contact's widest Hertz zone, at least 256, in",
-        "steps of 256: 1,536 nodes at L = 20 um, model section 11); Table 3 with 24 contact",
+        "texture (48 nodes per wavelength at the contact's widest Hertz zone, at least 256, in",
+        "steps of 256: 2,304 nodes at L = 20 um, model section 11) with the limited Couette",
+        "scheme (model section 7); Table 3 with 24 contact",
         "positions, the sweeps with 12. The paper's findings are qualitative (its figures could",
         "not be digitized here); each is checked against the project's numbers.",
         "",
@@ -217,20 +226,16 @@ def main(out, target):
             lines.append("| {:.1f} | ".format(L * 1e6) + " | ".join(vals) + " |")
         lines.append("")
         lines.append(
-            "Every point on its own texture-following grid (about 32 nodes per wavelength; the"
-            " previous record of this file used 256 nodes for all, 2 nodes per wavelength at"
-            " L = 8 um). The sweep does not estimate each point's discretisation error;"
-            " `cimt simulate` does, and for Case 1 at L = 8 um (3,840 nodes, 12 positions,"
-            " 2026-12-24) it finds mean friction within 1.3 % of the 1,920-node run but OLOA RMS"
-            " 41 % apart, with asperity contact at every position (load share 0.19): the random"
-            " profile's short waves are in the mixed regime, where the line model is not resolved."
-            " Case 1 is one realization (seed 1) at every L, so its scatter mixes the wavelength"
-            " with the realization; the optimizer's paper question averages three. Its points at"
-            " L = 8 and 12 um are fragile: in two runs of 2026-12-24 whose first coupling pass"
-            " differed by 3e-5 in mu (before and after the line model's grid-sequenced thermal"
-            " start), the first had L = 12 um unconverged and the second L = 8 um (one position's"
-            " last-pass solve failed there, the run says so and exits 1), with mean friction"
-            " 0.0459 and 0.0458 at 12 um and 0.0630 and 0.0639 at 8 um."
+            "Every point on its own texture-following grid (about 48 nodes per wavelength, up to"
+            " 5,888 nodes at L = 8 um; the record of this file before 2026-12-24 used 256 nodes"
+            " for all, 2 nodes per wavelength at L = 8 um). The sweep does not estimate each"
+            " point's discretisation error; `cimt simulate` does. Case 1 at L = 8 um is in the"
+            " mixed regime: the random profile's short waves touch at every position (negative"
+            " minimum film at all 12), where the line model is not resolved. " + CASE1_L8 + " Case"
+            " 1 is one realization (seed 1) at every L, so its scatter mixes the wavelength with"
+            " the realization; the optimizer's paper question averages three. With the"
+            " first-order Couette scheme and 32 nodes per wavelength, Case 1 at L = 8 or 12 um"
+            " failed to converge in one run or the other; in this run every point converged."
         )
         lines.append("")
         series = {}
@@ -305,8 +310,8 @@ def main(out, target):
         "  and the coupled run needs one per thermal iteration, position and pass; docs/model.md,",
         "  section 16).",
         "- The stationary composite is deformed as one steady profile, so the resolved grids carry",
-        "  the load with little or no asperity contact. The moving textures touch on the default",
-        "  grid (asperity load share 10 % at B on 1,536 nodes), but that contact vanishes under",
+        "  the load with little or no asperity contact. The moving textures touch on a grid of",
+        "  32 nodes per wavelength (asperity load share 10 % at B on 1,536 nodes), but that contact vanishes under",
         "  refinement (0.35 % on 4,096 nodes) while the window's mean friction rises from 0.163",
         "  to 0.176 (isothermal, no limiting shear; docs/model.md, section 16).",
         "- Friction: at these pressures the Ree-Eyring film shear without a limiting shear stress",

@@ -460,7 +460,7 @@ pub const RAMP_MIN_STEP: f64 = 1.0 / 256.0;
 /// problem is smoother where the growing texture first touches, and the full-amplitude
 /// problem is then solved with the limited scheme from the ramp's solution (the two differ
 /// by a few per cent in the film). Ramping the limited scheme itself took hours on the random
-/// texture at L = 8 µm (Fig. 12's Case 1, 5,760 nodes): Newton's steps needed the wide-band
+/// texture at L = 8 µm (Fig. 12's Case 1, 5,888 nodes): Newton's steps needed the wide-band
 /// fallback at every amplitude.
 pub fn amplitude_ramp<D: LineDeformation>(
     lp: &LineProblem,
