@@ -187,9 +187,9 @@ pub(crate) fn march_margin(domain: f64, ue: f64) -> f64 {
 /// The solver settings of a moving-texture window (characteristic scheme): `settings` with the
 /// second-order Couette scheme, so that the characteristic step is second order
 /// ([`crate::lubrication::line::TimeScheme::Characteristic`]). The first-order scheme, which
-/// the steady textured solve keeps on grids that do not resolve the texture, biases the film of a
-/// window by about one cell of upwind smearing: 2 % in the central film and 0.5–1 % in the
-/// friction at B on 256 nodes even for a 1 nm texture (tests/suite/coupled_moving.rs).
+/// the steady textured solve keeps on grids that do not resolve the texture, biases the film
+/// of a window by about one cell of upwind smearing: 2 % in the central film and 0.5–1 % in
+/// the friction at B on 256 nodes even for a 1 nm texture (tests/suite/coupled_moving.rs).
 pub(crate) fn window_settings(settings: &LineSolverSettings) -> LineSolverSettings {
     LineSolverSettings {
         couette: CouetteScheme::SecondOrder,

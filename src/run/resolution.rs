@@ -6,9 +6,9 @@
 //! error estimate is the relative change of the headline outputs (mean friction, OLOA RMS)
 //! from the same run on half the nodes, `|f(N) - f(N/2)| / |f(N)|`, the Richardson estimate
 //! of a first-order scheme (the limited Couette term of textured contacts is first order at
-//! the film's extrema; the estimate overstates the error of a second-order one by 3x). A run is resolved when that estimate is at most
-//! [`RESOLVED_TOLERANCE`] and the coarsest position has at least [`MIN_NODES_PER_FEATURE`]
-//! nodes per feature (the rules of `cimt ehl`, [`crate::run::ehl::discretization`]).
+//! the film's extrema; the estimate overstates the error of a second-order one by 3x). A run
+//! is resolved when that estimate is at most [`RESOLVED_TOLERANCE`] and the coarsest position
+//! has at least [`MIN_NODES_PER_FEATURE`] nodes per feature (the rules of `cimt ehl`, [`crate::run::ehl::discretization`]).
 
 use crate::problem::GridRule;
 use serde::Serialize;

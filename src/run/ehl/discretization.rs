@@ -21,8 +21,9 @@ pub const RESOLVED_TOLERANCE: f64 = 0.02;
 /// Fewest nodes per shortest texture feature of a result called resolved: with fewer, the
 /// half-resolution grid has under 4 nodes per feature, and two grids that both miss the
 /// feature can agree by accident (the 1 µm dimples of the shipped strip problem at 5.5 nodes
-/// per diameter change by only 2 % at 2.7).
-pub const MIN_NODES_PER_FEATURE: f64 = 8.0;
+/// per diameter change by only 2 % at 2.7). The same number is where textured contacts switch
+/// to the limited Couette scheme, so a result called resolved never used the first-order one.
+pub const MIN_NODES_PER_FEATURE: f64 = crate::lubrication::line::LIMITED_MIN_NODES_PER_FEATURE;
 
 use crate::problem::GridRule;
 pub use crate::problem::shortest_feature;

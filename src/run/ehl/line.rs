@@ -633,8 +633,8 @@ mod tests {
     use crate::lubrication::transient::{StepStart, StepSummary};
 
     /// The first 200 steps of the paper case's `--transient` window at B (1,536 nodes, the
-    /// default grid of 32 nodes per wavelength where it was measured; both flanks' 1 µm sines sliding through a film of the sines' size). Started from the
-    /// previous solution, the steps where a ridge enters contact are the hardest; with a
+    /// default grid of 32 nodes per wavelength where it was measured; both flanks' 1 µm sines
+    /// sliding through a film of the sines' size). Started from the previous solution, the steps where a ridge enters contact are the hardest; with a
     /// Newton budget of 24 iterations (the default is 80) some of them fail and are rescued
     /// by the shifted-texture retry (measured: 5 of 200; with 20 some are not rescued, with
     /// 28 two need it). Started from the advected solution (the default) with the default
