@@ -360,3 +360,58 @@ fn sequenced_cold_thermal_line_start_reaches_the_plain_start_solution() {
     assert!((tmax(&seq) - tmax(&plain)).abs() < 0.2);
     assert!(seq.iterations <= plain.iterations);
 }
+
+/// The amplitude ramp's capped first pass (at most `RAMP_STEP_MAX_ITERATIONS` Newton
+/// iterations a step, no exact retry) reaches the solution an independent continuation
+/// reaches: twenty equal amplitude steps, each solved with the full budget. A sliding contact
+/// with the paper's 20 µm sine of 1 µm Rq, 1,024 nodes, first-order Couette term (the
+/// scheme the ramp runs). The discrete problem at full amplitude has one solution here, so
+/// the two paths agree to the Newton tolerance; a capped pass that stopped early, or took a
+/// step the cap had cut short for its answer, would not.
+#[test]
+fn capped_amplitude_ramp_reaches_the_fine_continuation_solution() {
+    use cimt::lubrication::FftLineDeformation;
+    use cimt::lubrication::line::{self, CouetteScheme, LineProblem, LineSolverSettings, Rheology};
+    use cimt::lubrication::transient::amplitude_ramp;
+    let (c, _) = paper_line_contact(11.05e-3, 1.92, 2.39);
+    let s = LineSolverSettings {
+        nodes: 1024,
+        rheology: Rheology::ReeEyring,
+        couette: CouetteScheme::FirstOrder,
+        ..Default::default()
+    };
+    let b = c.hertz().unwrap().half_width;
+    let rq = 1e-6;
+    let texture: Vec<f64> = (0..s.nodes)
+        .map(|i| {
+            let x = (s.x_start + i as f64 * s.dx()) * b;
+            rq * std::f64::consts::SQRT_2 * (2.0 * std::f64::consts::PI * x / 20e-6).sin()
+        })
+        .collect();
+    let lp = LineProblem {
+        texture: texture.clone(),
+        ..LineProblem::smooth(c.clone())
+    };
+    let mut d = FftLineDeformation::hertzian(s.nodes, s.dx()).unwrap();
+    let (ramped, steps) = amplitude_ramp(&lp, &s, &mut d).unwrap();
+    assert!(ramped.converged() && steps >= 2, "{steps} ramp steps");
+    let mut d2 = FftLineDeformation::hertzian(s.nodes, s.dx()).unwrap();
+    let mut warm = line::solve(&LineProblem::smooth(c), &s, &mut d2, None).unwrap();
+    for k in 1..=20 {
+        let f = k as f64 / 20.0;
+        let p = LineProblem {
+            texture: texture.iter().map(|t| f * t).collect(),
+            ..lp.clone()
+        };
+        warm = line::solve(&p, &s, &mut d2, Some(&warm)).unwrap();
+        assert!(warm.converged(), "fine continuation failed at f = {f}");
+    }
+    let rel = |a: f64, b: f64| (a / b - 1.0).abs();
+    let (mu_r, mu_f) = (ramped.friction_coefficient, warm.friction_coefficient);
+    eprintln!("ramp {steps} steps: mu {mu_r:.12} vs fine continuation {mu_f:.12}");
+    // Both solves stop at a Newton update below 1e-9 of p_H: 1e-7 is far below any grid
+    // error and far above round-off.
+    assert!(rel(mu_r, mu_f) < 1e-7, "mu {mu_r} vs {mu_f}");
+    assert!(rel(ramped.central_film, warm.central_film) < 1e-7);
+    assert!(rel(ramped.min_film, warm.min_film) < 1e-6);
+}

@@ -80,7 +80,7 @@ use super::film_formulas::{HertzLine, LineFilmInputs, hertz_line};
 use super::rheology::Lubricant;
 use crate::error::{CimtError, Result};
 
-pub(crate) use sequencing::resample;
+pub(crate) use sequencing::{resample, solve_trial};
 pub use sequencing::{solve, solve_dense, solve_fft, start_residual};
 
 /// Operating conditions of a line contact.

@@ -37,6 +37,45 @@ pub fn solve<D: LineDeformation>(
     deformation: &mut D,
     warm: Option<&LineSolution>,
 ) -> Result<LineSolution> {
+    solve_with_retry(problem, settings, deformation, warm, ExactRetry::OnNearMiss)
+}
+
+/// [`solve`] from the warm start `warm` (a solution on the same grid) without the exact-step
+/// retry of a failed final level: for a continuation step (an amplitude ramp's), whose
+/// cheaper way out of a failure is a shorter step. Non-convergence is reported in
+/// [`LineSolution::status`].
+pub(crate) fn solve_trial<D: LineDeformation>(
+    problem: &LineProblem,
+    settings: &LineSolverSettings,
+    deformation: &mut D,
+    warm: &LineSolution,
+) -> Result<LineSolution> {
+    solve_with_retry(
+        problem,
+        settings,
+        deformation,
+        Some(warm),
+        ExactRetry::Never,
+    )
+}
+
+/// Whether a final level that failed with GMRES steps is solved again with exact steps
+/// ([`newton_or_dense`]).
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub(super) enum ExactRetry {
+    /// When it came near convergence (the solver's default).
+    OnNearMiss,
+    /// Never: the failure is returned as it is.
+    Never,
+}
+
+fn solve_with_retry<D: LineDeformation>(
+    problem: &LineProblem,
+    settings: &LineSolverSettings,
+    deformation: &mut D,
+    warm: Option<&LineSolution>,
+    retry: ExactRetry,
+) -> Result<LineSolution> {
     validate_inputs(problem, settings, deformation)?;
     let n = settings.nodes;
     let scales = Scales::new(&problem.contact)?;
@@ -115,7 +154,7 @@ pub fn solve<D: LineDeformation>(
         }
         _ => hertz_start(settings, &scales, deformation, problem),
     };
-    let out = newton_or_dense(problem, settings, &scales, deformation, start)?;
+    let out = newton_or_dense(problem, settings, &scales, deformation, start, retry)?;
     totals.add(&out);
     Ok(outputs(
         problem,
@@ -257,7 +296,7 @@ pub(super) fn coarse_level<D: LineDeformation>(
         },
         None => hertz_start(settings, scales, def, problem),
     };
-    let out = newton_or_dense(problem, settings, scales, def, cs)?;
+    let out = newton_or_dense(problem, settings, scales, def, cs, ExactRetry::OnNearMiss)?;
     totals.add(&out);
     totals.extra_evals += def.evaluations();
     Ok(out)
@@ -294,6 +333,7 @@ pub(super) fn newton_or_dense<D: LineDeformation>(
     s: &Scales,
     def: &mut D,
     start: Start,
+    retry: ExactRetry,
 ) -> Result<NewtonOut> {
     if !settings.uses_gmres() {
         return newton(problem, settings, s, def, start, ExactStep::Dense);
@@ -305,6 +345,7 @@ pub(super) fn newton_or_dense<D: LineDeformation>(
     };
     let out = newton(problem, settings, s, def, start.clone(), exact)?;
     if out.status == SolveStatus::Converged
+        || retry == ExactRetry::Never
         || (exact == ExactStep::WideBand
             && (out.residual.is_nan() || out.residual > WIDE_RETRY_RESIDUAL))
     {
