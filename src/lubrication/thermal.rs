@@ -119,9 +119,68 @@ pub fn flash_temperature(
             2.0 * (lo.sqrt() - hi.sqrt())
         })
         .collect();
-    Ok((0..n)
-        .map(|i| c * (0..=i).map(|j| q[j] * w[i - j]).sum::<f64>())
-        .collect())
+    let sum = if n >= FLASH_FFT_MIN_NODES {
+        causal_convolution_fft(q, &w)
+    } else {
+        causal_convolution_direct(q, &w)
+    };
+    Ok(sum.into_iter().map(|t| c * t).collect())
+}
+
+/// Grid size from which [`flash_temperature`] sums the heat sources by FFT (O(N log N))
+/// instead of directly (O(N^2): 10 % of the paper case's coupled run on 2,304 nodes).
+const FLASH_FFT_MIN_NODES: usize = 128;
+
+/// `y_i = sum_{j <= i} q_j w_{i-j}`, `i = 0..n`: the direct sum (the reference).
+fn causal_convolution_direct(q: &[f64], w: &[f64]) -> Vec<f64> {
+    (0..q.len())
+        .map(|i| (0..=i).map(|j| q[j] * w[i - j]).sum::<f64>())
+        .collect()
+}
+
+thread_local! {
+    /// Real FFT plans by length, kept per thread: a thermal iteration's flash temperature
+    /// reuses the plans of the previous one on the same grid.
+    static FLASH_PLANNER: std::cell::RefCell<realfft::RealFftPlanner<f64>> =
+        std::cell::RefCell::new(realfft::RealFftPlanner::new());
+}
+
+/// [`causal_convolution_direct`] by FFT: both sequences zero-padded to a power of two of at
+/// least `2n`, so the circular convolution holds the linear one in its first `n` entries.
+/// Agrees with the direct sum to round-off relative to the largest entry (test below).
+fn causal_convolution_fft(q: &[f64], w: &[f64]) -> Vec<f64> {
+    let n = q.len();
+    let m = (2 * n).next_power_of_two();
+    let (fwd, inv) = FLASH_PLANNER.with(|p| {
+        let mut p = p.borrow_mut();
+        (p.plan_fft_forward(m), p.plan_fft_inverse(m))
+    });
+    let padded = |v: &[f64]| {
+        let mut b = vec![0.0; m];
+        b[..n].copy_from_slice(&v[..n]);
+        b
+    };
+    let (mut a, mut b) = (padded(q), padded(w));
+    let (mut sa, mut sb) = (fwd.make_output_vec(), fwd.make_output_vec());
+    // The buffers have the plan's lengths, so the transforms cannot fail.
+    if fwd.process(&mut a, &mut sa).is_err() || fwd.process(&mut b, &mut sb).is_err() {
+        return causal_convolution_direct(q, w);
+    }
+    for (x, y) in sa.iter_mut().zip(&sb) {
+        *x *= *y;
+    }
+    sa[0].im = 0.0;
+    if let Some(last) = sa.last_mut() {
+        last.im = 0.0;
+    }
+    let mut out = inv.make_output_vec();
+    if inv.process(&mut sa, &mut out).is_err() {
+        return causal_convolution_direct(q, w);
+    }
+    let scale = 1.0 / m as f64;
+    out.truncate(n);
+    out.iter_mut().for_each(|v| *v *= scale);
+    out
 }
 
 /// Textbook maximum flash temperature of a uniform band source of half-width `b` (m) and
@@ -340,12 +399,8 @@ pub const LINE_THERMAL_COARSEST_NODES: usize = 1024;
 /// steps (`None` for a smooth problem). `deformation` is this grid's operator.
 ///
 /// The amplitude ramp is the costly part of a cold textured solve and grows faster than the
-/// grid; on the finer levels the coupling from the resampled start is cheap (textured paper
-/// case at B, 4,096 nodes: the 1,024-node level with its ramp 0.38 s, the 2,048 and 4,096
-/// levels 0.09 and 0.12 s). Thermal textured position at B, 2 cores: 3,072 nodes 1.26 ->
-/// 0.46 s, 4,096 1.08 -> 0.58 s, 8,192 3.49 -> 0.79 s, mu within 3e-5 (at A and D alike; at
-/// 2,048 nodes B is slower, 0.35 -> 0.47 s, A and D faster). Grids below 2,048 nodes are
-/// solved as before.
+/// grid; on the finer levels the coupling from the resampled start is cheap. Grids below
+/// 2,048 nodes are solved on their own grid. Timings: docs/model.md §9.
 pub fn solve_thermal_line_cold<D: LineDeformation>(
     problem: &LineProblem,
     settings: &LineSolverSettings,
@@ -812,6 +867,43 @@ mod tests {
                 .contains("thermal.relaxation")
         );
         assert!(ThermalSettings::default().validate().is_ok());
+    }
+
+    /// The FFT sum of the flash temperature against the direct O(N^2) sum: a rough heat flux
+    /// (random, with a zero upstream part) and the half-space kernel of [`flash_temperature`],
+    /// on grid sizes around the switch and of the paper case, to 1e-12 of the largest rise.
+    #[test]
+    fn flash_temperature_fft_sum_matches_the_direct_sum() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        for n in [128usize, 129, 1000, 2304, 4097] {
+            let q: Vec<f64> = (0..n)
+                .map(|i| {
+                    if i < n / 3 {
+                        0.0
+                    } else {
+                        1e8 * rng.random::<f64>()
+                    }
+                })
+                .collect();
+            let dx = 1e-7;
+            let w: Vec<f64> = (0..n)
+                .map(|k| {
+                    let k = k as f64;
+                    2.0 * (((k + 0.5) * dx).sqrt() - (((k - 0.5) * dx).max(0.0)).sqrt())
+                })
+                .collect();
+            let (fast, direct) = (
+                causal_convolution_fft(&q, &w),
+                causal_convolution_direct(&q, &w),
+            );
+            let top = direct.iter().fold(0.0f64, |a, &v| a.max(v.abs()));
+            let err = fast
+                .iter()
+                .zip(&direct)
+                .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
+            assert!(top > 0.0 && err <= 1e-12 * top, "n = {n}: {err} of {top}");
+        }
     }
 
     #[test]
