@@ -450,12 +450,11 @@ impl WindowResult {
 /// Smallest amplitude step of [`amplitude_ramp`] before it gives up.
 pub const RAMP_MIN_STEP: f64 = 1.0 / 256.0;
 
-/// Newton iterations an amplitude step of [`amplitude_ramp`] may take while the step is at
-/// least [`RAMP_CAPPED_MIN_STEP`].
+/// Newton iterations an amplitude step of the capped pass of [`amplitude_ramp`] may take.
 pub const RAMP_STEP_MAX_ITERATIONS: usize = 24;
 
-/// Smallest amplitude step of [`amplitude_ramp`] that runs with the capped iterations of
-/// [`RAMP_STEP_MAX_ITERATIONS`]; shorter steps get the solver's full budget.
+/// Smallest amplitude step of the capped pass of [`amplitude_ramp`]: a failure that would
+/// halve the step below it abandons that pass for the full-budget ramp.
 pub const RAMP_CAPPED_MIN_STEP: f64 = 1.0 / 32.0;
 
 /// Solves a textured problem by continuation in the texture amplitude: the smooth solution,
