@@ -15,7 +15,10 @@ import sys
 CASE1_L8 = (
     "`cimt simulate` of that point (5,888 nodes, 12 positions, 2026-12-24, 2 cores, 9.9 min"
     " with the estimate) finds mean friction 0.0580, 2.2 % from the 2,944-node run, and OLOA"
-    " RMS 50 % apart, so it reports the point as not resolved."
+    " RMS 50 % apart, so it reports the point as not resolved. The FFT sum of the flash"
+    " temperature (later that day, round-off level changes) moved the sweep's value from 0.0580"
+    " to 0.0581 (0.16 %, OLOA RMS 0.36 %), inside that estimate: in this mixed regime the"
+    " discrete problem is not unique enough for round-off not to show."
 )
 
 
