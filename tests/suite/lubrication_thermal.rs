@@ -288,6 +288,22 @@ fn paper_line_contact(
     (c, p.solid_thermal())
 }
 
+/// The paper's Case 2 texture on the grid of `s`: a sine of 20 µm wavelength and 1 µm Rq at
+/// the nodes (x in Hertz half-widths of `c`), m.
+fn paper_sine_texture(
+    c: &cimt::lubrication::line::LineContact,
+    s: &cimt::lubrication::line::LineSolverSettings,
+) -> Vec<f64> {
+    let b = c.hertz().unwrap().half_width;
+    let rq = 1e-6;
+    (0..s.nodes)
+        .map(|i| {
+            let x = (s.x_start + i as f64 * s.dx()) * b;
+            rq * std::f64::consts::SQRT_2 * (2.0 * std::f64::consts::PI * x / 20e-6).sin()
+        })
+        .collect()
+}
+
 /// The cold thermal line start by grid sequencing (`solve_thermal_line_cold`: the coupling
 /// first converged on half the nodes, where the texture's amplitude ramp runs, its rise and
 /// pressure resampled onto this grid) reaches the plain start's solution (the ramp and the
@@ -308,14 +324,7 @@ fn sequenced_cold_thermal_line_start_reaches_the_plain_start_solution() {
         ..Default::default()
     };
     assert!((s.nodes - 1) / 2 + 1 >= LINE_THERMAL_COARSEST_NODES);
-    let b = c.hertz().unwrap().half_width;
-    let rq = 1e-6;
-    let texture: Vec<f64> = (0..s.nodes)
-        .map(|i| {
-            let x = (s.x_start + i as f64 * s.dx()) * b;
-            rq * std::f64::consts::SQRT_2 * (2.0 * std::f64::consts::PI * x / 20e-6).sin()
-        })
-        .collect();
+    let texture = paper_sine_texture(&c, &s);
     let lp = LineProblem {
         texture,
         ..LineProblem::smooth(c)
@@ -380,14 +389,7 @@ fn capped_amplitude_ramp_reaches_the_fine_continuation_solution() {
         couette: CouetteScheme::FirstOrder,
         ..Default::default()
     };
-    let b = c.hertz().unwrap().half_width;
-    let rq = 1e-6;
-    let texture: Vec<f64> = (0..s.nodes)
-        .map(|i| {
-            let x = (s.x_start + i as f64 * s.dx()) * b;
-            rq * std::f64::consts::SQRT_2 * (2.0 * std::f64::consts::PI * x / 20e-6).sin()
-        })
-        .collect();
+    let texture = paper_sine_texture(&c, &s);
     let lp = LineProblem {
         texture: texture.clone(),
         ..LineProblem::smooth(c.clone())
