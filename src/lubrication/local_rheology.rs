@@ -19,7 +19,7 @@
 //! flow factor: its kink would stall the Newton iteration.
 
 use super::line::Rheology;
-use super::rheology::{LimitingShear, Lubricant};
+use super::rheology::{LimitingShear, Lubricant, TemperatureFactors};
 
 /// Film properties at a node in Hertzian units.
 #[derive(Debug, Clone, Copy)]
@@ -38,7 +38,7 @@ pub(super) struct Local {
 
 /// The local rheology of one contact and one problem: the lubricant, the rheology model, the
 /// nodal temperature field and the Hertzian scales that turn (P, H) into SI values.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub(super) struct LocalRheology<'a> {
     /// The lubricant as given (Roelands, density, limiting shear for the traction).
     lubricant: &'a Lubricant,
@@ -49,6 +49,10 @@ pub(super) struct LocalRheology<'a> {
     temperature: f64,
     /// Temperature rise per node, K (empty = none).
     temperature_rise: &'a [f64],
+    /// The laws' temperature factors at the bulk temperature.
+    bulk_factors: TemperatureFactors,
+    /// The laws' temperature factors per node of `temperature_rise` (empty when it is).
+    node_factors: Vec<TemperatureFactors>,
     /// Sliding speed `u_s = u1 - u2`, m/s.
     sliding_speed: f64,
     /// Hertz pressure `p_H`, Pa.
@@ -74,7 +78,13 @@ impl<'a> LocalRheology<'a> {
         h_scale: f64,
         lambda: f64,
     ) -> Self {
+        let node_factors = temperature_rise
+            .iter()
+            .map(|rise| lubricant.at_temperature(temperature + rise))
+            .collect();
         LocalRheology {
+            bulk_factors: lubricant.at_temperature(temperature),
+            node_factors,
             lubricant,
             uncapped: Lubricant {
                 limiting_shear: LimitingShear::None,
@@ -95,9 +105,17 @@ impl<'a> LocalRheology<'a> {
         self.temperature + self.temperature_rise.get(k).copied().unwrap_or(0.0)
     }
 
+    /// The laws' temperature factors at node `k` (those of [`LocalRheology::temperature`]).
+    fn factors(&self, k: usize) -> TemperatureFactors {
+        self.node_factors
+            .get(k)
+            .copied()
+            .unwrap_or(self.bulk_factors)
+    }
+
     /// Effective viscosity eta#/eta0 at node `k` and dimensionless (P, H).
     pub(super) fn eta_bar(&self, k: usize, p: f64, h: f64) -> f64 {
-        let eta = self.lubricant.viscosity(p * self.p_h, self.temperature(k));
+        let eta = self.lubricant.viscosity_in(p * self.p_h, self.factors(k));
         self.eta_bar_from(eta, p, h)
     }
 
@@ -119,10 +137,10 @@ impl<'a> LocalRheology<'a> {
     /// Density, Poiseuille coefficient and their derivatives at node `k` and (P, H).
     pub(super) fn local(&self, k: usize, p: f64, h: f64) -> Local {
         let l = self.lubricant;
-        let t = self.temperature(k);
+        let f = self.factors(k);
         let pp = p * self.p_h;
-        let rho = l.density(pp, t) / l.rho0;
-        let drho = l.ddensity_dp(pp, t) * self.p_h / l.rho0;
+        let rho = l.density_in(pp, f) / l.rho0;
+        let drho = l.ddensity_dp_in(pp, f) * self.p_h / l.rho0;
         if h <= 0.0 {
             return Local {
                 rho,
@@ -132,7 +150,7 @@ impl<'a> LocalRheology<'a> {
                 deps_dh: 0.0,
             };
         }
-        let (eta_p, dln_eta_p_dp) = l.viscosity_and_dln_dp(pp, t);
+        let (eta_p, dln_eta_p_dp) = l.viscosity_and_dln_dp_in(pp, f);
         // The flow viscosity as `eta_bar_from` gives it, with its log-slopes from the same
         // evaluation. At u_s = 0 the log-slopes are exactly (1, 0): see the module doc.
         let (eta, (dln_eta_dp, dln_eta_dh)) = match self.rheology {

@@ -204,11 +204,21 @@ impl Lubricant {
         ((t - ROELANDS_T_INF) / (self.t0 - ROELANDS_T_INF)).powf(-self.roelands_s0)
     }
 
+    /// The temperature-dependent factors of the viscosity and density laws at temperature
+    /// `t` (K), for evaluations at many pressures and one temperature (a node of a solve).
+    pub fn at_temperature(&self, t: f64) -> TemperatureFactors {
+        TemperatureFactors {
+            roelands_k: self.eta0.ln() + ROELANDS_LN_ETA_INF,
+            roelands_ft: self.temperature_factor(t),
+            expansion: 1.0 - self.thermal_expansion * (t - self.t0),
+        }
+    }
+
     /// Roelands exponent `(ln eta0 + 9.67)[-1 + (1 + p/p0)^z f(T)]` and its p-derivative (1/Pa).
-    fn roelands_exponent(&self, p: f64, t: f64) -> (f64, f64) {
+    fn roelands_exponent(&self, p: f64, f: TemperatureFactors) -> (f64, f64) {
         let p = p.max(0.0);
-        let k = self.eta0.ln() + ROELANDS_LN_ETA_INF;
-        let ft = self.temperature_factor(t);
+        let k = f.roelands_k;
+        let ft = f.roelands_ft;
         let base = 1.0 + p / self.roelands_p0;
         let pz = base.powf(self.roelands_z);
         let e = k * (-1.0 + pz * ft);
@@ -219,13 +229,23 @@ impl Lubricant {
     /// Low-shear (Newtonian) viscosity by Roelands, Pa s, at pressure `p` (Pa, negative values
     /// are taken as 0) and temperature `t` (K).
     pub fn viscosity(&self, p: f64, t: f64) -> f64 {
-        self.eta0 * self.roelands_exponent(p, t).0.exp()
+        self.viscosity_in(p, self.at_temperature(t))
+    }
+
+    /// [`Lubricant::viscosity`] (Pa s) at pressure `p` (Pa) and the temperature of `f`.
+    pub fn viscosity_in(&self, p: f64, f: TemperatureFactors) -> f64 {
+        self.eta0 * self.roelands_exponent(p, f).0.exp()
     }
 
     /// [`Lubricant::viscosity`] (Pa s) and [`Lubricant::dln_viscosity_dp`] (1/Pa) at (p, t)
     /// from one evaluation of the Roelands exponent.
     pub fn viscosity_and_dln_dp(&self, p: f64, t: f64) -> (f64, f64) {
-        let (e, de) = self.roelands_exponent(p, t);
+        self.viscosity_and_dln_dp_in(p, self.at_temperature(t))
+    }
+
+    /// [`Lubricant::viscosity_and_dln_dp`] at pressure `p` (Pa) and the temperature of `f`.
+    pub fn viscosity_and_dln_dp_in(&self, p: f64, f: TemperatureFactors) -> (f64, f64) {
+        let (e, de) = self.roelands_exponent(p, f);
         (self.eta0 * e.exp(), if p < 0.0 { 0.0 } else { de })
     }
 
@@ -234,26 +254,35 @@ impl Lubricant {
         if p < 0.0 {
             0.0
         } else {
-            self.roelands_exponent(p, t).1
+            self.roelands_exponent(p, self.at_temperature(t)).1
         }
     }
 
     /// Dowson–Higginson density, kg/m^3, at pressure `p` (Pa, negative taken as 0) and
     /// temperature `t` (K).
     pub fn density(&self, p: f64, t: f64) -> f64 {
+        self.density_in(p, self.at_temperature(t))
+    }
+
+    /// [`Lubricant::density`] (kg/m^3) at pressure `p` (Pa) and the temperature of `f`.
+    pub fn density_in(&self, p: f64, f: TemperatureFactors) -> f64 {
         let p = p.max(0.0);
-        self.rho0 * (self.dh_a + self.dh_b * p) / (self.dh_a + p)
-            * (1.0 - self.thermal_expansion * (t - self.t0))
+        self.rho0 * (self.dh_a + self.dh_b * p) / (self.dh_a + p) * f.expansion
     }
 
     /// `d rho/dp`, kg/(m^3 Pa).
     pub fn ddensity_dp(&self, p: f64, t: f64) -> f64 {
+        self.ddensity_dp_in(p, self.at_temperature(t))
+    }
+
+    /// [`Lubricant::ddensity_dp`] (kg/(m^3 Pa)) at pressure `p` (Pa) and the temperature of
+    /// `f`.
+    pub fn ddensity_dp_in(&self, p: f64, f: TemperatureFactors) -> f64 {
         if p < 0.0 {
             return 0.0;
         }
         let a = self.dh_a;
-        self.rho0 * a * (self.dh_b - 1.0) / (a + p).powi(2)
-            * (1.0 - self.thermal_expansion * (t - self.t0))
+        self.rho0 * a * (self.dh_b - 1.0) / (a + p).powi(2) * f.expansion
     }
 
     /// The limiting shear stress at pressure `p`, Pa (`f64::INFINITY` when none is set).
@@ -346,6 +375,20 @@ impl Lubricant {
             eta * phi
         }
     }
+}
+
+/// The temperature-dependent factors of [`Lubricant`]'s laws at one temperature, from
+/// [`Lubricant::at_temperature`]: a solve evaluates its nodes at many pressures and one
+/// temperature field, so these are computed once per node and solve instead of once per
+/// evaluation (the same values, so the same results bit for bit).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TemperatureFactors {
+    /// `ln eta0 + 9.67`, the Roelands prefactor (dimensionless).
+    roelands_k: f64,
+    /// Roelands temperature factor `((T - 138) / (T0 - 138))^-S0` (dimensionless).
+    roelands_ft: f64,
+    /// Thermal-expansion factor of the density `1 - beta (T - T0)` (dimensionless).
+    expansion: f64,
 }
 
 /// `asinh(x)` for `x >= 0` as `ln_1p(x + x^2/(1 + sqrt(1 + x^2)))`: as accurate as
