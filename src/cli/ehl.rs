@@ -24,7 +24,8 @@ superposed into one stationary composite profile (\"texture_motion\": \"stationa
 --transient each flank's texture moves at its own surface speed (\"texture_motion\": \"moving\"): \
 isothermal time marching, one grid cell per step at the entrainment speed, from the steady \
 solution at t = 0. Line model: Couette and squeeze along the characteristic, a warm-up of one \
-domain transit at the slower surface speed, then one texture period passing the contact, \
+domain transit at the slower surface speed (its first three quarters on coarser grids, the \
+last on the run's grid), then one texture period passing the contact, \
 doubled until the window means change by at most 0.5 % ([solver] time_scheme = \
 \"implicit_euler\" gives the first round's window); strip and point: implicit Euler over one \
 window, no warm-up. The headline outputs are the window means and \"window\" holds the \

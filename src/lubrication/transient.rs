@@ -23,7 +23,7 @@
 //! solver's own flux discretization ([`step_mass_balance`]).
 
 use super::couette::face_mass;
-use super::deformation::LineDeformation;
+use super::deformation::{FftLineDeformation, LineDeformation};
 use super::line::{
     self, LineContact, LineProblem, LineSolution, LineSolverSettings, Squeeze, TimeScheme,
 };
@@ -151,7 +151,44 @@ pub struct WindowSettings {
     /// warm-up: a thermal iteration whose temperature rise changed a little (the state's
     /// memory of the old rise decays over the re-warm-up, docs/model.md §13).
     pub rewarm: Option<f64>,
+    /// Coarse warm-up (default `None`: the whole warm-up on the window's grid): see
+    /// [`CoarseWarmup`].
+    pub coarse_warmup: Option<CoarseWarmup>,
 }
+
+/// A warm-up marched mostly on coarser grids ([`WindowSettings::coarse_warmup`]): the
+/// warm-up up to `warmup - rewarm` is marched on the grid of about half the nodes at twice
+/// the time step (and so on down while the coarser grid keeps
+/// [`COARSE_WARMUP_MIN_NODES_PER_FEATURE`] nodes per `shortest_feature` and
+/// [`COARSE_WARMUP_MIN_NODES`] nodes), and only the last `rewarm` on the window's grid, from
+/// the coarse state resampled onto it (`docs/model.md` §16). The coarse grid's periodic state
+/// is not the fine one; the fine march's last `rewarm` carries the difference out as the full
+/// warm-up carries out the steady start's. A coarse march with a step that did not converge
+/// is dropped (the whole warm-up is then marched on the window's grid).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CoarseWarmup {
+    /// The warm-up kept for the window's grid, s (>= 0).
+    pub rewarm: f64,
+    /// The textures' shortest feature (wavelength, dimple diameter, groove width), m: the
+    /// coarse grids must resolve it.
+    pub shortest_feature: f64,
+}
+
+/// The part of the warm-up that `cimt ehl --transient` marches on the window's grid
+/// ([`CoarseWarmup::rewarm`] as a fraction of the warm-up; the rest on coarser grids).
+/// Measured on the paper case at B, Ree–Eyring, isothermal (2 cores, the window means
+/// against the full warm-up on the window's grid): 2,048 nodes (down to 512) mu 1.4e-5,
+/// central film 7.8e-5, asperity load share 2.5e-5 apart, 18.5 s -> 8.3 s; 4,096 nodes
+/// (down to 512) 3.8e-6, 3.6e-5 and 3.8e-4 apart, 118 s -> 60 s (side by side). An eighth
+/// left the load share 1.7 % apart at 2,048 nodes.
+pub const COARSE_WARMUP_REWARM: f64 = 0.25;
+
+/// Fewest grid nodes per texture feature ([`CoarseWarmup::shortest_feature`]) on a coarse
+/// warm-up grid.
+pub const COARSE_WARMUP_MIN_NODES_PER_FEATURE: f64 = 8.0;
+
+/// Fewest nodes of a coarse warm-up grid ([`WindowSettings::coarse_warmup`]).
+pub const COARSE_WARMUP_MIN_NODES: usize = 256;
 
 /// The start of a time step's Newton solve.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -212,6 +249,7 @@ impl Default for WindowSettings {
             contact_constraint: true,
             step_start: StepStart::Advected,
             rewarm: None,
+            coarse_warmup: None,
         }
     }
 }
@@ -362,8 +400,16 @@ pub struct WindowResult {
     /// The solution at the last step (the initial one if there are no steps).
     pub last: LineSolution,
     /// Time steps marched before the window ([`WindowSettings::warmup`]; the re-warm-up
-    /// only when [`WindowResult::resumed`]).
+    /// only when [`WindowResult::resumed`]) on the window's grid.
     pub warmup_steps: usize,
+    /// Time steps of the warm-up marched on coarser grids ([`WindowSettings::coarse_warmup`],
+    /// all of them; 0 without).
+    pub coarse_warmup_steps: usize,
+    /// Nodes of the first coarser warm-up grid (0 without a coarse warm-up).
+    pub coarse_warmup_nodes: usize,
+    /// Time of the warm-up marched on coarser grids, s (0 without): the window's grid
+    /// marches the warm-up from there.
+    pub coarse_warmup_duration: f64,
     /// The time scheme of the steps.
     pub scheme: TimeScheme,
     /// Per-step summaries of the window, t = (warmup_steps + 1) dt, ... (empty if the steady
@@ -824,6 +870,16 @@ pub fn solve_window_from<D: LineDeformation>(
             && m.solution.pressure.len() == settings.nodes
             && (m.dt - dt).abs() <= 1e-12 * dt
     });
+    // Without a state to resume from, most of the warm-up may be marched on a coarser grid.
+    let coarse = match (resume, window.coarse_warmup) {
+        (None, Some(c)) => coarse_warmup(contact, settings, textures, window, dt, nwarm, c, start)?,
+        _ => None,
+    };
+    let (coarse_state, coarse_warmup_steps, coarse_warmup_nodes) = match coarse {
+        Some(c) => (Some(c.state), c.steps, c.nodes),
+        None => (None, 0, 0),
+    };
+    let coarse_warmup_duration = coarse_state.as_ref().map_or(0.0, |m| m.step as f64 * dt);
     let x: Vec<f64> = (0..settings.nodes)
         .map(|i| (settings.x_start + i as f64 * settings.dx()) * b)
         .collect();
@@ -868,7 +924,7 @@ pub fn solve_window_from<D: LineDeformation>(
         ..settings.clone()
     };
     let mut steps = Vec::with_capacity(nsteps);
-    let (mut k, mut prev, mut older) = match resume {
+    let (mut k, mut prev, mut older) = match resume.or(coarse_state.as_ref()) {
         Some(m) => (m.step, m.solution.clone(), m.older_mass_per_area.clone()),
         None => (0, initial.clone(), Vec::new()),
     };
@@ -881,7 +937,8 @@ pub fn solve_window_from<D: LineDeformation>(
         let mut end = nwarm + nsteps;
         loop {
             while k < end {
-                if resume_state.is_none() && save_step == Some(k) {
+                // (At the first step when a coarse warm-up went past the step to keep.)
+                if resume_state.is_none() && save_step.is_some_and(|s| s <= k) {
                     resume_state = Some(MarchState {
                         step: k,
                         dt,
@@ -983,6 +1040,9 @@ pub fn solve_window_from<D: LineDeformation>(
         duration: steps.len() as f64 * dt,
         ramp_steps,
         warmup_steps: nwarm - first_step.min(nwarm),
+        coarse_warmup_steps,
+        coarse_warmup_nodes,
+        coarse_warmup_duration,
         scheme: window.scheme,
         h_central: col(|s| s.h_central),
         h_min: col(|s| s.h_min),
@@ -1009,6 +1069,140 @@ pub fn solve_window_from<D: LineDeformation>(
         resume_state,
         resumed,
     })
+}
+
+/// A warm-up marched on a coarser grid ([`WindowSettings::coarse_warmup`]): the state to
+/// go on from on the window's grid, the coarse steps (all levels) and the coarse nodes.
+struct CoarseMarch {
+    state: MarchState,
+    steps: usize,
+    nodes: usize,
+}
+
+/// The coarse warm-up of a window on `settings` with time step `dt` (s) and `nwarm` warm-up
+/// steps, keeping the last `rule.rewarm` (s) for the window's grid: `None` where the coarser
+/// grid would be too coarse for the textures, there is nothing to march coarse, or a coarse
+/// step failed.
+#[allow(clippy::too_many_arguments)]
+fn coarse_warmup(
+    contact: &LineContact,
+    settings: &LineSolverSettings,
+    textures: &[MovingTexture],
+    window: &WindowSettings,
+    dt: f64,
+    nwarm: usize,
+    rule: CoarseWarmup,
+    start: WindowStart,
+) -> Result<Option<CoarseMarch>> {
+    if !(rule.rewarm.is_finite() && rule.rewarm >= 0.0) {
+        return Err(CimtError::invalid(
+            "window.coarse_warmup.rewarm",
+            rule.rewarm,
+            "must be finite and >= 0 s",
+        ));
+    }
+    if !(rule.shortest_feature.is_finite() && rule.shortest_feature > 0.0) {
+        return Err(CimtError::invalid(
+            "window.coarse_warmup.shortest_feature",
+            rule.shortest_feature,
+            "must be finite and > 0 m",
+        ));
+    }
+    let b = contact.hertz()?.half_width;
+    let nodes = (settings.nodes - 1) / 2 + 1;
+    let coarse_settings = LineSolverSettings {
+        nodes,
+        ..settings.clone()
+    };
+    let nodes_per_feature = rule.shortest_feature / (coarse_settings.dx() * b);
+    let fine_rewarm = (rule.rewarm / dt - 1e-9).ceil().max(0.0) as usize;
+    let coarse_steps = nwarm.saturating_sub(fine_rewarm) / 2;
+    if nodes < COARSE_WARMUP_MIN_NODES
+        || nodes_per_feature < COARSE_WARMUP_MIN_NODES_PER_FEATURE
+        || textures.iter().all(MovingTexture::is_smooth)
+        || coarse_steps == 0
+    {
+        return Ok(None);
+    }
+    let coarse_dt = 2.0 * dt;
+    // One window step past the warm-up, so that the march keeps its state at the warm-up's
+    // end (`rewarm = 0`); its own warm-up may be coarse again, keeping the same `rewarm`.
+    let coarse_window = WindowSettings {
+        duration: Some(coarse_dt),
+        dt: Some(coarse_dt),
+        warmup: coarse_steps as f64 * coarse_dt,
+        doubling_tolerance: None,
+        rewarm: Some(0.0),
+        ..window.clone()
+    };
+    let rise = line::resample(start.temperature_rise, nodes);
+    let mut deformation = FftLineDeformation::hertzian(nodes, coarse_settings.dx())?;
+    let coarse = solve_window_from(
+        contact,
+        &coarse_settings,
+        textures,
+        &coarse_window,
+        &mut deformation,
+        WindowStart {
+            temperature_rise: &rise,
+            warm: None,
+            resume: None,
+        },
+        |_| {},
+    )?;
+    let Some(state) = coarse.resume_state.filter(|_| coarse.converged_all) else {
+        return Ok(None);
+    };
+    let n = settings.nodes;
+    let t = state.step as f64 * coarse_dt;
+    let at = |m: &LineSolverSettings| -> Vec<f64> {
+        (0..m.nodes)
+            .map(|i| (m.x_start + i as f64 * m.dx()) * b)
+            .collect()
+    };
+    // The film and the mass of the fine grid: the coarse ones resampled, with the coarse
+    // samples of the textures replaced by the fine ones.
+    let texture_fine = composite_gap(textures, &at(settings), t);
+    let texture_coarse = line::resample(&composite_gap(textures, &at(&coarse_settings), t), n);
+    let pressure = line::resample(&state.solution.pressure, n);
+    let film: Vec<f64> = line::resample(&state.solution.film, n)
+        .iter()
+        .zip(texture_fine.iter().zip(&texture_coarse))
+        .map(|(h, (f, c))| h + f - c)
+        .collect();
+    let l = &contact.lubricant;
+    let mass_per_area: Vec<f64> = line::resample(&state.solution.mass_per_area, n)
+        .iter()
+        .enumerate()
+        .map(|(i, m)| {
+            let temperature =
+                contact.temperature + start.temperature_rise.get(i).copied().unwrap_or(0.0);
+            m + l.density(pressure[i], temperature) * (texture_fine[i] - texture_coarse[i])
+        })
+        .collect();
+    let contact_weight = line::resample(&state.solution.contact_weight, n);
+    Ok(Some(CoarseMarch {
+        state: MarchState {
+            step: 2 * state.step,
+            dt,
+            // Every nodal field on the window's grid; the scalars are the coarse march's.
+            solution: LineSolution {
+                x: at(settings),
+                pressure,
+                film,
+                mass_per_area,
+                viscosity: line::resample(&state.solution.viscosity, n),
+                shear_stress: line::resample(&state.solution.shear_stress, n),
+                in_contact: contact_weight.iter().map(|w| *w >= 0.5).collect(),
+                contact_weight,
+                ..state.solution
+            },
+            older_mass_per_area: Vec::new(),
+            temperature_rise: start.temperature_rise.to_vec(),
+        },
+        steps: coarse.warmup_steps + coarse.coarse_warmup_steps,
+        nodes,
+    }))
 }
 
 #[cfg(test)]

@@ -559,6 +559,9 @@ isothermal = true
         w["warmup_steps"].as_u64().unwrap() as f64,
         (transit / dt - 1e-9).ceil()
     );
+    // On 256 nodes the half grid is below the coarse warm-up's 256 nodes: all of it here.
+    assert_eq!(w["coarse_warmup_steps"].as_u64(), Some(0));
+    assert_eq!(w["coarse_warmup_nodes"].as_u64(), Some(0));
     assert_eq!(w["converged_all"], true);
     assert!(num(w, "mass_balance_error") < 1e-6);
     for key in ["h_central", "mu", "C_m", "F_s", "F_r", "contact_load_ratio"] {

@@ -591,3 +591,94 @@ fn resumed_window_forgets_a_stale_temperature_rise() {
     assert!(rel(repeat.h_central.mean, cold.h_central.mean) < 1e-8);
     assert!(rel(repeat.mu.mean, cold.mu.mean) < 1e-8);
 }
+
+/// A warm-up marched mostly on coarser grids ([`CoarseWarmup`]) gives the window of the full
+/// warm-up on the window's grid: the mixed regime of two sliding sines (Rq 0.8 µm, 20 cells a
+/// period at 512 nodes, 20 % slide-to-roll, Ree–Eyring: the ridges touch, 12 % asperity load
+/// share), warm-up one domain transit at the slower speed, window four periods. With the last
+/// quarter of the warm-up on the window's grid (the rest on 256 nodes, 10 nodes per period)
+/// the window means of mu, the central film and the asperity load share are those of the
+/// full warm-up within 1e-3, 1.5e-3 and 5e-3 (measured 1.9e-4, 6.3e-4, 7.8e-4); the coarse
+/// state resampled straight into the window (no re-warm-up on the window's grid) is not
+/// (6.1e-3, 2.5e-3, 1.1e-2): the re-warm-up carries the coarse grid's state out.
+#[test]
+fn coarse_warmup_gives_the_window_of_the_full_warmup() {
+    use cimt::lubrication::FftLineDeformation;
+    use cimt::lubrication::transient::{COARSE_WARMUP_MIN_NODES, CoarseWarmup};
+    let c = contact(0.2);
+    let s = LineSolverSettings {
+        nodes: 512,
+        ..Default::default()
+    };
+    let b = c.hertz().unwrap().half_width;
+    let dx = s.dx() * b;
+    let cells = 20;
+    let textures = [sine(0.8e-6, cells, dx, c.u1), sine(0.8e-6, cells, dx, c.u2)];
+    let warmup = (s.x_end - s.x_start) * b / c.u2;
+    let run = |coarse_warmup: Option<CoarseWarmup>| {
+        let mut d = FftLineDeformation::hertzian(s.nodes, s.dx()).unwrap();
+        let w = WindowSettings {
+            warmup,
+            duration: Some(4.0 * textures[0].period() / c.u1),
+            coarse_warmup,
+            ..Default::default()
+        };
+        let r = solve_window(&c, &s, &textures, &w, &mut d).unwrap();
+        assert!(r.converged_all);
+        r
+    };
+    let feature = textures[0].period();
+    let full = run(None);
+    let coarse = run(Some(CoarseWarmup {
+        rewarm: 0.25 * warmup,
+        shortest_feature: feature,
+    }));
+    let straight = run(Some(CoarseWarmup {
+        rewarm: 0.0,
+        shortest_feature: feature,
+    }));
+    let rel = |a: f64, b: f64| (a / b - 1.0).abs();
+    let change = |r: &cimt::lubrication::transient::WindowResult| {
+        (
+            rel(r.mu.mean, full.mu.mean),
+            rel(r.h_central.mean, full.h_central.mean),
+            rel(r.contact_load_ratio.mean, full.contact_load_ratio.mean),
+        )
+    };
+    let (dmu, dh, dload) = change(&coarse);
+    let (smu, sh, sload) = change(&straight);
+    println!(
+        "full: {} steps, mu {:.6}, h_c {:.4e} m, load share {:.4}; coarse: {} + {} steps \
+         ({} nodes), changes {dmu:.2e} {dh:.2e} {dload:.2e}; straight: {smu:.2e} {sh:.2e} \
+         {sload:.2e}",
+        full.warmup_steps,
+        full.mu.mean,
+        full.h_central.mean,
+        full.contact_load_ratio.mean,
+        coarse.coarse_warmup_steps,
+        coarse.warmup_steps,
+        coarse.coarse_warmup_nodes,
+    );
+    assert!(full.contact_load_ratio.mean > 0.01, "the ridges touch");
+    assert_eq!(coarse.coarse_warmup_nodes, 256);
+    assert!(coarse.coarse_warmup_nodes >= COARSE_WARMUP_MIN_NODES);
+    assert_eq!(
+        coarse.warmup_steps,
+        (0.25 * warmup / full.dt - 1e-9).ceil() as usize
+    );
+    assert!(coarse.coarse_warmup_steps > 0);
+    assert!(
+        ((coarse.warmup_steps as f64 * coarse.dt + coarse.coarse_warmup_duration)
+            / (full.warmup_steps as f64 * full.dt)
+            - 1.0)
+            .abs()
+            < 2.0 * full.dt / warmup,
+        "the same warm-up time"
+    );
+    assert_eq!(coarse.steps.len(), full.steps.len());
+    assert!(
+        dmu < 1e-3 && dh < 1.5e-3 && dload < 5e-3,
+        "{dmu} {dh} {dload}"
+    );
+    assert!(smu > 3e-3 && sload > 5e-3, "{smu} {sload}");
+}

@@ -217,6 +217,8 @@ pub fn area_window(r: &AreaWindowResult, dt: f64, w: f64) -> AreaWindowOut {
         time_scheme: TimeScheme::ImplicitEuler.name(),
         warmup: 0.0,
         warmup_steps: 0,
+        coarse_warmup_steps: 0,
+        coarse_warmup_nodes: 0,
         doublings: 0,
         mean_change: None,
         converged_all: r.converged_all,

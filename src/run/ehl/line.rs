@@ -214,8 +214,12 @@ pub struct WindowOut {
     pub time_scheme: &'static str,
     /// Warm-up marched before the window, s (excluded from the statistics).
     pub warmup: f64,
-    /// Time steps of the warm-up.
+    /// Time steps of the warm-up on the window's grid.
     pub warmup_steps: usize,
+    /// Time steps of the warm-up on coarser grids (model §16; 0 without).
+    pub coarse_warmup_steps: usize,
+    /// Nodes of the first coarser warm-up grid (0 without).
+    pub coarse_warmup_nodes: usize,
     /// Times the window was doubled until its means settled.
     pub doublings: usize,
     /// Relative change of the window means of h_central, friction and C_m at the last
@@ -263,8 +267,10 @@ impl WindowOut {
             duration: r.duration,
             dt: r.dt,
             time_scheme: r.scheme.name(),
-            warmup: r.warmup_steps as f64 * r.dt,
+            warmup: r.warmup_steps as f64 * r.dt + r.coarse_warmup_duration,
             warmup_steps: r.warmup_steps,
+            coarse_warmup_steps: r.coarse_warmup_steps,
+            coarse_warmup_nodes: r.coarse_warmup_nodes,
             doublings: r.doublings,
             mean_change: r.mean_change.is_finite().then_some(r.mean_change),
             converged_all: r.converged_all,
@@ -416,6 +422,12 @@ fn window_case(
             warmup: warm,
             doubling_tolerance: Some(WINDOW_MEAN_TOLERANCE),
             max_doublings: MAX_WINDOW_DOUBLINGS,
+            coarse_warmup: crate::problem::shortest_feature(&problem.texture.spec).map(|feature| {
+                transient::CoarseWarmup {
+                    rewarm: transient::COARSE_WARMUP_REWARM * warm,
+                    shortest_feature: feature,
+                }
+            }),
             ..WindowSettings::default()
         },
         // The first round's window, for comparison (the strip and point windows use it).
