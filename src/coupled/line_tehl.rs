@@ -22,7 +22,7 @@ use super::tehl::{TehlSolve, TehlState, ThermalOutcome, thermal_settings};
 use crate::lubrication::line::SolveStatus;
 use crate::lubrication::thermal_window::{ThermalWindowSolution, solve_thermal_window};
 use crate::lubrication::transient::{
-    CoarseWarmup, MovingTexture, WindowResult, WindowSettings, WindowStart, solve_window_from,
+    MovingTexture, WindowResult, WindowSettings, WindowStart, solve_window_from,
 };
 use crate::problem::TextureMotion;
 
@@ -384,14 +384,6 @@ impl LineTehl {
             doubling_tolerance: Some(WINDOW_MEAN_TOLERANCE),
             max_doublings: MAX_WINDOW_DOUBLINGS,
             rewarm: Some(THERMAL_REWARM * warmup),
-            // The first thermal window's warm-up mostly on coarser grids, down to where the
-            // later windows resume (docs/model.md §16).
-            coarse_warmup: crate::problem::shortest_feature(&self.problem.texture.spec).map(
-                |feature| CoarseWarmup {
-                    rewarm: THERMAL_REWARM * warmup,
-                    shortest_feature: feature,
-                },
-            ),
             ..WindowSettings::default()
         };
         let mut def = FftLineDeformation::hertzian(n, settings.dx())?;
