@@ -161,7 +161,7 @@ pub struct WindowSettings {
 /// the time step (and so on down while the coarser grid keeps
 /// [`COARSE_WARMUP_MIN_NODES_PER_FEATURE`] nodes per `shortest_feature` and
 /// [`COARSE_WARMUP_MIN_NODES`] nodes), and only the last `rewarm` on the window's grid, from
-/// the coarse state resampled onto it (`docs/model.md` §16). The coarse grid's periodic state
+/// the coarse state resampled onto it (`docs/model.md` §7). The coarse grid's periodic state
 /// is not the fine one; the fine march's last `rewarm` carries the difference out as the full
 /// warm-up carries out the steady start's. A coarse march with a step that did not converge
 /// is dropped (the whole warm-up is then marched on the window's grid).

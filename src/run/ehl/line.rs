@@ -216,7 +216,7 @@ pub struct WindowOut {
     pub warmup: f64,
     /// Time steps of the warm-up on the window's grid.
     pub warmup_steps: usize,
-    /// Time steps of the warm-up on coarser grids (model §16; 0 without).
+    /// Time steps of the warm-up on coarser grids (model §7; 0 without).
     pub coarse_warmup_steps: usize,
     /// Nodes of the first coarser warm-up grid (0 without).
     pub coarse_warmup_nodes: usize,
