@@ -9,7 +9,9 @@ use std::path::PathBuf;
 use clap::Args;
 
 use cimt::io::report::ehl::{write_area_fields, write_line_fields};
-use cimt::run::ehl::{EhlFields, EhlOptions, EhlReport, run_ehl};
+use cimt::lubrication::transient::MarchProgress;
+use cimt::run::ehl::{EhlFields, EhlOptions, EhlReport, run_ehl_with_progress};
+use indicatif::{ProgressBar, ProgressStyle};
 
 use super::{RunFailed, UsageError};
 
@@ -27,7 +29,8 @@ solution at t = 0. Line model: Couette and squeeze along the characteristic, a w
 domain transit at the slower surface speed (its first three quarters on coarser grids, the \
 last on the run's grid), then one texture period passing the contact, \
 doubled until the window means change by at most 0.5 % ([solver] time_scheme = \
-\"implicit_euler\" gives the first round's window); strip and point: implicit Euler over one \
+\"implicit_euler\" gives the first round's window; the march's progress on stderr when it is a \
+terminal); strip and point: implicit Euler over one \
 window, no warm-up. The headline outputs are the window means and \"window\" holds the \
 steps, duration, warm-up, doublings, mean, min, max, std. Textured contacts are solved by \
 continuation in the texture amplitude. Without [solver] nx or --nx the line grid follows \
@@ -162,7 +165,37 @@ impl EhlArgs {
 /// Runs `cimt ehl`.
 pub fn run(args: &EhlArgs) -> anyhow::Result<()> {
     let problem = super::load_problem(&args.problem)?;
-    let run = run_ehl(&problem, &args.options()).map_err(super::as_flag_error)?;
+    // A moving window marches thousands of steps: their progress on stderr (drawn only on a
+    // terminal).
+    let bar = if args.transient {
+        let b = ProgressBar::new(1000);
+        b.set_style(
+            ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {msg}")
+                .unwrap_or_else(|_| ProgressStyle::default_bar())
+                .progress_chars("=> "),
+        );
+        b
+    } else {
+        ProgressBar::hidden()
+    };
+    let report = |m: MarchProgress| {
+        bar.set_position((1000.0 * m.t / m.end).clamp(0.0, 1000.0) as u64);
+        let phase = if m.t <= m.warmup_end {
+            "warm-up"
+        } else {
+            "window"
+        };
+        bar.set_message(format!(
+            "{phase} on {} nodes: t = {:.1} of {:.1} µs",
+            m.nodes,
+            m.t * 1e6,
+            m.end * 1e6
+        ));
+    };
+    let run =
+        run_ehl_with_progress(&problem, &args.options(), &report).map_err(super::as_flag_error);
+    bar.finish_and_clear();
+    let run = run?;
     for w in run.report.warnings() {
         eprintln!("warning: {w}");
     }

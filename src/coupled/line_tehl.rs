@@ -399,6 +399,7 @@ impl LineTehl {
                     temperature_rise: &[],
                     warm: warm_solution,
                     resume: None,
+                    progress: None,
                 },
                 |_| {},
             )?;

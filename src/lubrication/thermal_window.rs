@@ -129,6 +129,7 @@ pub fn solve_thermal_window<D: LineDeformation>(
                     temperature_rise: rise,
                     warm: start_from,
                     resume,
+                    progress: None,
                 },
                 |sol| {
                     dx = sol.x[1] - sol.x[0];

@@ -760,6 +760,29 @@ pub fn solve_window<D: LineDeformation>(
     )
 }
 
+/// How far a march has come, after each of its time steps (for a progress display).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MarchProgress {
+    /// Nodes of the grid being marched (a coarse warm-up grid has fewer than the window's).
+    pub nodes: usize,
+    /// Time reached, s.
+    pub t: f64,
+    /// End of the warm-up on this grid, s (the coarse levels end theirs early).
+    pub warmup_end: f64,
+    /// End of the march as planned now, s (it grows when the window is doubled).
+    pub end: f64,
+}
+
+/// A callback told of every time step of a march ([`WindowStart::progress`]).
+#[derive(Clone, Copy)]
+pub struct ProgressHook<'a>(pub &'a dyn Fn(MarchProgress));
+
+impl std::fmt::Debug for ProgressHook<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("ProgressHook")
+    }
+}
+
 /// Where a window starts and what it is solved with beyond the contact.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct WindowStart<'a> {
@@ -774,6 +797,8 @@ pub struct WindowStart<'a> {
     /// the march starts at its step instead of t = 0 when its time step equals this
     /// window's and its step is within the warm-up; otherwise it is ignored.
     pub resume: Option<&'a MarchState>,
+    /// Told of every time step, coarse warm-up steps included (`None`: nobody).
+    pub progress: Option<ProgressHook<'a>>,
 }
 
 /// [`solve_window`] from `start`, calling `observe` with the solution of every window step
@@ -1016,6 +1041,14 @@ pub fn solve_window_from<D: LineDeformation>(
                 }
                 older = std::mem::take(&mut prev.mass_per_area);
                 prev = sol;
+                if let Some(ProgressHook(tell)) = start.progress {
+                    tell(MarchProgress {
+                        nodes: settings.nodes,
+                        t,
+                        warmup_end: nwarm as f64 * dt,
+                        end: end as f64 * dt,
+                    });
+                }
             }
             let Some(tol) = window.doubling_tolerance else {
                 break;
@@ -1147,6 +1180,7 @@ fn coarse_warmup(
             temperature_rise: &rise,
             warm: None,
             resume: None,
+            progress: start.progress,
         },
         |_| {},
     )?;

@@ -31,7 +31,7 @@ pub mod sweep;
 
 pub use doe::{DoeOptions, DoeReport, MergeReport, merge_shards, run_doe, shard_results};
 pub use dynamics::{DynamicsReport, DynamicsRun, run_dynamics};
-pub use ehl::{EhlOptions, EhlReport, EhlRun, run_ehl};
+pub use ehl::{EhlOptions, EhlReport, EhlRun, run_ehl, run_ehl_with_progress};
 pub use optimize::{BestReport, OptimizeRun, evaluator_for, run_optimize};
 pub use position::{LoadSource, parse_position, static_position};
 pub use simulate::{SimulateOptions, SimulateRun, Summary, run_simulate};

@@ -553,6 +553,7 @@ fn resumed_window_forgets_a_stale_temperature_rise() {
                 temperature_rise,
                 warm: None,
                 resume,
+                progress: None,
             },
             |_| {},
         )
@@ -600,11 +601,15 @@ fn resumed_window_forgets_a_stale_temperature_rise() {
 /// the window means of mu, the central film and the asperity load share are those of the
 /// full warm-up within 1e-3, 1.5e-3 and 5e-3 (measured 1.9e-4, 6.3e-4, 7.8e-4); the coarse
 /// state resampled straight into the window (no re-warm-up on the window's grid) is not
-/// (6.1e-3, 2.5e-3, 1.1e-2): the re-warm-up carries the coarse grid's state out.
+/// (6.1e-3, 2.5e-3, 1.1e-2): the re-warm-up carries the coarse grid's state out. The
+/// progress hook is told of every step of every grid, in time order, up to each march's end.
 #[test]
 fn coarse_warmup_gives_the_window_of_the_full_warmup() {
     use cimt::lubrication::FftLineDeformation;
-    use cimt::lubrication::transient::{COARSE_WARMUP_MIN_NODES, CoarseWarmup};
+    use cimt::lubrication::transient::{
+        COARSE_WARMUP_MIN_NODES, CoarseWarmup, MarchProgress, ProgressHook, WindowStart,
+        solve_window_from,
+    };
     let c = contact(0.2);
     let s = LineSolverSettings {
         nodes: 512,
@@ -615,7 +620,11 @@ fn coarse_warmup_gives_the_window_of_the_full_warmup() {
     let cells = 20;
     let textures = [sine(0.8e-6, cells, dx, c.u1), sine(0.8e-6, cells, dx, c.u2)];
     let warmup = (s.x_end - s.x_start) * b / c.u2;
+    // Every step of the march is told to the progress hook, coarse ones included.
+    let told = std::cell::RefCell::new(Vec::<MarchProgress>::new());
+    let tell = |m: MarchProgress| told.borrow_mut().push(m);
     let run = |coarse_warmup: Option<CoarseWarmup>| {
+        told.borrow_mut().clear();
         let mut d = FftLineDeformation::hertzian(s.nodes, s.dx()).unwrap();
         let w = WindowSettings {
             warmup,
@@ -623,16 +632,36 @@ fn coarse_warmup_gives_the_window_of_the_full_warmup() {
             coarse_warmup,
             ..Default::default()
         };
-        let r = solve_window(&c, &s, &textures, &w, &mut d).unwrap();
+        let start = WindowStart {
+            progress: Some(ProgressHook(&tell)),
+            ..WindowStart::default()
+        };
+        let r = solve_window_from(&c, &s, &textures, &w, &mut d, start, |_| {}).unwrap();
         assert!(r.converged_all);
         r
     };
     let feature = textures[0].period();
     let full = run(None);
+    assert_eq!(told.borrow().len(), full.effort.steps);
     let coarse = run(Some(CoarseWarmup {
         rewarm: 0.25 * warmup,
         shortest_feature: feature,
     }));
+    {
+        let told = told.borrow();
+        let on = |nodes: usize| told.iter().filter(|m| m.nodes == nodes).collect::<Vec<_>>();
+        let (fine, coarse_told) = (on(512), on(256));
+        // The coarse march takes one window step past its warm-up (to keep its state).
+        assert_eq!(coarse_told.len(), coarse.coarse_warmup_steps + 1);
+        assert_eq!(fine.len(), coarse.effort.steps);
+        assert_eq!(fine.len() + coarse_told.len(), told.len());
+        for level in [&fine, &coarse_told] {
+            assert!(level.windows(2).all(|p| p[1].t > p[0].t), "time advances");
+            let last = level.last().unwrap();
+            assert!((last.t / last.end - 1.0).abs() < 1e-12, "{last:?}");
+        }
+        assert!((fine[0].t / (coarse.coarse_warmup_duration + coarse.dt) - 1.0).abs() < 1e-12);
+    }
     let straight = run(Some(CoarseWarmup {
         rewarm: 0.0,
         shortest_feature: feature,

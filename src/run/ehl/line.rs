@@ -17,7 +17,8 @@ use crate::lubrication::line::{
 };
 use crate::lubrication::thermal::solve_thermal_line_cold;
 use crate::lubrication::transient::{
-    self, MarchEffort, MovingTexture, Spread, WindowResult, WindowSettings, amplitude_ramp,
+    self, MarchEffort, MarchProgress, MovingTexture, ProgressHook, Spread, WindowResult,
+    WindowSettings, WindowStart, amplitude_ramp,
 };
 use crate::lubrication::{FftLineDeformation, LimitingShear};
 use crate::problem::{Model, Problem};
@@ -350,15 +351,21 @@ fn solve_window(
     settings: &LineSolverSettings,
     textured: bool,
     seed: u64,
+    progress: &dyn Fn(MarchProgress),
 ) -> Result<WindowResult> {
     let case = window_case(problem, cond, settings, textured, seed)?;
     let mut def = FftLineDeformation::hertzian(case.settings.nodes, case.settings.dx())?;
-    transient::solve_window(
+    transient::solve_window_from(
         &cond.contact,
         &case.settings,
         &case.textures,
         &case.window,
         &mut def,
+        WindowStart {
+            progress: Some(ProgressHook(progress)),
+            ..WindowStart::default()
+        },
+        |_| {},
     )
 }
 
@@ -453,6 +460,7 @@ pub(super) fn run_line(
     problem: &Problem,
     options: &EhlOptions,
     started: Instant,
+    progress: &dyn Fn(MarchProgress),
 ) -> Result<EhlRun> {
     if problem.solver.cavitation == Some(Cavitation::MassConserving) {
         return Err(CimtError::invalid(
@@ -479,7 +487,7 @@ pub(super) fn run_line(
 
     let mut window = None;
     let solve = if options.transient {
-        let r = solve_window(problem, &cond, &settings, textured, options.seed)?;
+        let r = solve_window(problem, &cond, &settings, textured, options.seed, progress)?;
         let solve = TehlSolve::isothermal(
             r.last.clone(),
             r.converged_all && r.last.converged(),

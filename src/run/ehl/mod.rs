@@ -23,6 +23,7 @@ pub use line::{LineReport, WindowOut, WindowStat};
 
 use crate::lubrication::area::AreaSolution;
 use crate::lubrication::line::LineSolution;
+use crate::lubrication::transient::MarchProgress;
 
 /// The choices of one `cimt ehl` run (the command-line switches).
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -172,7 +173,17 @@ pub struct EhlRun {
 /// `ny`, `solver.cavitation`, ...) and the accepted values; a failed solve is reported in the
 /// run (`failure`), not as an error.
 pub fn run_ehl(problem: &Problem, options: &EhlOptions) -> Result<EhlRun> {
-    let mut run = run_once(problem, options)?;
+    run_ehl_with_progress(problem, options, &|_| {})
+}
+
+/// [`run_ehl`], telling `progress` of every time step of a `--transient` line window (its
+/// coarse warm-up grids included; the strip and point windows and steady runs tell nothing).
+pub fn run_ehl_with_progress(
+    problem: &Problem,
+    options: &EhlOptions,
+    progress: &dyn Fn(MarchProgress),
+) -> Result<EhlRun> {
+    let mut run = run_once(problem, options, progress)?;
     if options.error_estimate && !options.transient && run.failure.is_none() {
         let d = run.report.discretization().clone();
         let point = matches!(&run.report, EhlReport::Area(r) if r.model == "point");
@@ -189,7 +200,7 @@ pub fn run_ehl(problem: &Problem, options: &EhlOptions) -> Result<EhlRun> {
                 error_estimate: false,
                 ..options.clone()
             };
-            let estimate = run_once(problem, &coarse)
+            let estimate = run_once(problem, &coarse, progress)
                 .ok()
                 .filter(|c| c.failure.is_none())
                 .map(|c| ErrorEstimate::of(run.report.headline(), c.report.headline()));
@@ -203,7 +214,11 @@ pub fn run_ehl(problem: &Problem, options: &EhlOptions) -> Result<EhlRun> {
 }
 
 /// One run of [`run_ehl`] without the error estimate.
-fn run_once(problem: &Problem, options: &EhlOptions) -> Result<EhlRun> {
+fn run_once(
+    problem: &Problem,
+    options: &EhlOptions,
+    progress: &dyn Fn(MarchProgress),
+) -> Result<EhlRun> {
     let started = std::time::Instant::now();
     let point = problem.contact.as_ref().map(|c| c.kind) == Some(ContactKind::Point);
     let model = match (options.model.as_deref(), point) {
@@ -229,7 +244,7 @@ fn run_once(problem: &Problem, options: &EhlOptions) -> Result<EhlRun> {
     };
     match model {
         Model::Strip => area::run_strip(problem, options, started),
-        Model::Line => line::run_line(problem, options, started),
+        Model::Line => line::run_line(problem, options, started, progress),
     }
 }
 
