@@ -22,7 +22,7 @@ use super::tehl::{TehlSolve, TehlState, ThermalOutcome, thermal_settings};
 use crate::lubrication::line::SolveStatus;
 use crate::lubrication::thermal_window::{ThermalWindowSolution, solve_thermal_window};
 use crate::lubrication::transient::{
-    MovingTexture, WindowResult, WindowSettings, WindowStart, solve_window_from,
+    CoarseWarmup, MovingTexture, WindowResult, WindowSettings, WindowStart, solve_window_from,
 };
 use crate::problem::TextureMotion;
 
@@ -389,6 +389,15 @@ impl LineTehl {
         let mut def = FftLineDeformation::hertzian(n, settings.dx())?;
         let warm_solution = warm.map(|w| &w.solution);
         if self.options.isothermal {
+            // The window of `cimt ehl --transient` (its warm-up mostly on coarser grids); the
+            // thermal windows below keep theirs on the position's grid (model §13).
+            let window = WindowSettings {
+                coarse_warmup: CoarseWarmup::isothermal_window(
+                    warmup,
+                    crate::problem::shortest_feature(&self.problem.texture.spec),
+                ),
+                ..window
+            };
             let w = solve_window_from(
                 contact,
                 settings,

@@ -174,6 +174,19 @@ pub struct CoarseWarmup {
     pub shortest_feature: f64,
 }
 
+impl CoarseWarmup {
+    /// The rule of an isothermal moving window (`cimt ehl --transient` and the coupled loop's
+    /// isothermal moving positions, one code path): the last [`COARSE_WARMUP_REWARM`] of a
+    /// warm-up of `warmup` s on the window's grid, for textures whose shortest feature is
+    /// `shortest_feature` (m; `None`, a pattern without one: no coarse warm-up).
+    pub fn isothermal_window(warmup: f64, shortest_feature: Option<f64>) -> Option<Self> {
+        shortest_feature.map(|feature| CoarseWarmup {
+            rewarm: COARSE_WARMUP_REWARM * warmup,
+            shortest_feature: feature,
+        })
+    }
+}
+
 /// The part of the warm-up that `cimt ehl --transient` marches on the window's grid
 /// ([`CoarseWarmup::rewarm`] as a fraction of the warm-up; the rest on coarser grids).
 /// Measured on the paper case at B, Ree–Eyring, isothermal (2 cores, the window means

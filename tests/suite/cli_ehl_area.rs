@@ -536,3 +536,32 @@ fn mass_conserving_cavitation_from_the_problem_file() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("solver.cavitation"), "{err}");
 }
+
+/// The progress of an area window (`run_ehl_with_progress`, what `cimt ehl --transient`
+/// draws on a terminal): the smooth point contact on 65 x 65 nodes tells every step of its
+/// window, in time order, on 65 x 65 nodes, the last at the planned end.
+#[test]
+fn point_window_tells_its_progress_every_step() {
+    use cimt::lubrication::transient::MarchProgress;
+    use cimt::run::ehl::{EhlOptions, run_ehl_with_progress};
+    let text = std::fs::read_to_string(problem("ball-on-disc-mourier.toml")).unwrap();
+    let p = Problem::from_toml_str(&text).unwrap();
+    let options = EhlOptions {
+        nx: Some(65),
+        transient: true,
+        ..EhlOptions::new()
+    };
+    let told = std::cell::RefCell::new(Vec::<MarchProgress>::new());
+    let run = run_ehl_with_progress(&p, &options, &|m| told.borrow_mut().push(m)).unwrap();
+    assert!(run.failure.is_none(), "{:?}", run.failure);
+    let cimt::run::ehl::EhlReport::Area(r) = run.report else {
+        panic!("area report expected")
+    };
+    let steps = r.window.as_ref().expect("a window").steps;
+    let told = told.borrow();
+    assert_eq!(told.len(), steps);
+    assert!(told.iter().all(|m| m.nodes == 65 * 65));
+    assert!(told.windows(2).all(|w| w[1].t > w[0].t));
+    let last = told.last().unwrap();
+    assert!((last.t / last.end - 1.0).abs() < 1e-12, "{last:?}");
+}

@@ -38,10 +38,17 @@ fn loop_output(problem: &Problem, s: f64, options: LineTehlOptions) -> PositionO
 }
 
 /// Isothermal, at B: the loop's moving position gives the window means (and the window's
-/// thinnest film) of `cimt ehl --at B --transient` to 1e-9.
+/// thinnest film) of `cimt ehl --at B --transient` to 1e-9, on the default grid (whose half
+/// grid is below the coarse warm-up's 256 nodes) and on 768 nodes (warm-up mostly on 384).
 #[test]
 fn moving_position_is_the_ehl_transient_window() {
-    let p = moving_problem(0.2e-6);
+    moving_position_equals_the_window(None);
+    moving_position_equals_the_window(Some(768));
+}
+
+fn moving_position_equals_the_window(nodes: Option<usize>) {
+    let mut p = moving_problem(0.2e-6);
+    p.solver.nx = nodes.or(p.solver.nx);
     let pair = GearPair::new(p.gear_pair_spec().unwrap()).unwrap();
     let options = EhlOptions {
         at: Some("B".into()),
@@ -55,6 +62,8 @@ fn moving_position_is_the_ehl_transient_window() {
         panic!("line report expected")
     };
     let w = r.window.as_ref().expect("a --transient window");
+    let coarse_nodes = nodes.map_or(0, |n| (n - 1) / 2 + 1);
+    assert_eq!(w.coarse_warmup_nodes, coarse_nodes, "{nodes:?}");
     let out = loop_output(
         &p,
         pair.s_b,

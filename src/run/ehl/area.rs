@@ -38,7 +38,7 @@ use crate::lubrication::area_transient::{
 use crate::lubrication::film_formulas::{hamrock_dowson_point_central, hamrock_dowson_point_min};
 use crate::lubrication::line::{CouetteScheme, TimeScheme};
 use crate::lubrication::thermal::ThermalSettings;
-use crate::lubrication::transient::{Spread, StepSummary};
+use crate::lubrication::transient::{MarchProgress, Spread, StepSummary};
 use crate::lubrication::{LimitingShear, Rheology};
 use crate::problem::Problem;
 
@@ -264,6 +264,7 @@ pub(super) fn run_point(
     problem: &Problem,
     options: &EhlOptions,
     started: Instant,
+    progress: &dyn Fn(MarchProgress),
 ) -> Result<EhlRun> {
     let c = problem.contact()?;
     let [u1, u2] = c.surface_speeds();
@@ -315,7 +316,7 @@ pub(super) fn run_point(
         model: "point",
         strip_width: None,
     };
-    solve_and_report(problem, options, case, started)
+    solve_and_report(problem, options, case, started, progress)
 }
 
 /// Runs `cimt ehl --model strip` at a gear position or on a line `[contact]`.
@@ -323,6 +324,7 @@ pub(super) fn run_strip(
     problem: &Problem,
     options: &EhlOptions,
     started: Instant,
+    progress: &dyn Fn(MarchProgress),
 ) -> Result<EhlRun> {
     let mut problem = problem.clone();
     if let Some(ny) = options.ny {
@@ -386,7 +388,7 @@ pub(super) fn run_strip(
         model: "strip",
         strip_width: Some(width),
     };
-    solve_and_report(problem, options, case, started)
+    solve_and_report(problem, options, case, started, progress)
 }
 
 /// Composite texture `delta = -(sum of the textured flanks' heights)` (m) generated on the
@@ -462,6 +464,7 @@ fn transient_window(
     case: &AreaCase,
     solver: &mut AreaSolver,
     seed: u64,
+    progress: &dyn Fn(MarchProgress),
 ) -> Result<(AreaWindowResult, f64)> {
     let (x, y) = (solver.x(), solver.y());
     let c = &case.contact;
@@ -511,7 +514,15 @@ fn transient_window(
         steps,
         warmup_steps: 0,
     };
-    let r = solve_area_window(solver, c, &maps, &window, |_, _, _| {})?;
+    let nodes = x.len() * y.len();
+    let r = solve_area_window(solver, c, &maps, &window, |_, t, _| {
+        progress(MarchProgress {
+            nodes,
+            t,
+            warmup_end: 0.0,
+            end: steps as f64 * dt,
+        })
+    })?;
     Ok((r, dt))
 }
 
@@ -520,13 +531,14 @@ fn solve_and_report(
     options: &EhlOptions,
     case: AreaCase,
     started: Instant,
+    progress: &dyn Fn(MarchProgress),
 ) -> Result<EhlRun> {
     case.settings.validate(&case.contact.geometry)?;
     let (nodes_x, nodes_y) = (case.settings.nx, case.settings.ny);
     let w = case.width_factor;
     let (solve, ramp_ok, window) = if options.transient {
         let mut solver = AreaSolver::new(&case.contact, &case.settings)?;
-        let (r, dt) = transient_window(problem, &case, &mut solver, options.seed)?;
+        let (r, dt) = transient_window(problem, &case, &mut solver, options.seed, progress)?;
         let out = area_window(&r, dt, w);
         let ramp_steps = case.textured.then_some(r.ramp_steps);
         let solve = TehlSolve::isothermal(r.last, r.converged_all, 0, ramp_steps, 0.0, false);

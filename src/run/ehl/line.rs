@@ -429,12 +429,10 @@ fn window_case(
             warmup: warm,
             doubling_tolerance: Some(WINDOW_MEAN_TOLERANCE),
             max_doublings: MAX_WINDOW_DOUBLINGS,
-            coarse_warmup: crate::problem::shortest_feature(&problem.texture.spec).map(|feature| {
-                transient::CoarseWarmup {
-                    rewarm: transient::COARSE_WARMUP_REWARM * warm,
-                    shortest_feature: feature,
-                }
-            }),
+            coarse_warmup: transient::CoarseWarmup::isothermal_window(
+                warm,
+                crate::problem::shortest_feature(&problem.texture.spec),
+            ),
             ..WindowSettings::default()
         },
         // The first round's window, for comparison (the strip and point windows use it).

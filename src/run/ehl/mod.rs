@@ -176,8 +176,9 @@ pub fn run_ehl(problem: &Problem, options: &EhlOptions) -> Result<EhlRun> {
     run_ehl_with_progress(problem, options, &|_| {})
 }
 
-/// [`run_ehl`], telling `progress` of every time step of a `--transient` line window (its
-/// coarse warm-up grids included; the strip and point windows and steady runs tell nothing).
+/// [`run_ehl`], telling `progress` of every time step of a `--transient` window (the line
+/// model's coarse warm-up grids included; the area models give `nodes` as nx times ny).
+/// Steady runs tell nothing.
 pub fn run_ehl_with_progress(
     problem: &Problem,
     options: &EhlOptions,
@@ -222,7 +223,9 @@ fn run_once(
     let started = std::time::Instant::now();
     let point = problem.contact.as_ref().map(|c| c.kind) == Some(ContactKind::Point);
     let model = match (options.model.as_deref(), point) {
-        (None | Some("point"), true) => return area::run_point(problem, options, started),
+        (None | Some("point"), true) => {
+            return area::run_point(problem, options, started, progress);
+        }
         (Some(other), true) => {
             return Err(CimtError::invalid(
                 "model",
@@ -243,7 +246,7 @@ fn run_once(
         }
     };
     match model {
-        Model::Strip => area::run_strip(problem, options, started),
+        Model::Strip => area::run_strip(problem, options, started, progress),
         Model::Line => line::run_line(problem, options, started, progress),
     }
 }
