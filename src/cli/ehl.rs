@@ -30,8 +30,9 @@ domain transit at the slower surface speed (its first three quarters on coarser 
 last on the run's grid), then one texture period passing the contact, \
 doubled until the window means change by at most 0.5 % ([solver] time_scheme = \
 \"implicit_euler\" gives the first round's window); strip and point: implicit Euler over one \
-window, no warm-up. The march's progress is drawn on stderr when it is a terminal. The headline outputs are the window means and \"window\" holds the \
-steps, duration, warm-up, doublings, mean, min, max, std. Textured contacts are solved by \
+window, no warm-up. The march's progress is drawn on stderr when it is a terminal. The \
+headline outputs are the window means and \"window\" holds the steps, duration, warm-up, \
+doublings, mean, min, max, std. Textured contacts are solved by \
 continuation in the texture amplitude. Without [solver] nx or --nx the line grid follows \
 the texture: 48 nodes per shortest feature at the widest contact of the path (at least 256, \
 at most 16384); smooth contacts and the strip model take 256.
