@@ -1209,7 +1209,8 @@ fn coarse_warmup(
     };
     // The film and the mass of the fine grid: the coarse ones resampled, with the coarse
     // samples of the textures replaced by the fine ones.
-    let texture_fine = composite_gap(textures, &at(settings), t);
+    let x_fine = at(settings);
+    let texture_fine = composite_gap(textures, &x_fine, t);
     let texture_coarse = line::resample(&composite_gap(textures, &at(&coarse_settings), t), n);
     let pressure = line::resample(&state.solution.pressure, n);
     let film: Vec<f64> = line::resample(&state.solution.film, n)
@@ -1234,7 +1235,7 @@ fn coarse_warmup(
             dt,
             // Every nodal field on the window's grid; the scalars are the coarse march's.
             solution: LineSolution {
-                x: at(settings),
+                x: x_fine,
                 pressure,
                 film,
                 mass_per_area,
