@@ -217,6 +217,11 @@ pub struct ThermalSettings {
     /// Convergence: the fixed-point residual, the max difference between the temperature rise
     /// a solve used and the rise its frictional heat implies, K (default 0.2).
     pub tolerance: f64,
+    /// Convergence relative to the implied rise: the coupling also ends when the residual is
+    /// below `relative_tolerance` times the largest implied rise (default 0: `tolerance`
+    /// alone), in [0, 0.1]. For a heat known only to a relative accuracy (a moving window's
+    /// mean, [`super::thermal_window`]) iterating below that accuracy changes nothing.
+    pub relative_tolerance: f64,
     /// Mixing (under-relaxation) of the temperature update, in (0, 1] (default 0.7): the
     /// damped step `rise + relaxation (target - rise)` of an empty Anderson history; the
     /// safeguard halves it (down to 1/16 of this value) when the residual grows.
@@ -234,6 +239,7 @@ impl Default for ThermalSettings {
             mid_film: true,
             max_iterations: 20,
             tolerance: 0.2,
+            relative_tolerance: 0.0,
             relaxation: 0.7,
             anderson_depth: 4,
         }
@@ -257,6 +263,13 @@ impl ThermalSettings {
                 "must be > 0 K",
             ));
         }
+        if !(0.0..=0.1).contains(&self.relative_tolerance) {
+            return Err(CimtError::invalid(
+                "thermal.relative_tolerance",
+                self.relative_tolerance,
+                "accepted range [0, 0.1]",
+            ));
+        }
         if self.max_iterations == 0 {
             return Err(CimtError::invalid(
                 "thermal.max_iterations",
@@ -273,6 +286,14 @@ impl ThermalSettings {
         }
         self.solid1.validate("thermal.solid1")?;
         self.solid2.validate("thermal.solid2")
+    }
+
+    /// The coupling's tolerance for an iterate whose frictional heat implies the rise
+    /// `target` (K per node): `tolerance`, or `relative_tolerance` times the largest
+    /// `|target|` when that is larger, K.
+    pub fn tolerance_for(&self, target: &[f64]) -> f64 {
+        let largest = target.iter().fold(0.0, |a: f64, v| a.max(v.abs()));
+        self.tolerance.max(self.relative_tolerance * largest)
     }
 }
 
@@ -498,7 +519,8 @@ pub struct Coupled<S> {
     pub iterations: usize,
     /// Fixed-point residual `max |target - rise|` of the last solution, K.
     pub last_change: f64,
-    /// The residual met `thermal.tolerance` and the last solve was [`SolveQuality::Exact`].
+    /// The residual met the tolerance ([`ThermalSettings::tolerance_for`]) and the last solve
+    /// was [`SolveQuality::Exact`].
     pub converged: bool,
     /// The residual `max |target - rise|` of every iteration, K.
     pub history: Vec<f64>,
@@ -523,7 +545,8 @@ struct Best<S> {
 /// current rise (`solve(rise, warm, last_residual)`, the last iteration's residual in K,
 /// infinite before the first, so a solve may be looser far from the fixed point), evaluate the surface rise and the film rise it implies
 /// (`heat(solution) -> (surface, target)`), and update the rise until the fixed-point
-/// residual `max |target - rise|` is below `thermal.tolerance` K and the solve was
+/// residual `max |target - rise|` is below `thermal.tolerance` K (or the relative
+/// tolerance of [`ThermalSettings::tolerance_for`]) and the solve was
 /// [`SolveQuality::Exact`] (`quality(solution)`).
 ///
 /// The update is Anderson acceleration of depth `thermal.anderson_depth` (Walker & Ni 2011,
@@ -575,7 +598,7 @@ pub fn couple_temperature<S: Clone>(
         history.push(r);
         last_residual = r;
         let q = quality(&sol);
-        let ok = r < thermal.tolerance && q == SolveQuality::Exact;
+        let ok = r < thermal.tolerance_for(&target) && q == SolveQuality::Exact;
         let failed = q == SolveQuality::Failed;
         let setback = best
             .as_ref()
@@ -867,6 +890,74 @@ mod tests {
                 .contains("thermal.relaxation")
         );
         assert!(ThermalSettings::default().validate().is_ok());
+        for r in [-1e-3, 0.2, f64::NAN] {
+            let bad = ThermalSettings {
+                relative_tolerance: r,
+                ..ThermalSettings::default()
+            };
+            let e = bad.validate().unwrap_err().to_string();
+            assert!(e.contains("thermal.relative_tolerance"), "{r}: {e}");
+        }
+    }
+
+    /// The relative tolerance ends the coupling once the residual is below that fraction of
+    /// the implied rise: the damped iteration (depth 0, relaxation 0.7) of the scalar map
+    /// `target = 300 - 0.5 rise` (fixed point 200 K) multiplies the residual by -0.05 per
+    /// step (300, -15, 0.75, -0.0375 K, ...). With the absolute tolerance 1e-6 K alone it
+    /// takes 8 iterations; with a relative tolerance of 1e-3 it ends at the first residual
+    /// below 1e-3 |target| (0.2 K: the fourth), its rise off the fixed point by the residual
+    /// over 1.5 (the residual's slope).
+    #[test]
+    fn the_relative_tolerance_ends_the_coupling_at_its_fraction_of_the_rise() {
+        let run = |relative_tolerance: f64| {
+            let ts = ThermalSettings {
+                max_iterations: 60,
+                tolerance: 1e-6,
+                relative_tolerance,
+                relaxation: 0.7,
+                anderson_depth: 0,
+                ..ThermalSettings::default()
+            };
+            couple_temperature(
+                &ts,
+                vec![0.0],
+                None,
+                |rise, _, _| Ok(rise.to_vec()),
+                |x: &Vec<f64>| {
+                    let t = vec![300.0 - 0.5 * x[0]];
+                    Ok((t.clone(), t))
+                },
+                |_| SolveQuality::Exact,
+            )
+            .unwrap()
+        };
+        let absolute = run(0.0);
+        let relative = run(1e-3);
+        assert!(absolute.converged && relative.converged);
+        assert!(absolute.last_change < 1e-6, "{:?}", absolute.history);
+        let target = 300.0 - 0.5 * relative.rise[0];
+        assert!(
+            relative.last_change < 1e-3 * target && relative.last_change > 1e-6,
+            "{:?}",
+            relative.history
+        );
+        // Ended at the first residual below the relative tolerance.
+        let first = relative.history.iter().position(|r| *r < 0.2).unwrap();
+        assert_eq!(relative.iterations, first + 1, "{:?}", relative.history);
+        assert!(relative.iterations < absolute.iterations);
+        let off = (relative.rise[0] - 200.0).abs();
+        assert!(
+            off <= relative.last_change / 1.5 * (1.0 + 1e-9),
+            "{off} K off the fixed point, residual {}",
+            relative.last_change
+        );
+        let ts = ThermalSettings {
+            tolerance: 0.05,
+            relative_tolerance: 5e-3,
+            ..ThermalSettings::default()
+        };
+        assert_eq!(ts.tolerance_for(&[1.0, -2.0]), 0.05);
+        assert!((ts.tolerance_for(&[30.0, -80.0]) - 0.4).abs() < 1e-12);
     }
 
     /// The FFT sum of the flash temperature against the direct O(N^2) sum: a rough heat flux

@@ -36,8 +36,9 @@ use crate::error::Result;
 /// as the converged one.
 pub const RESUME_RISE_CHANGE: f64 = 0.5;
 
-/// Residual of the previous thermal window, in coupling tolerances, below which a window
-/// resumes only a state within [`RESUME_RISE_CHANGE`] of its rise.
+/// Residual of the previous thermal window, in coupling tolerances (the one of its implied
+/// rise, [`ThermalSettings::tolerance_for`]), below which a window resumes only a state
+/// within [`RESUME_RISE_CHANGE`] of its rise.
 pub const NEAR_FIXED_POINT: f64 = 10.0;
 
 /// Largest change (K, over the nodes) between two temperature rises `a` and `b` (an empty
@@ -47,6 +48,26 @@ fn rise_change(a: &[f64], b: &[f64]) -> f64 {
     (0..a.len().max(b.len()))
         .map(|i| (at(a, i) - at(b, i)).abs())
         .fold(0.0, f64::max)
+}
+
+/// The coupling settings of a moving window: `thermal` with a relative tolerance of at least
+/// the window's doubling tolerance ([`WindowSettings::doubling_tolerance`]). The window means,
+/// and so the mean heat and the rise it implies, are known to that relative accuracy (the
+/// window is doubled until they change by less); a fixed point iterated below it moves the
+/// answer by less than the window's own error. On the moving paper case (1,024 nodes, two
+/// positions, window tolerance 0.5 %: 0.35-0.39 K on rises of 70-77 K instead of 0.05 K) the
+/// last pass's couplings took 2 and 7 windows instead of 4 and 10, the run 108.6 s instead of
+/// 168.7 s side by side, and the positions' window means of mu, C_m, the load share and the
+/// flash temperature moved by at most 1e-3.
+pub fn window_thermal_settings(
+    thermal: &ThermalSettings,
+    window: &WindowSettings,
+) -> ThermalSettings {
+    let window_accuracy = window.doubling_tolerance.unwrap_or(0.0).min(0.1);
+    ThermalSettings {
+        relative_tolerance: thermal.relative_tolerance.max(window_accuracy),
+        ..thermal.clone()
+    }
 }
 
 /// A thermally coupled moving-texture window.
@@ -81,7 +102,8 @@ struct Pass {
 
 /// Solves the window of `textures` with the flash temperature fed back from the window-mean
 /// frictional heat (module doc), starting from the rise `initial_rise` (K per node; empty:
-/// zero) and warm-starting the first window's steady start from `warm` when given. Later
+/// zero) and warm-starting the first window's steady start from `warm` when given, to the
+/// tolerances of [`window_thermal_settings`]. Later
 /// windows warm-start from the previous window's steady start and, with
 /// [`WindowSettings::rewarm`], resume its kept march state by the rule of
 /// [`RESUME_RISE_CHANGE`].
@@ -105,13 +127,16 @@ pub fn solve_thermal_window<D: LineDeformation>(
         vec![0.0; n]
     };
     let mut first_warm = warm.cloned();
+    let thermal = &window_thermal_settings(thermal, window);
     let out = couple_temperature(
         thermal,
         initial,
         None::<Pass>,
         |rise, previous, last_residual| {
             let start_from = previous.map(|p| &p.window.initial).or(first_warm.as_ref());
-            let near = previous.is_some() && last_residual < NEAR_FIXED_POINT * thermal.tolerance;
+            let near = previous.is_some_and(|p| {
+                last_residual < NEAR_FIXED_POINT * thermal.tolerance_for(&p.target)
+            });
             let kept = previous.and_then(|p| p.window.resume_state.as_ref());
             let change = kept.map_or(f64::INFINITY, |m| rise_change(&m.temperature_rise, rise));
             let resume = kept.filter(|_| !near || change <= RESUME_RISE_CHANGE);
