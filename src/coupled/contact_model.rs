@@ -30,6 +30,26 @@ impl PositionInput {
     }
 }
 
+/// The spread of a moving-texture window at one position, whose means are the position's
+/// headline outputs ([`crate::lubrication::transient::WindowResult`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct WindowFigures {
+    /// Time steps of the window (warm-up not counted).
+    pub steps: usize,
+    /// Largest relative change of the window means of the central film, the friction and
+    /// `C_m` at the window's last doubling (NaN without doubling): above the doubling
+    /// tolerance the averages are not stationary.
+    pub mean_change: f64,
+    /// Smallest friction coefficient over the window (signed with `u_s`).
+    pub mu_min: f64,
+    /// Largest friction coefficient over the window.
+    pub mu_max: f64,
+    /// Standard deviation of the friction coefficient over the window.
+    pub mu_std: f64,
+    /// Standard deviation of `C_m` over the window, N s/m (for the whole tooth pair).
+    pub c_m_std: f64,
+}
+
 /// The contact model's answer at one position. Forces are for the whole tooth pair (per-width
 /// results times the face width) and signed with the sliding speed `u_s = u1 - u2` as the
 /// lubrication solver reports them; the loop turns them into x-forces on the pinion.
@@ -76,6 +96,8 @@ pub struct PositionOutput {
     pub grid_spacing: f64,
     /// Why the solve is not to be trusted, if it is not (empty otherwise).
     pub note: String,
+    /// The window's spread when the position is a moving-texture window (None otherwise).
+    pub window: Option<WindowFigures>,
 }
 
 impl PositionOutput {
@@ -102,6 +124,7 @@ impl PositionOutput {
             seconds: 0.0,
             grid_spacing: f64::NAN,
             note: "unloaded".into(),
+            window: None,
         }
     }
 }
@@ -194,6 +217,7 @@ impl PositionOutput {
             seconds,
             grid_spacing: f64::NAN,
             note,
+            window: None,
         }
     }
 }

@@ -12,7 +12,7 @@ use crate::lubrication::{CouetteScheme, FftLineDeformation, Lubricant, Rheology}
 use crate::problem::Problem;
 use crate::texture::{MapGrid, TextureSpec};
 
-use super::contact_model::{ContactModel, PositionInput, PositionOutput};
+use super::contact_model::{ContactModel, PositionInput, PositionOutput, WindowFigures};
 use super::flank_grid::{FlankGrid, FlankSurface, flank_spacing, sample_clamped};
 use super::moving::{
     FlankFrame, MAX_WINDOW_DOUBLINGS, WINDOW_MEAN_TOLERANCE, duration, flank_windows, warmup,
@@ -415,6 +415,7 @@ impl LineTehl {
             let converged = w.converged_all;
             return Ok(TehlSolve {
                 failure_note: window_failure(&w, None),
+                window: Some(window_figures(&w)),
                 ..TehlSolve::isothermal(
                     window_solution(&w),
                     converged,
@@ -438,10 +439,24 @@ impl LineTehl {
         )?;
         let ramp = t.window.ramp_steps;
         let note = window_failure(&t.window, Some((t.converged, t.iterations, t.last_change)));
+        let figures = window_figures(&t.window);
         Ok(TehlSolve {
             failure_note: note,
+            window: Some(figures),
             ..TehlSolve::thermal(t, Some(ramp), b_grid, warm.is_some())
         })
+    }
+}
+
+/// The spread of the window `w` per unit face width ([`WindowFigures`]).
+pub fn window_figures(w: &WindowResult) -> WindowFigures {
+    WindowFigures {
+        steps: w.steps.len(),
+        mean_change: w.mean_change,
+        mu_min: w.mu.min,
+        mu_max: w.mu.max,
+        mu_std: w.mu.std,
+        c_m_std: w.c_m.std,
     }
 }
 

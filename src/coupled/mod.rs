@@ -29,7 +29,9 @@ mod strip_tehl;
 pub mod sweep;
 mod tehl;
 
-pub use contact_model::{ContactModel, FixedFriction, PositionInput, PositionOutput, SolveFigures};
+pub use contact_model::{
+    ContactModel, FixedFriction, PositionInput, PositionOutput, SolveFigures, WindowFigures,
+};
 pub use flank_grid::{FlankGrid, FlankSurface};
 pub use line_tehl::{LineTehl, LineTehlOptions, LineTehlState, line_solver_settings};
 pub use metrics::{CoupledMetrics, coupled_settings, simulate_problem};

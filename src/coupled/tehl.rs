@@ -11,7 +11,7 @@ use crate::lubrication::area_thermal::ThermalAreaSolution;
 use crate::lubrication::line::LineSolution;
 use crate::lubrication::thermal::{SolidThermal, ThermalLineSolution, ThermalSettings};
 
-use super::contact_model::{PositionInput, PositionOutput, SolveFigures};
+use super::contact_model::{PositionInput, PositionOutput, SolveFigures, WindowFigures};
 
 /// Mixing of the temperature update of the thermal coupling of a gear contact (also `cimt
 /// ehl`'s): the damped step of the Anderson-accelerated fixed point
@@ -154,6 +154,9 @@ pub struct TehlSolve<S> {
     /// EHL solve's status says too little (a moving window: how many of its time steps
     /// failed); replaces the generic note of [`PositionOutput`]. None otherwise.
     pub failure_note: Option<String>,
+    /// The window's spread per unit face width (`c_m_std` N s/m^2) when the solve is a
+    /// moving-texture window; None otherwise.
+    pub window: Option<WindowFigures>,
 }
 
 /// The warm state of one position: the last converged solution, the film temperature rise it
@@ -192,6 +195,7 @@ impl<S: TehlSolution> TehlSolve<S> {
             half_width,
             warm,
             failure_note: None,
+            window: None,
         }
     }
 
@@ -218,6 +222,7 @@ impl<S: TehlSolution> TehlSolve<S> {
             half_width,
             warm,
             failure_note: None,
+            window: None,
         }
     }
 
@@ -261,6 +266,10 @@ impl<S: TehlSolution> TehlSolve<S> {
         if let (false, Some(note)) = (self.converged, &self.failure_note) {
             out.note = note.clone();
         }
+        out.window = self.window.map(|w| WindowFigures {
+            c_m_std: w.c_m_std * input.face_width,
+            ..w
+        });
         out
     }
 

@@ -409,6 +409,10 @@ fn summarize(
             r.interpolated_at
         ));
     }
+    warnings.extend(unsettled_windows(
+        pos,
+        crate::coupled::moving::WINDOW_MEAN_TOLERANCE,
+    ));
     warnings.extend(problem.deprecations());
     let settings = RunSettings {
         model: tehl.name(),
@@ -468,6 +472,28 @@ fn summarize(
     }
 }
 
+/// The warning for moving-texture windows whose means still changed by more than `tolerance`
+/// (relative) at their last doubling, or None when every window settled (or none moved).
+fn unsettled_windows(pos: &[crate::coupled::PositionOutput], tolerance: f64) -> Option<String> {
+    let unsettled: Vec<(f64, f64)> = pos
+        .iter()
+        .filter_map(|p| p.window.map(|w| (p.s, w.mean_change)))
+        .filter(|(_, c)| *c > tolerance)
+        .collect();
+    let worst = unsettled.iter().map(|u| u.1).reduce(f64::max)?;
+    Some(format!(
+        "moving-texture windows not stationary at {} of {} positions (s = {:?} m): their \
+         means still changed by up to {:.2} % at the last doubling (tolerance {} %; \
+         positions.csv window_mean_change), an error of that order in the friction and \
+         damping there",
+        unsettled.len(),
+        pos.len(),
+        unsettled.iter().map(|u| u.0).collect::<Vec<_>>(),
+        100.0 * worst,
+        100.0 * tolerance
+    ))
+}
+
 /// `C_m` of the two tooth-pair slots at every time sample (the limited table value where the
 /// pair carries load, 0 where it does not), N s/m.
 fn pair_damping(r: &CoupledResult) -> [Vec<f64>; 2] {
@@ -500,4 +526,82 @@ pub fn grid_cap_warning(
             grid.nodes
         )
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::coupled::{PositionInput, PositionOutput, WindowFigures};
+    use crate::io::report::simulate::write_positions;
+
+    fn position(s: f64, mean_change: Option<f64>) -> PositionOutput {
+        let input = PositionInput {
+            s,
+            force: 1000.0,
+            face_width: 0.01,
+            radius: 0.01,
+            u1: 2.0,
+            u2: 1.0,
+        };
+        PositionOutput {
+            window: mean_change.map(|mean_change| WindowFigures {
+                steps: 40,
+                mean_change,
+                mu_min: 0.05,
+                mu_max: 0.09,
+                mu_std: 0.01,
+                c_m_std: 3.0,
+            }),
+            ..PositionOutput::unloaded(&input, 313.15)
+        }
+    }
+
+    /// Only windows whose means moved by more than the tolerance are named, with the largest
+    /// change; stationary positions (no window) and settled windows give no warning.
+    #[test]
+    fn unsettled_windows_are_named_with_their_largest_change() {
+        let pos = [
+            position(-0.004, Some(0.031)),
+            position(0.0, None),
+            position(0.002, Some(0.004)),
+            position(0.005, Some(0.012)),
+        ];
+        let w = unsettled_windows(&pos, 0.005).expect("a warning");
+        assert!(w.contains("at 2 of 4 positions"), "{w}");
+        assert!(w.contains("[-0.004, 0.005]"), "{w}");
+        assert!(w.contains("up to 3.10 %"), "{w}");
+        assert_eq!(unsettled_windows(&pos[1..3], 0.005), None);
+        assert_eq!(unsettled_windows(&pos, 0.05), None);
+    }
+
+    /// positions.csv holds the window's six columns after the others: the window's values at
+    /// a moving position, NaN at a stationary one.
+    #[test]
+    fn positions_csv_holds_the_window_columns() {
+        let dir = std::env::temp_dir().join(format!("cimt-positions-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("positions.csv");
+        write_positions(&path, &[position(0.001, Some(0.02)), position(0.0, None)]).unwrap();
+        let text = std::fs::read_to_string(&path).unwrap();
+        std::fs::remove_dir_all(&dir).ok();
+        let rows: Vec<Vec<&str>> = text.lines().map(|l| l.split(',').collect()).collect();
+        let tail = &rows[0][rows[0].len() - 6..];
+        assert_eq!(
+            tail,
+            [
+                "window_steps",
+                "window_mean_change",
+                "mu_min",
+                "mu_max",
+                "mu_std",
+                "C_m_std"
+            ]
+        );
+        let moving: Vec<f64> = rows[1][rows[1].len() - 6..]
+            .iter()
+            .map(|v| v.parse().unwrap())
+            .collect();
+        assert_eq!(moving, [40.0, 0.02, 0.05, 0.09, 0.01, 3.0]);
+        assert!(rows[2][rows[2].len() - 6..].iter().all(|v| *v == "NaN"));
+    }
 }

@@ -85,6 +85,23 @@ fn moving_position_equals_the_window(nodes: Option<usize>) {
             "{name}: {ehl:e} (cimt ehl --transient) vs {coupled:e} (coupled loop)"
         );
     }
+    // The loop's position carries the window's spread (positions.csv), the same window's.
+    let spread = out.window.expect("a moving position's window");
+    assert_eq!(spread.steps, w.steps);
+    let change = w.mean_change.expect("a doubled window");
+    for (name, ehl, coupled) in [
+        ("mean_change", change, spread.mean_change),
+        ("mu_min", w.min.mu, spread.mu_min),
+        ("mu_max", w.max.mu, spread.mu_max),
+        ("mu_std", w.std.mu, spread.mu_std),
+        ("C_m_std", w.std.c_m, spread.c_m_std),
+    ] {
+        assert!(
+            rel(coupled, ehl) < 1e-9,
+            "{name}: {ehl:e} (cimt ehl --transient) vs {coupled:e} (coupled loop)"
+        );
+    }
+    assert!(spread.mu_min < out.mu && out.mu < spread.mu_max && spread.mu_std > 0.0);
     // The window saw the texture: the film ripples by more than 10 % of its mean.
     assert!(
         w.max.h_central - w.min.h_central > 0.1 * w.mean.h_central,

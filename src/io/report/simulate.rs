@@ -37,11 +37,17 @@ pub fn write_positions(path: &Path, pos: &[PositionOutput]) -> Result<()> {
         "thermal_iterations",
         "seconds",
         "grid_spacing",
+        "window_steps",
+        "window_mean_change",
+        "mu_min",
+        "mu_max",
+        "mu_std",
+        "C_m_std",
     ];
     let rows: Vec<Vec<f64>> = pos
         .iter()
         .map(|p| {
-            vec![
+            let mut row = vec![
                 p.s,
                 p.force,
                 p.sliding_speed,
@@ -61,7 +67,19 @@ pub fn write_positions(path: &Path, pos: &[PositionOutput]) -> Result<()> {
                 p.thermal_iterations as f64,
                 p.seconds,
                 p.grid_spacing,
-            ]
+            ];
+            // A stationary position has no window: its columns are empty (NaN).
+            let w = p.window.as_ref();
+            let nan = f64::NAN;
+            row.extend([
+                w.map_or(nan, |w| w.steps as f64),
+                w.map_or(nan, |w| w.mean_change),
+                w.map_or(nan, |w| w.mu_min),
+                w.map_or(nan, |w| w.mu_max),
+                w.map_or(nan, |w| w.mu_std),
+                w.map_or(nan, |w| w.c_m_std),
+            ]);
+            row
         })
         .collect();
     write_table_csv(path, &header, &rows)
