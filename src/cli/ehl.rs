@@ -27,7 +27,8 @@ superposed into one stationary composite profile (\"texture_motion\": \"stationa
 isothermal time marching, one grid cell per step at the entrainment speed, from the steady \
 solution at t = 0. Line model: Couette and squeeze along the characteristic, a warm-up of one \
 domain transit at the slower surface speed (its first three quarters on coarser grids, the \
-last on the run's grid), then one texture period passing the contact, \
+last on the run's grid), then one texture period passing the contact (with both flanks \
+textured at least one beat period L/|u1 - u2|, at most the warm-up: \"window\".\"beats\"), \
 doubled until the window means change by at most 0.5 % ([solver] time_scheme = \
 \"implicit_euler\" gives the first round's window); strip and point: implicit Euler over one \
 window, no warm-up. The march's progress is drawn on stderr when it is a terminal. The \
@@ -133,7 +134,8 @@ pub struct EhlArgs {
     /// Moving textures: each flank's texture moves with its own surface speed and the
     /// squeeze term is time-marched (implicit Euler, one cell per step at the entrainment
     /// speed) over a window of one texture period passing the contact (the slowest flank's
-    /// L/|u|; one domain transit for dimples or a smooth pair). Isothermal. The headline
+    /// L/|u|, and with both flanks textured at least their beat period L/|u1 - u2|; one
+    /// domain transit for dimples or a smooth pair). Isothermal. The headline
     /// outputs become the window means; "window" holds the steps, duration, mean, min, max.
     #[arg(long)]
     pub transient: bool,

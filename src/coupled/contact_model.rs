@@ -40,6 +40,10 @@ pub struct WindowFigures {
     /// `C_m` at the window's last doubling (NaN without doubling): above the doubling
     /// tolerance the averages are not stationary.
     pub mean_change: f64,
+    /// Beat periods of the two textured flanks in the window (`duration |u1 - u2| / L`; NaN
+    /// unless both flanks carry a texture with a profile period): below 1 the window has not
+    /// seen every relative phase of the two textures.
+    pub beats: f64,
     /// Smallest friction coefficient over the window (signed with `u_s`).
     pub mu_min: f64,
     /// Largest friction coefficient over the window.

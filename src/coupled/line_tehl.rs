@@ -15,8 +15,8 @@ use crate::texture::{MapGrid, TextureSpec};
 use super::contact_model::{ContactModel, PositionInput, PositionOutput, WindowFigures};
 use super::flank_grid::{FlankGrid, FlankSurface, flank_spacing, sample_clamped};
 use super::moving::{
-    FlankFrame, MAX_WINDOW_DOUBLINGS, WINDOW_MEAN_TOLERANCE, duration, flank_windows, warmup,
-    window_settings,
+    FlankFrame, MAX_WINDOW_DOUBLINGS, WINDOW_MEAN_TOLERANCE, beat_period, duration, flank_windows,
+    warmup, window_settings,
 };
 use super::tehl::{TehlSolve, TehlState, ThermalOutcome, thermal_settings};
 use crate::lubrication::line::SolveStatus;
@@ -378,6 +378,7 @@ impl LineTehl {
         let nominal = warmup + d * (1 << MAX_WINDOW_DOUBLINGS) as f64;
         let longest = nominal + 2.0 * dx / ue;
         let textures = self.moving_textures(u, domain, dx, (longest, nominal))?;
+        let beat = beat_period(&self.problem, u);
         let window = WindowSettings {
             duration: Some(d),
             warmup,
@@ -415,7 +416,7 @@ impl LineTehl {
             let converged = w.converged_all;
             return Ok(TehlSolve {
                 failure_note: window_failure(&w, None),
-                window: Some(window_figures(&w)),
+                window: Some(window_figures(&w, beat)),
                 ..TehlSolve::isothermal(
                     window_solution(&w),
                     converged,
@@ -439,7 +440,7 @@ impl LineTehl {
         )?;
         let ramp = t.window.ramp_steps;
         let note = window_failure(&t.window, Some((t.converged, t.iterations, t.last_change)));
-        let figures = window_figures(&t.window);
+        let figures = window_figures(&t.window, beat);
         Ok(TehlSolve {
             failure_note: note,
             window: Some(figures),
@@ -448,11 +449,13 @@ impl LineTehl {
     }
 }
 
-/// The spread of the window `w` per unit face width ([`WindowFigures`]).
-pub fn window_figures(w: &WindowResult) -> WindowFigures {
+/// The spread of the window `w` per unit face width ([`WindowFigures`]), with the beat
+/// period `beat` (s) of the two textured flanks when both are.
+pub fn window_figures(w: &WindowResult, beat: Option<f64>) -> WindowFigures {
     WindowFigures {
         steps: w.steps.len(),
         mean_change: w.mean_change,
+        beats: beat.map_or(f64::NAN, |b| w.duration / b),
         mu_min: w.mu.min,
         mu_max: w.mu.max,
         mu_std: w.mu.std,

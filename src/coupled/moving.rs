@@ -10,10 +10,12 @@ use crate::texture::{MapGrid, TextureSpec};
 use super::flank_grid::{flank_spacing, sample_clamped};
 
 /// Window duration, s: the time the slowest textured flank needs to carry one profile period
-/// past the contact (a flank at rest is floored at 1e-3 `u_e`), or one transit of the domain
-/// of length `domain` (m) at the entrainment speed `u_e` (m/s) for dimples, other patterns
-/// and smooth pairs; for a single feature (`mourier-dimple`) one transit of the domain at the
-/// slowest textured flank's speed. `u` are the surface speeds of the pinion and the gear, m/s.
+/// past the contact (a flank at rest is floored at 1e-3 `u_e`), and with both flanks
+/// textured at least one beat period ([`beat_period`], at most the warm-up), or one transit
+/// of the domain of length `domain` (m) at the entrainment speed `u_e` (m/s) for dimples,
+/// other patterns and smooth pairs; for a single feature (`mourier-dimple`) one transit of
+/// the domain at the slowest textured flank's speed. `u` are the surface speeds of the pinion
+/// and the gear, m/s.
 pub(crate) fn duration(
     problem: &Problem,
     textured: bool,
@@ -33,13 +35,32 @@ pub(crate) fn duration(
             .fold(0.0, f64::max);
     }
     match problem.texture.spec.profile_period().filter(|_| textured) {
-        Some(l) => [(p_on, u[0]), (g_on, u[1])]
-            .iter()
-            .filter(|f| f.0)
-            .map(|f| pass(l, f.1))
-            .fold(0.0, f64::max),
+        Some(l) => {
+            let period = [(p_on, u[0]), (g_on, u[1])]
+                .iter()
+                .filter(|f| f.0)
+                .map(|f| pass(l, f.1))
+                .fold(0.0, f64::max);
+            let beat = beat_period(problem, u).map_or(0.0, |b| b.min(warmup(u, ue, domain)));
+            period.max(beat)
+        }
         None => pass(domain, ue),
     }
+}
+
+/// Beat period of two textured flanks, s: the time `L / |u1 - u2|` in which the flanks slide
+/// one profile period `L` over each other, so that the film has seen every relative phase of
+/// the two textures (infinite without sliding); None unless both flanks carry a texture with
+/// a profile period. A window shorter than this averages over only part of the relative
+/// phases, set by where the textures start rather than by the physics (`docs/model.md` §7).
+pub(crate) fn beat_period(problem: &Problem, u: [f64; 2]) -> Option<f64> {
+    let (p_on, g_on) = problem.textured_flanks();
+    let l = problem
+        .texture
+        .spec
+        .profile_period()
+        .filter(|_| p_on && g_on)?;
+    Some(l / (u[0] - u[1]).abs())
 }
 
 /// Relative change of the window means of the central film, the friction and C_m allowed
@@ -200,11 +221,45 @@ pub(crate) fn window_settings(settings: &LineSolverSettings) -> LineSolverSettin
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::problem::Flanks;
 
     /// The height the window stores for flank coordinate `(m + i0) dx` of window column `m`.
     fn at(w: &FlankWindow, dx: f64, lo: f64, m: i64) -> f64 {
         let i0 = (lo / dx).floor() as i64 - 2;
         w.heights[(m + i0).rem_euclid(w.nx as i64) as usize]
+    }
+
+    /// The window: one period at the slower textured flank, and with both flanks textured at
+    /// least one beat period `L/|u1 - u2|`, capped at the warm-up (one domain transit at the
+    /// slower speed); without sliding the beat is infinite and the warm-up is the window.
+    #[test]
+    fn window_covers_the_beat_of_two_textured_flanks_up_to_the_warmup() {
+        let l = 20e-6;
+        let mut problem = Problem::paper_case();
+        problem.texture.spec = TextureSpec::Sine {
+            rq: 1e-6,
+            wavelength: l,
+        };
+        let domain = 1e-3;
+        let close = |a: f64, b: f64| (a / b - 1.0).abs() < 1e-12;
+        let window = |p: &Problem, u: [f64; 2]| duration(p, true, u, 0.5 * (u[0] + u[1]), domain);
+        // Sliding 1 m/s: the beat (20 µs) outlasts the slower flank's period (10 µs).
+        problem.texture.flanks = Flanks::Both;
+        assert!(close(beat_period(&problem, [3.0, 2.0]).unwrap(), l));
+        assert!(close(window(&problem, [3.0, 2.0]), l / 1.0));
+        // Fast sliding: the slower flank's period is the longer one.
+        assert!(close(window(&problem, [12.0, 2.0]), l / 2.0));
+        // Near the pitch point the warm-up caps the beat.
+        let near = [2.0 + 1e-3, 2.0];
+        assert!(close(window(&problem, near), warmup(near, 2.0, domain)));
+        assert!(close(
+            window(&problem, [2.0, 2.0]),
+            warmup([2.0, 2.0], 2.0, domain)
+        ));
+        // One textured flank: no beat, its own period.
+        problem.texture.flanks = Flanks::Pinion;
+        assert_eq!(beat_period(&problem, [3.0, 2.0]), None);
+        assert!(close(window(&problem, [3.0, 2.0]), l / 3.0));
     }
 
     /// A moving random texture is one realization whatever the solver grid: the window on

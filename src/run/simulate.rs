@@ -413,6 +413,7 @@ fn summarize(
         pos,
         crate::coupled::moving::WINDOW_MEAN_TOLERANCE,
     ));
+    warnings.extend(partial_beat_windows(pos));
     warnings.extend(problem.deprecations());
     let settings = RunSettings {
         model: tehl.name(),
@@ -470,6 +471,28 @@ fn summarize(
         seconds: started.elapsed().as_secs_f64(),
         warnings,
     }
+}
+
+/// The warning for moving-texture windows shorter than one beat period of the two textured
+/// flanks (near the pitch point, where the beat outlasts the warm-up that caps the window):
+/// their means depend on the textures' relative phase where the window starts.
+fn partial_beat_windows(pos: &[crate::coupled::PositionOutput]) -> Option<String> {
+    let partial: Vec<(f64, f64)> = pos
+        .iter()
+        .filter_map(|p| p.window.map(|w| (p.s, w.beats)))
+        .filter(|(_, b)| *b < 1.0)
+        .collect();
+    let fewest = partial.iter().map(|u| u.1).reduce(f64::min)?;
+    Some(format!(
+        "moving-texture windows shorter than one beat period of the two flanks' textures at {} \
+         of {} positions (s = {:?} m; down to {:.2} beats, positions.csv window_beats): near \
+         the pitch point the textures' relative phase hardly changes, and the window means \
+         there depend on where the textures start",
+        partial.len(),
+        pos.len(),
+        partial.iter().map(|u| u.0).collect::<Vec<_>>(),
+        fewest
+    ))
 }
 
 /// The warning for moving-texture windows whose means still changed by more than `tolerance`
@@ -547,6 +570,7 @@ mod tests {
             window: mean_change.map(|mean_change| WindowFigures {
                 steps: 40,
                 mean_change,
+                beats: 2.0,
                 mu_min: 0.05,
                 mu_max: 0.09,
                 mu_std: 0.01,
@@ -574,7 +598,7 @@ mod tests {
         assert_eq!(unsettled_windows(&pos, 0.05), None);
     }
 
-    /// positions.csv holds the window's six columns after the others: the window's values at
+    /// positions.csv holds the window's seven columns after the others: the window's values at
     /// a moving position, NaN at a stationary one.
     #[test]
     fn positions_csv_holds_the_window_columns() {
@@ -585,23 +609,24 @@ mod tests {
         let text = std::fs::read_to_string(&path).unwrap();
         std::fs::remove_dir_all(&dir).ok();
         let rows: Vec<Vec<&str>> = text.lines().map(|l| l.split(',').collect()).collect();
-        let tail = &rows[0][rows[0].len() - 6..];
+        let tail = &rows[0][rows[0].len() - 7..];
         assert_eq!(
             tail,
             [
                 "window_steps",
                 "window_mean_change",
+                "window_beats",
                 "mu_min",
                 "mu_max",
                 "mu_std",
                 "C_m_std"
             ]
         );
-        let moving: Vec<f64> = rows[1][rows[1].len() - 6..]
+        let moving: Vec<f64> = rows[1][rows[1].len() - 7..]
             .iter()
             .map(|v| v.parse().unwrap())
             .collect();
-        assert_eq!(moving, [40.0, 0.02, 0.05, 0.09, 0.01, 3.0]);
-        assert!(rows[2][rows[2].len() - 6..].iter().all(|v| *v == "NaN"));
+        assert_eq!(moving, [40.0, 0.02, 2.0, 0.05, 0.09, 0.01, 3.0]);
+        assert!(rows[2][rows[2].len() - 7..].iter().all(|v| *v == "NaN"));
     }
 }

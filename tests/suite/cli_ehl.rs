@@ -499,8 +499,9 @@ fn untrustworthy_results_carry_warnings_and_sound_ones_do_not() {
 }
 
 /// `--transient`: a `[contact]` problem with a 50 nm sine on both flanks (L = 100 µm, 23
-/// cells) and SRR 0.2 is time-marched, after a warm-up of one domain transit, over one period
-/// of the slowest flank passing the contact, doubled until the means settle; the headline
+/// cells) and SRR 0.2 is time-marched, after a warm-up of one domain transit, over one beat
+/// period of the two flanks (longer than one period of the slowest flank passing the
+/// contact), doubled until the means settle; the headline
 /// outputs are the window means, the window has a spread, conserves
 /// mass, and its mean film is near the smooth film. Without the flag the JSON is unchanged.
 #[test]
@@ -529,7 +530,7 @@ isothermal = true
     let j = run_ok(&[f, "--json", "--transient"]);
     assert_eq!(j["texture_motion"], "moving");
     let w = &j["window"];
-    // The window is one period passing at the slower flank's speed, L / min(u1, u2).
+    // The window: one period passing at the slower flank, or the flanks' beat period.
     let (u1, u2) = (num(&j, "u1"), num(&j, "u2"));
     let dt = num(w, "dt");
     let b = num(&j, "hertz_half_width");
@@ -538,19 +539,27 @@ isothermal = true
     let want_dt = 6.0 / (nodes - 1.0) * b / (0.5 * (u1 + u2));
     assert!((dt / want_dt - 1.0).abs() < 1e-12, "dt {dt} vs {want_dt}");
     let period_pass = 1e-4 / u1.min(u2);
+    // Two textured flanks: at least one beat period, L / |u1 - u2|, at most the warm-up.
+    let transit = 6.0 * b / u1.min(u2);
+    let beat = 1e-4 / (u1 - u2).abs();
+    assert!(
+        beat > period_pass && beat < transit,
+        "{beat} {period_pass} {transit}"
+    );
     let steps = w["steps"].as_u64().unwrap() as f64;
     // The window is doubled until its means change by at most 0.5 %.
     let doublings = w["doublings"].as_u64().unwrap();
     assert!((1..=3).contains(&doublings), "{doublings}");
     assert!(num(w, "mean_change") <= 0.005, "{}", num(w, "mean_change"));
-    assert_eq!(
-        steps,
-        (period_pass / dt).ceil() * 2f64.powi(doublings as i32)
-    );
+    assert_eq!(steps, (beat / dt).ceil() * 2f64.powi(doublings as i32));
     assert!((num(w, "duration") - steps * dt).abs() < 1e-12 * period_pass);
+    let beats = num(w, "beats");
+    assert!(
+        (beats - steps * dt / beat).abs() < 1e-12 && beats >= 2.0,
+        "{beats}"
+    );
     // After a warm-up of one domain transit at the slower surface speed.
     let warmup = num(w, "warmup");
-    let transit = 6.0 * b / u1.min(u2);
     assert!(
         warmup >= transit && warmup < transit + dt,
         "{warmup} vs {transit}"

@@ -91,6 +91,7 @@ fn moving_position_equals_the_window(nodes: Option<usize>) {
     let change = w.mean_change.expect("a doubled window");
     for (name, ehl, coupled) in [
         ("mean_change", change, spread.mean_change),
+        ("beats", w.beats.expect("two textured flanks"), spread.beats),
         ("mu_min", w.min.mu, spread.mu_min),
         ("mu_max", w.max.mu, spread.mu_max),
         ("mu_std", w.std.mu, spread.mu_std),

@@ -39,6 +39,7 @@ pub fn write_positions(path: &Path, pos: &[PositionOutput]) -> Result<()> {
         "grid_spacing",
         "window_steps",
         "window_mean_change",
+        "window_beats",
         "mu_min",
         "mu_max",
         "mu_std",
@@ -68,12 +69,13 @@ pub fn write_positions(path: &Path, pos: &[PositionOutput]) -> Result<()> {
                 p.seconds,
                 p.grid_spacing,
             ];
-            // A stationary position has no window: its columns are empty (NaN).
+            // A stationary position has no window: its columns are NaN.
             let w = p.window.as_ref();
             let nan = f64::NAN;
             row.extend([
                 w.map_or(nan, |w| w.steps as f64),
                 w.map_or(nan, |w| w.mean_change),
+                w.map_or(nan, |w| w.beats),
                 w.map_or(nan, |w| w.mu_min),
                 w.map_or(nan, |w| w.mu_max),
                 w.map_or(nan, |w| w.mu_std),

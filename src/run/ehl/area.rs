@@ -46,7 +46,7 @@ use super::super::position::{LoadSource, conditions};
 use super::discretization::Discretization;
 use super::line::{WindowOut, WindowStat, iso_at};
 use super::{EhlFields, EhlOptions, EhlReport, EhlRun, failure_message, finite, result_warnings};
-use crate::coupled::moving::{duration, flank_windows};
+use crate::coupled::moving::{beat_period, duration, flank_windows};
 
 /// Default point-contact grid nodes in x (and y unless given).
 pub const POINT_NODES: usize = 129;
@@ -221,6 +221,7 @@ pub fn area_window(r: &AreaWindowResult, dt: f64, w: f64) -> AreaWindowOut {
         coarse_warmup_nodes: 0,
         doublings: 0,
         mean_change: None,
+        beats: None,
         converged_all: r.converged_all,
         // The area window stops at its first unconverged step, and has no retry.
         unconverged_steps: usize::from(!r.converged_all),
@@ -539,7 +540,12 @@ fn solve_and_report(
     let (solve, ramp_ok, window) = if options.transient {
         let mut solver = AreaSolver::new(&case.contact, &case.settings)?;
         let (r, dt) = transient_window(problem, &case, &mut solver, options.seed, progress)?;
-        let out = area_window(&r, dt, w);
+        let c = &case.contact;
+        let beat = beat_period(problem, [c.u1, c.u2]).filter(|_| case.textured);
+        let out = AreaWindowOut {
+            beats: beat.map(|b| r.steps.len() as f64 * dt / b),
+            ..area_window(&r, dt, w)
+        };
         let ramp_steps = case.textured.then_some(r.ramp_steps);
         let solve = TehlSolve::isothermal(r.last, r.converged_all, 0, ramp_steps, 0.0, false);
         (solve, r.initial.converged(), Some(out))

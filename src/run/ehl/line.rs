@@ -28,7 +28,8 @@ use super::super::position::{Conditions, LoadSource, conditions};
 use super::discretization::Discretization;
 use super::{EhlFields, EhlOptions, EhlReport, EhlRun, failure_message, finite, result_warnings};
 use crate::coupled::moving::{
-    MAX_WINDOW_DOUBLINGS, WINDOW_MEAN_TOLERANCE, duration, flank_windows, warmup, window_settings,
+    MAX_WINDOW_DOUBLINGS, WINDOW_MEAN_TOLERANCE, beat_period, duration, flank_windows, warmup,
+    window_settings,
 };
 
 /// The linear solvers behind one line EHL solve's Newton steps (all grid levels): GMRES
@@ -226,6 +227,10 @@ pub struct WindowOut {
     /// Relative change of the window means of h_central, friction and C_m at the last
     /// doubling (null when the window was not doubled).
     pub mean_change: Option<f64>,
+    /// Beat periods of the two textured flanks in the window (`duration |u1 - u2| / L`, model
+    /// §7; null unless both flanks carry a texture with a profile period): below 1 the window
+    /// has not seen every relative phase of the two textures.
+    pub beats: Option<f64>,
     /// Every step converged.
     pub converged_all: bool,
     /// Steps of the window (warm-up excluded) whose solve did not converge.
@@ -274,6 +279,7 @@ impl WindowOut {
             coarse_warmup_nodes: r.coarse_warmup_nodes,
             doublings: r.doublings,
             mean_change: r.mean_change.is_finite().then_some(r.mean_change),
+            beats: None,
             converged_all: r.converged_all,
             unconverged_steps: r.steps.iter().filter(|s| !s.converged).count(),
             rescued_steps: r.rescued_steps,
@@ -400,7 +406,11 @@ fn window_case(
     };
     let longest = match problem.solver.time_scheme {
         TimeScheme::Characteristic => nominal + 2.0 * settings.dx() * b / ue,
-        TimeScheme::ImplicitEuler => d,
+        // Whole steps of one cell at u_e, as the area window marches them.
+        TimeScheme::ImplicitEuler => {
+            let dt = settings.dx() * b / ue;
+            (d / dt - 1e-9).ceil().max(1.0) * dt
+        }
     };
     let textures = if textured {
         flank_windows(
@@ -502,7 +512,11 @@ pub(super) fn run_line(
         solve_contact(problem, &cond, &o, &settings, textured)?
     };
     let thermal = !o.isothermal;
-    let window_out = window.as_ref().map(|w| WindowOut::of(w, width));
+    let beat = beat_period(problem, [cond.contact.u1, cond.contact.u2]).filter(|_| textured);
+    let window_out = window.as_ref().map(|w| WindowOut {
+        beats: beat.map(|b| w.duration / b),
+        ..WindowOut::of(w, width)
+    });
     let sol = &solve.solution;
     // Headline outputs: the window means with --transient, else the single solve.
     let head = match &window_out {
@@ -538,6 +552,17 @@ pub(super) fn run_line(
              (tolerance {:.1} %): the averages are not stationary",
             100.0 * change,
             100.0 * WINDOW_MEAN_TOLERANCE
+        ));
+    }
+    if let Some(beats) = window_out
+        .as_ref()
+        .and_then(|w| w.beats)
+        .filter(|&b| b < 1.0)
+    {
+        warnings.push(format!(
+            "the window covers {beats:.2} beat periods of the two flanks' textures (their \
+             relative phase changes by one texture period in L/|u1 - u2|, longer than the \
+             warm-up here): the window means depend on where the textures start"
         ));
     }
     let failure = (!solve.converged).then(|| {
