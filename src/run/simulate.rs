@@ -329,6 +329,8 @@ pub struct Summary {
     pub reused_at: Vec<f64>,
     /// Contact solves in each coupling pass (positions minus the reused ones).
     pub solves_per_pass: Vec<usize>,
+    /// The moving-texture windows of the last pass (null when the textures are stationary).
+    pub windows: Option<WindowSummary>,
     /// The settings of the run.
     pub settings: RunSettings,
     /// The grid and the discretisation error estimate of the headline outputs.
@@ -339,6 +341,94 @@ pub struct Summary {
     pub seconds: f64,
     /// Plain-language warnings about results that should not be trusted.
     pub warnings: Vec<String>,
+}
+
+/// The moving-texture windows of a coupled run's last pass, for scripts that check them
+/// (`positions.csv` has each position's).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WindowSummary {
+    /// Positions solved as moving windows.
+    pub positions: usize,
+    /// Largest relative change of a window's means (central film, friction, C_m) at its last
+    /// doubling (null when no window was doubled).
+    pub mean_change_max: Option<f64>,
+    /// Fewest beat periods of the two textured flanks in a window (null with one textured
+    /// flank).
+    pub beats_min: Option<f64>,
+    /// Positions (m) whose window means changed by more than the doubling tolerance (0.5 %)
+    /// at the last doubling.
+    pub unsettled_at: Vec<f64>,
+    /// Positions (m) whose window held less than one beat period.
+    pub partial_beat_at: Vec<f64>,
+}
+
+impl WindowSummary {
+    /// The windows among `pos` with the doubling tolerance `tolerance` (relative); None when
+    /// no position is a window.
+    pub fn of(pos: &[crate::coupled::PositionOutput], tolerance: f64) -> Option<Self> {
+        let windows: Vec<(f64, crate::coupled::WindowFigures)> = pos
+            .iter()
+            .filter_map(|p| p.window.map(|w| (p.s, w)))
+            .collect();
+        if windows.is_empty() {
+            return None;
+        }
+        let finite = |v: f64| v.is_finite().then_some(v);
+        Some(WindowSummary {
+            positions: windows.len(),
+            mean_change_max: windows
+                .iter()
+                .filter_map(|w| finite(w.1.mean_change))
+                .reduce(f64::max),
+            beats_min: windows
+                .iter()
+                .filter_map(|w| finite(w.1.beats))
+                .reduce(f64::min),
+            unsettled_at: windows
+                .iter()
+                .filter(|w| w.1.mean_change > tolerance)
+                .map(|w| w.0)
+                .collect(),
+            partial_beat_at: windows
+                .iter()
+                .filter(|w| w.1.beats < 1.0)
+                .map(|w| w.0)
+                .collect(),
+        })
+    }
+
+    /// The warnings of these windows among the run's positions `pos`: means not settled
+    /// beyond `tolerance` (relative), fewer than one beat period.
+    pub fn warnings(&self, pos: &[crate::coupled::PositionOutput], tolerance: f64) -> Vec<String> {
+        let mut out = Vec::new();
+        if let (false, Some(worst)) = (self.unsettled_at.is_empty(), self.mean_change_max) {
+            out.push(format!(
+                "moving-texture windows not stationary at {} of {} positions (s = {:?} m): \
+                 their means still changed by up to {:.2} % at the last doubling (tolerance \
+                 {} %; positions.csv window_mean_change), an error of that order in the \
+                 friction and damping there",
+                self.unsettled_at.len(),
+                pos.len(),
+                self.unsettled_at,
+                100.0 * worst,
+                100.0 * tolerance
+            ));
+        }
+        if let (false, Some(fewest)) = (self.partial_beat_at.is_empty(), self.beats_min) {
+            out.push(format!(
+                "moving-texture windows shorter than one beat period of the two flanks' \
+                 textures at {} of {} positions (s = {:?} m; down to {:.2} beats, \
+                 positions.csv window_beats): near the pitch point the textures' relative \
+                 phase hardly changes, and the window means there depend on where the \
+                 textures start",
+                self.partial_beat_at.len(),
+                pos.len(),
+                self.partial_beat_at,
+                fewest
+            ));
+        }
+        out
+    }
 }
 
 impl AtPoints {
@@ -409,11 +499,11 @@ fn summarize(
             r.interpolated_at
         ));
     }
-    warnings.extend(unsettled_windows(
-        pos,
-        crate::coupled::moving::WINDOW_MEAN_TOLERANCE,
-    ));
-    warnings.extend(partial_beat_windows(pos));
+    let window_tolerance = crate::coupled::moving::WINDOW_MEAN_TOLERANCE;
+    let windows = WindowSummary::of(pos, window_tolerance);
+    if let Some(w) = &windows {
+        warnings.extend(w.warnings(pos, window_tolerance));
+    }
     warnings.extend(problem.deprecations());
     let settings = RunSettings {
         model: tehl.name(),
@@ -459,6 +549,7 @@ fn summarize(
         interpolated_at: r.interpolated_at.clone(),
         reused_at: r.reused_at.clone(),
         solves_per_pass: r.solves_per_pass.clone(),
+        windows,
         settings,
         discretization: RunDiscretization::grid(tehl.nodes().0, tehl.nodes().1, pos, None),
         stage_seconds: Timing {
@@ -471,50 +562,6 @@ fn summarize(
         seconds: started.elapsed().as_secs_f64(),
         warnings,
     }
-}
-
-/// The warning for moving-texture windows shorter than one beat period of the two textured
-/// flanks (near the pitch point, where the beat outlasts the warm-up that caps the window):
-/// their means depend on the textures' relative phase where the window starts.
-fn partial_beat_windows(pos: &[crate::coupled::PositionOutput]) -> Option<String> {
-    let partial: Vec<(f64, f64)> = pos
-        .iter()
-        .filter_map(|p| p.window.map(|w| (p.s, w.beats)))
-        .filter(|(_, b)| *b < 1.0)
-        .collect();
-    let fewest = partial.iter().map(|u| u.1).reduce(f64::min)?;
-    Some(format!(
-        "moving-texture windows shorter than one beat period of the two flanks' textures at {} \
-         of {} positions (s = {:?} m; down to {:.2} beats, positions.csv window_beats): near \
-         the pitch point the textures' relative phase hardly changes, and the window means \
-         there depend on where the textures start",
-        partial.len(),
-        pos.len(),
-        partial.iter().map(|u| u.0).collect::<Vec<_>>(),
-        fewest
-    ))
-}
-
-/// The warning for moving-texture windows whose means still changed by more than `tolerance`
-/// (relative) at their last doubling, or None when every window settled (or none moved).
-fn unsettled_windows(pos: &[crate::coupled::PositionOutput], tolerance: f64) -> Option<String> {
-    let unsettled: Vec<(f64, f64)> = pos
-        .iter()
-        .filter_map(|p| p.window.map(|w| (p.s, w.mean_change)))
-        .filter(|(_, c)| *c > tolerance)
-        .collect();
-    let worst = unsettled.iter().map(|u| u.1).reduce(f64::max)?;
-    Some(format!(
-        "moving-texture windows not stationary at {} of {} positions (s = {:?} m): their \
-         means still changed by up to {:.2} % at the last doubling (tolerance {} %; \
-         positions.csv window_mean_change), an error of that order in the friction and \
-         damping there",
-        unsettled.len(),
-        pos.len(),
-        unsettled.iter().map(|u| u.0).collect::<Vec<_>>(),
-        100.0 * worst,
-        100.0 * tolerance
-    ))
 }
 
 /// `C_m` of the two tooth-pair slots at every time sample (the limited table value where the
@@ -580,22 +627,53 @@ mod tests {
         }
     }
 
-    /// Only windows whose means moved by more than the tolerance are named, with the largest
-    /// change; stationary positions (no window) and settled windows give no warning.
+    /// The windows' summary: the largest change and the fewest beats over the windows, the
+    /// positions above the tolerance and below one beat named, a warning each; stationary
+    /// positions (no window) count for nothing, and a run without windows has no summary.
     #[test]
-    fn unsettled_windows_are_named_with_their_largest_change() {
-        let pos = [
+    fn window_summary_names_unsettled_and_partial_windows() {
+        let mut pos = vec![
             position(-0.004, Some(0.031)),
             position(0.0, None),
             position(0.002, Some(0.004)),
             position(0.005, Some(0.012)),
         ];
-        let w = unsettled_windows(&pos, 0.005).expect("a warning");
-        assert!(w.contains("at 2 of 4 positions"), "{w}");
-        assert!(w.contains("[-0.004, 0.005]"), "{w}");
-        assert!(w.contains("up to 3.10 %"), "{w}");
-        assert_eq!(unsettled_windows(&pos[1..3], 0.005), None);
-        assert_eq!(unsettled_windows(&pos, 0.05), None);
+        pos[2].window.as_mut().unwrap().beats = 0.4;
+        let w = WindowSummary::of(&pos, 0.005).expect("windows");
+        assert_eq!(w.positions, 3);
+        assert_eq!(w.mean_change_max, Some(0.031));
+        assert_eq!(w.beats_min, Some(0.4));
+        assert_eq!(w.unsettled_at, [-0.004, 0.005]);
+        assert_eq!(w.partial_beat_at, [0.002]);
+        let warnings = w.warnings(&pos, 0.005);
+        assert_eq!(warnings.len(), 2, "{warnings:?}");
+        assert!(
+            warnings[0].contains("at 2 of 4 positions"),
+            "{}",
+            warnings[0]
+        );
+        assert!(warnings[0].contains("[-0.004, 0.005]"), "{}", warnings[0]);
+        assert!(warnings[0].contains("up to 3.10 %"), "{}", warnings[0]);
+        assert!(
+            warnings[1].contains("at 1 of 4 positions"),
+            "{}",
+            warnings[1]
+        );
+        assert!(
+            warnings[1].contains("down to 0.40 beats"),
+            "{}",
+            warnings[1]
+        );
+        assert_eq!(WindowSummary::of(&pos[1..2], 0.005), None);
+        // A looser tolerance: only the short window is warned of; with it long, nothing.
+        let loose = WindowSummary::of(&pos, 0.05).unwrap();
+        assert_eq!(loose.warnings(&pos, 0.05).len(), 1);
+        pos[2].window.as_mut().unwrap().beats = 2.0;
+        let quiet = WindowSummary::of(&pos, 0.05).unwrap();
+        assert!(quiet.warnings(&pos, 0.05).is_empty());
+        let json = serde_json::to_value(&quiet).unwrap();
+        assert_eq!(json["beats_min"], 2.0);
+        assert_eq!(json["unsettled_at"], serde_json::json!([]));
     }
 
     /// positions.csv holds the window's seven columns after the others: the window's values at
