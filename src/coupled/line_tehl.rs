@@ -451,7 +451,7 @@ impl LineTehl {
 
 /// The spread of the window `w` per unit face width ([`WindowFigures`]), with the beat
 /// period `beat` (s) of the two textured flanks when both are.
-pub fn window_figures(w: &WindowResult, beat: Option<f64>) -> WindowFigures {
+pub(crate) fn window_figures(w: &WindowResult, beat: Option<f64>) -> WindowFigures {
     WindowFigures {
         steps: w.steps.len(),
         mean_change: w.mean_change,

@@ -63,6 +63,12 @@ pub(crate) fn beat_period(problem: &Problem, u: [f64; 2]) -> Option<f64> {
     Some(l / (u[0] - u[1]).abs())
 }
 
+/// Time steps of length `dt` (s) of a window of `duration` s: whole steps, at least one (the
+/// area window's count, and the line implicit-Euler window's texture extent).
+pub(crate) fn whole_steps(duration: f64, dt: f64) -> usize {
+    ((duration / dt - 1e-9).ceil() as usize).max(1)
+}
+
 /// Relative change of the window means of the central film, the friction and C_m allowed
 /// when the window is doubled; the window is doubled until it holds (issue 16: 0.5 %).
 pub(crate) const WINDOW_MEAN_TOLERANCE: f64 = 0.005;

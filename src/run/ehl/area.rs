@@ -46,7 +46,7 @@ use super::super::position::{LoadSource, conditions};
 use super::discretization::Discretization;
 use super::line::{WindowOut, WindowStat, iso_at};
 use super::{EhlFields, EhlOptions, EhlReport, EhlRun, failure_message, finite, result_warnings};
-use crate::coupled::moving::{beat_period, duration, flank_windows};
+use crate::coupled::moving::{beat_period, duration, flank_windows, whole_steps};
 
 /// Default point-contact grid nodes in x (and y unless given).
 pub const POINT_NODES: usize = 129;
@@ -479,7 +479,7 @@ fn transient_window(
     );
     let dx = x[1] - x[0];
     let dt = dx / ue;
-    let steps = ((d / dt - 1e-9).ceil() as usize).max(1);
+    let steps = whole_steps(d, dt);
     let maps = if case.textured {
         let dy = y[1] - y[0];
         let rows = (y.len(), dy, (y[0] / dy).round() as i64);

@@ -29,7 +29,7 @@ use super::discretization::Discretization;
 use super::{EhlFields, EhlOptions, EhlReport, EhlRun, failure_message, finite, result_warnings};
 use crate::coupled::moving::{
     MAX_WINDOW_DOUBLINGS, WINDOW_MEAN_TOLERANCE, beat_period, duration, flank_windows, warmup,
-    window_settings,
+    whole_steps, window_settings,
 };
 
 /// The linear solvers behind one line EHL solve's Newton steps (all grid levels): GMRES
@@ -409,7 +409,7 @@ fn window_case(
         // Whole steps of one cell at u_e, as the area window marches them.
         TimeScheme::ImplicitEuler => {
             let dt = settings.dx() * b / ue;
-            (d / dt - 1e-9).ceil().max(1.0) * dt
+            whole_steps(d, dt) as f64 * dt
         }
     };
     let textures = if textured {
