@@ -347,7 +347,7 @@ impl LineTehl {
 /// Re-warm-up of a moving position's later thermal windows, as a fraction of the warm-up:
 /// a thermal window whose rise is near the first window's resumes from that window's march
 /// state this far before the window ([`WindowSettings::rewarm`],
-/// [`crate::lubrication::thermal_window::RESUME_RISE_CHANGE`]) instead of marching the whole
+/// [`crate::lubrication::thermal_window::resume_rise_limit`]) instead of marching the whole
 /// warm-up from the steady start (docs/model.md §13; the moving paper case on 256 nodes:
 /// 102.8 s instead of 116.3 s on 2 cores, its means within 4e-7).
 pub const THERMAL_REWARM: f64 = 0.5;

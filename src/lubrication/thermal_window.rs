@@ -24,22 +24,37 @@ use super::transient::{
 };
 use crate::error::Result;
 
-/// Largest change of the temperature rise (K, at any node) from the rise of a kept march
-/// state for which a window resumed from that state ([`WindowStart::resume`]) is an answer
-/// of the coupling: a re-warm-up of half the warm-up keeps about 4 % of a stale state's
-/// difference (`tests/suite/lubrication_transient.rs`), so such a window is within a few
-/// hundredths of a kelvin's worth of rise of a full march, below the coupling tolerance's
-/// own. Far from the fixed point any kept state is resumed (those windows only steer the
-/// iteration); near it (the previous window's residual below [`NEAR_FIXED_POINT`]
-/// tolerances) only a state within this bound, else the window marches its whole warm-up and
-/// its state is kept instead; and a window resumed from a farther state is never accepted
-/// as the converged one.
+/// Smallest bound (K, at any node) on the change of the temperature rise from the rise of a
+/// kept march state for which a window resumed from that state ([`WindowStart::resume`]) is
+/// an answer of the coupling (see [`resume_rise_limit`]).
 pub const RESUME_RISE_CHANGE: f64 = 0.5;
+
+/// The bound of [`resume_rise_limit`] in coupling tolerances.
+pub const RESUME_TOLERANCES: f64 = 10.0;
 
 /// Residual of the previous thermal window, in coupling tolerances (the one of its implied
 /// rise, [`ThermalSettings::tolerance_for`]), below which a window resumes only a state
-/// within [`RESUME_RISE_CHANGE`] of its rise.
+/// within [`resume_rise_limit`] of its rise.
 pub const NEAR_FIXED_POINT: f64 = 10.0;
+
+/// Largest change of the temperature rise (K, at any node) from the rise of a kept march
+/// state for which a window resumed from that state is an answer of a coupling of tolerance
+/// `tolerance` K: `max(`[`RESUME_RISE_CHANGE`]`, `[`RESUME_TOLERANCES`]` tolerance)`. A
+/// re-warm-up of half the warm-up keeps about 4 % of a stale state's difference to the
+/// central film and 1.6 % to mu (`tests/suite/lubrication_transient.rs`), so such a window
+/// is within 0.4 tolerances' worth of rise of a full march (at the 0.05 K tolerance, a few
+/// hundredths of a kelvin), below the residual the coupling itself accepts. The bound is in
+/// tolerances because the moving window's tolerance is relative (0.5 % of the largest rise,
+/// [`window_thermal_settings`]): a fixed 0.5 K there, a seventh of the tolerance of a 76 K
+/// rise, made the last windows near the fixed point march their whole warm-up for a
+/// difference the re-warm-up forgets. Far from the fixed point any kept state is resumed
+/// (those windows only steer the iteration); near it (the previous window's residual below
+/// [`NEAR_FIXED_POINT`] tolerances) only a state within this bound, else the window marches
+/// its whole warm-up and its state is kept instead; and a window resumed from a farther
+/// state is never accepted as the converged one.
+pub fn resume_rise_limit(tolerance: f64) -> f64 {
+    RESUME_RISE_CHANGE.max(RESUME_TOLERANCES * tolerance)
+}
 
 /// Largest change (K, over the nodes) between two temperature rises `a` and `b` (an empty
 /// rise is zero; a kept state's [`MarchState::temperature_rise`](super::transient::MarchState::temperature_rise) against a window's rise).
@@ -134,12 +149,12 @@ pub fn solve_thermal_window<D: LineDeformation>(
         None::<Pass>,
         |rise, previous, last_residual| {
             let start_from = previous.map(|p| &p.window.initial).or(first_warm.as_ref());
-            let near = previous.is_some_and(|p| {
-                last_residual < NEAR_FIXED_POINT * thermal.tolerance_for(&p.target)
-            });
+            let tolerance = previous.map(|p| thermal.tolerance_for(&p.target));
+            let near = tolerance.is_some_and(|t| last_residual < NEAR_FIXED_POINT * t);
+            let limit = tolerance.map_or(RESUME_RISE_CHANGE, resume_rise_limit);
             let kept = previous.and_then(|p| p.window.resume_state.as_ref());
             let change = kept.map_or(f64::INFINITY, |m| rise_change(&m.temperature_rise, rise));
-            let resume = kept.filter(|_| !near || change <= RESUME_RISE_CHANGE);
+            let resume = kept.filter(|_| !near || change <= limit);
             let mut q_sum = vec![0.0; n];
             let mut mid_sum = vec![0.0; n];
             let zeros = vec![0.0; n];
@@ -195,7 +210,7 @@ pub fn solve_thermal_window<D: LineDeformation>(
                     .collect();
                 (surface, target)
             };
-            let fresh = !w.resumed || change <= RESUME_RISE_CHANGE;
+            let fresh = !w.resumed || change <= limit;
             Ok(Pass {
                 window: w,
                 surface,
@@ -238,5 +253,21 @@ mod tests {
         assert!((rise_change(&kept, &[1.0, 2.7, 3.0]) - 0.7).abs() < 1e-12);
         assert_eq!(rise_change(&kept, &[]), 3.0);
         assert_eq!(rise_change(&[], &[0.1, -0.4, 0.3]), 0.4);
+    }
+
+    /// The resume bound is 0.5 K down to the absolute 0.05 K tolerance of the gear contacts
+    /// and ten tolerances above it: 3.8 K for the relative tolerance of a 76 K rise (0.5 %).
+    #[test]
+    fn the_resume_bound_is_ten_coupling_tolerances_and_at_least_half_a_kelvin() {
+        assert_eq!(resume_rise_limit(0.01), 0.5);
+        assert!((resume_rise_limit(0.05) - 0.5).abs() < 1e-15);
+        let relative = ThermalSettings {
+            tolerance: 0.05,
+            relative_tolerance: 0.005,
+            ..ThermalSettings::default()
+        };
+        let t = relative.tolerance_for(&[10.0, 76.0, 30.0]);
+        assert!((t - 0.38).abs() < 1e-12, "tolerance {t}");
+        assert!((resume_rise_limit(t) - 3.8).abs() < 1e-12);
     }
 }
