@@ -620,7 +620,7 @@ pub fn window_solution(w: &WindowResult) -> LineSolution {
 }
 
 impl ThermalOutcome<LineSolution> for ThermalWindowSolution {
-    fn into_parts(self) -> (LineSolution, Vec<f64>, Vec<f64>, f64, usize, f64, bool) {
+    fn into_parts(self) -> (LineSolution, Vec<f64>, Vec<f64>, f64, usize, f64, f64, bool) {
         let converged = self.converged;
         (
             window_solution(&self.window),
@@ -629,6 +629,7 @@ impl ThermalOutcome<LineSolution> for ThermalWindowSolution {
             self.max_contact_temperature,
             self.iterations,
             self.last_change,
+            self.tolerance,
             converged,
         )
     }

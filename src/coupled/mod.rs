@@ -41,7 +41,8 @@ pub use simulation::{
     simulate_coupled,
 };
 pub use strip_tehl::{
-    StripTehl, StripTehlState, strip_period, strip_solver_settings, strip_takes_pattern,
+    STRIP_THERMAL_RELATIVE_TOLERANCE, StripTehl, StripTehlState, strip_period,
+    strip_solver_settings, strip_takes_pattern,
 };
 pub use tehl::{
     THERMAL_MAX_ITERATIONS, THERMAL_RELAXATION, THERMAL_TOLERANCE, TehlSolution, TehlSolve,

@@ -21,6 +21,15 @@ use super::flank_grid::{FlankGrid, FlankSurface, flank_spacing, sample_clamped};
 use super::line_tehl::LineTehlOptions;
 use super::tehl::{TehlSolve, TehlState, thermal_settings};
 
+/// Relative tolerance of the strip model's thermal coupling on its finest grid (fraction of
+/// the largest implied rise; the coarser grids of its cold start keep the absolute 0.05 K,
+/// [`crate::lubrication::area_thermal::solve_thermal_area_cold`]). The mid-film rises inside
+/// resolved dimples reach 200-230 K, where the absolute 0.05 K is 2e-4 of the rise, far below
+/// the strip's own discretisation error: on the dimpled strip at B (256 x 32) the error
+/// estimate of mu is 0.66 %, and 0.2 % of the largest rise (0.46 K) moves mu and C_m by
+/// 2.4e-5 relative (0.4 % of that estimate) while ending the fine-grid coupling after 9
+/// iterations instead of 12 (Newton iterations 47 -> 40, Krylov products 926 -> 801).
+pub const STRIP_THERMAL_RELATIVE_TOLERANCE: f64 = 2e-3;
 /// Both flanks' textures summed into one map fixed in the flank coordinates: x from
 /// `origin` at `spacing`, y periodic over the strip width on the solver's `ny` rows.
 #[derive(Debug, Clone)]
@@ -285,9 +294,13 @@ impl StripTehl {
         }
     }
 
-    /// The flash-temperature coupling settings of every position ([`thermal_settings`]).
+    /// The flash-temperature coupling settings of every position: [`thermal_settings`] with
+    /// the relative tolerance [`STRIP_THERMAL_RELATIVE_TOLERANCE`] on the finest grid.
     pub fn thermal(&self) -> ThermalSettings {
-        thermal_settings(self.solids)
+        ThermalSettings {
+            relative_tolerance: STRIP_THERMAL_RELATIVE_TOLERANCE,
+            ..thermal_settings(self.solids)
+        }
     }
 
     /// The options the model was built with.

@@ -89,13 +89,13 @@ impl TehlSolution for AreaSolution {
 /// takes it.
 pub trait ThermalOutcome<S> {
     /// `(solution, film rise K, surface rise K, max contact temperature K, iterations,
-    /// last change K, converged)`.
+    /// last change K, its tolerance K, converged)`.
     #[allow(clippy::type_complexity)]
-    fn into_parts(self) -> (S, Vec<f64>, Vec<f64>, f64, usize, f64, bool);
+    fn into_parts(self) -> (S, Vec<f64>, Vec<f64>, f64, usize, f64, f64, bool);
 }
 
 impl ThermalOutcome<LineSolution> for ThermalLineSolution {
-    fn into_parts(self) -> (LineSolution, Vec<f64>, Vec<f64>, f64, usize, f64, bool) {
+    fn into_parts(self) -> (LineSolution, Vec<f64>, Vec<f64>, f64, usize, f64, f64, bool) {
         (
             self.line,
             self.film_temperature_rise,
@@ -103,13 +103,14 @@ impl ThermalOutcome<LineSolution> for ThermalLineSolution {
             self.max_contact_temperature,
             self.iterations,
             self.last_change,
+            self.tolerance,
             self.converged,
         )
     }
 }
 
 impl ThermalOutcome<AreaSolution> for ThermalAreaSolution {
-    fn into_parts(self) -> (AreaSolution, Vec<f64>, Vec<f64>, f64, usize, f64, bool) {
+    fn into_parts(self) -> (AreaSolution, Vec<f64>, Vec<f64>, f64, usize, f64, f64, bool) {
         (
             self.area,
             self.film_temperature_rise,
@@ -117,6 +118,7 @@ impl ThermalOutcome<AreaSolution> for ThermalAreaSolution {
             self.max_contact_temperature,
             self.iterations,
             self.last_change,
+            self.tolerance,
             self.converged,
         )
     }
@@ -140,6 +142,8 @@ pub struct TehlSolve<S> {
     pub thermal_iterations: usize,
     /// Fixed-point residual of the thermal coupling, K (None when isothermal).
     pub thermal_last_change: Option<f64>,
+    /// The tolerance that residual was held to, K (None when isothermal).
+    pub thermal_tolerance: Option<f64>,
     /// Converged steps of the texture-amplitude continuation of a cold textured start (None
     /// for a smooth contact or a warm start).
     pub ramp_steps: Option<usize>,
@@ -190,6 +194,7 @@ impl<S: TehlSolution> TehlSolve<S> {
             max_contact_temperature: None,
             thermal_iterations: 0,
             thermal_last_change: None,
+            thermal_tolerance: None,
             ramp_steps,
             converged,
             half_width,
@@ -206,7 +211,7 @@ impl<S: TehlSolution> TehlSolve<S> {
         half_width: f64,
         warm: bool,
     ) -> Self {
-        let (solution, film, surface, max_contact, iterations, last_change, converged) =
+        let (solution, film, surface, max_contact, iterations, last_change, tolerance, converged) =
             t.into_parts();
         let flash = surface.iter().cloned().fold(0.0, f64::max);
         TehlSolve {
@@ -217,6 +222,7 @@ impl<S: TehlSolution> TehlSolve<S> {
             max_contact_temperature: Some(max_contact),
             thermal_iterations: iterations,
             thermal_last_change: Some(last_change),
+            thermal_tolerance: Some(tolerance),
             ramp_steps,
             converged,
             half_width,

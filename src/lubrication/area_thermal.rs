@@ -36,6 +36,9 @@ pub struct ThermalAreaSolution {
     /// Fixed-point residual of the last iteration, K: the max difference between the rise the
     /// last solve used and the rise its frictional heat implies (the coupling tolerance).
     pub last_change: f64,
+    /// The tolerance the last residual was held to, K (the absolute tolerance, or the
+    /// relative one times the largest implied rise when that is larger).
+    pub tolerance: f64,
     /// True when the coupling met its tolerance and the last solve converged.
     pub converged: bool,
 }
@@ -100,7 +103,10 @@ pub fn solve_thermal_area(
     };
     // Inexact coupling: while the temperature residual of the last iteration is above
     // INEXACT_THERMAL_FACTOR times the tolerance, the EHL solve stops at a loose residual
-    // (`AreaSolver::set_inexact`); the coupling only ends on an exact solve.
+    // (`AreaSolver::set_inexact`); the coupling only ends on an exact solve. The absolute
+    // tolerance, also under a relative one: exact JFO solves cost 3-4 times the Newton
+    // iterations of inexact ones while the rise still moves by a kelvin (the dimpled strip
+    // at B, 256 x 32: 8, 9 and 13 against 2-4), so the exact solves start near 0.5 K.
     let loose = Cell::new(false);
     let out = couple_temperature(
         thermal,
@@ -142,6 +148,7 @@ pub fn solve_thermal_area(
         film_temperature_rise: out.rise,
         iterations: out.iterations,
         last_change: out.last_change,
+        tolerance: out.tolerance,
         converged: out.converged,
     })
 }
@@ -156,7 +163,9 @@ pub fn solve_thermal_area(
 /// for a smooth problem).
 ///
 /// On the dimpled gear strip at B (256 x 32, JFO) the fine grid needs 10 coupling iterations
-/// instead of 15. The largest residual left by the resampling, about 100 K, is the mid-film
+/// instead of 15. The coarser levels are iterated to the absolute tolerance
+/// (`thermal.tolerance`) even when `thermal` has a relative one: they only start this grid,
+/// and a looser start costs it more than they save. The largest residual left by the resampling, about 100 K, is the mid-film
 /// shear heating inside the dimples, which the coarser grid samples differently.
 pub fn solve_thermal_area_cold(
     solver: &mut AreaSolver,
@@ -217,7 +226,14 @@ fn coarse_thermal_start(
         temperature_rise: Vec::new(),
         squeeze: None,
     };
-    let (t, ramp_steps) = solve_thermal_area_cold(&mut coarse, &cp, thermal)?;
+    // The coarser levels only start this one: iterated to the absolute tolerance, as a
+    // relative one there leaves this grid a worse start (the dimpled strip at B: 63 Newton
+    // iterations on 256 x 32 instead of 47).
+    let coarse_thermal = ThermalSettings {
+        relative_tolerance: 0.0,
+        ..thermal.clone()
+    };
+    let (t, ramp_steps) = solve_thermal_area_cold(&mut coarse, &cp, &coarse_thermal)?;
     if !t.converged {
         return Ok(None);
     }

@@ -313,6 +313,9 @@ pub struct ThermalLineSolution {
     /// Fixed-point residual of the last iteration, K: the max difference between the rise the
     /// last solve used and the rise its frictional heat implies (the coupling tolerance).
     pub last_change: f64,
+    /// The tolerance the last residual was held to, K (the absolute tolerance, or the
+    /// relative one times the largest implied rise when that is larger).
+    pub tolerance: f64,
     /// True when the coupling met its tolerance and the last EHL solve converged.
     pub converged: bool,
 }
@@ -401,6 +404,7 @@ pub fn solve_thermal_line_with<D: LineDeformation>(
         film_temperature_rise: out.rise,
         iterations: out.iterations,
         last_change: out.last_change,
+        tolerance: out.tolerance,
         converged: out.converged,
     })
 }
@@ -519,6 +523,9 @@ pub struct Coupled<S> {
     pub iterations: usize,
     /// Fixed-point residual `max |target - rise|` of the last solution, K.
     pub last_change: f64,
+    /// The tolerance the last residual was held to, K ([`ThermalSettings::tolerance_for`] of
+    /// the last implied rise).
+    pub tolerance: f64,
     /// The residual met the tolerance ([`ThermalSettings::tolerance_for`]) and the last solve
     /// was [`SolveQuality::Exact`].
     pub converged: bool,
@@ -598,7 +605,8 @@ pub fn couple_temperature<S: Clone>(
         history.push(r);
         last_residual = r;
         let q = quality(&sol);
-        let ok = r < thermal.tolerance_for(&target) && q == SolveQuality::Exact;
+        let tolerance = thermal.tolerance_for(&target);
+        let ok = r < tolerance && q == SolveQuality::Exact;
         let failed = q == SolveQuality::Failed;
         let setback = best
             .as_ref()
@@ -611,6 +619,7 @@ pub fn couple_temperature<S: Clone>(
                 rise,
                 iterations,
                 last_change: r,
+                tolerance,
                 converged: ok,
                 history,
             });

@@ -100,6 +100,9 @@ pub struct ThermalWindowSolution {
     pub iterations: usize,
     /// Fixed-point residual of the last iteration, K.
     pub last_change: f64,
+    /// The tolerance the last residual was held to, K (the absolute tolerance, or the
+    /// relative one times the largest implied rise when that is larger).
+    pub tolerance: f64,
     /// The coupling met its tolerance and every step of the last window converged.
     pub converged: bool,
 }
@@ -237,6 +240,7 @@ pub fn solve_thermal_window<D: LineDeformation>(
         film_temperature_rise: out.rise,
         iterations: out.iterations,
         last_change: out.last_change,
+        tolerance: out.tolerance,
         converged: out.converged,
     })
 }

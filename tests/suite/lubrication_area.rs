@@ -970,3 +970,77 @@ fn sequenced_cold_thermal_start_reaches_the_plain_start_solution() {
         reference.iterations
     );
 }
+
+/// A relative thermal tolerance (`ThermalSettings::relative_tolerance`, as the strip model's
+/// gear contacts use on their finest grid) on the dimpled strip of the test above, cold
+/// start by grid sequencing: the coupling ends at a residual below 0.2 % of the largest
+/// implied rise and in no more fine-grid iterations than with the absolute 0.05 K
+/// (measured 6 against 7), and mu, the central film and the largest contact temperature stay
+/// within 1e-4 of the absolute tolerance's (measured 1.7e-5, 2.1e-6 and 2.0e-6): a small
+/// fraction of the strip's discretisation error (0.66 % in mu at B on 256 x 32).
+#[test]
+fn relative_thermal_tolerance_ends_the_strip_coupling_close_to_the_absolute_one() {
+    use cimt::lubrication::area_thermal::solve_thermal_area_cold;
+    use cimt::lubrication::line::CouetteScheme;
+    use cimt::lubrication::thermal::ThermalSettings;
+    let lc = LineContact {
+        u1: 2.18 * 1.1,
+        u2: 2.18 * 0.9,
+        ..pitch_point_line()
+    };
+    let c = AreaContact::strip(&lc, 40e-6);
+    let s = AreaSolverSettings {
+        nx: 129,
+        ny: 8,
+        rheology: Rheology::ReeEyring,
+        couette: CouetteScheme::Limited,
+        cavitation: Cavitation::MassConserving,
+        ..Default::default()
+    };
+    let absolute = ThermalSettings {
+        tolerance: 0.05,
+        max_iterations: 60,
+        ..ThermalSettings::default()
+    };
+    let relative = ThermalSettings {
+        relative_tolerance: 2e-3,
+        ..absolute.clone()
+    };
+    let mut a_solver = AreaSolver::new(&c, &s).unwrap();
+    let (x, y) = (a_solver.x(), a_solver.y());
+    let (radius, depth, pitch) = (15e-6, 0.5e-6, 80e-6);
+    let texture: Vec<f64> = (0..x.len() * y.len())
+        .map(|k| {
+            let xr = x[k % x.len()].rem_euclid(pitch) - 0.5 * pitch;
+            let r2 = (xr * xr + y[k / x.len()].powi(2)) / (radius * radius);
+            if r2 < 1.0 { depth * (1.0 - r2) } else { 0.0 }
+        })
+        .collect();
+    let problem = AreaProblem {
+        texture,
+        ..AreaProblem::smooth(c.clone())
+    };
+    let (a, _) = solve_thermal_area_cold(&mut a_solver, &problem, &absolute).unwrap();
+    let mut r_solver = AreaSolver::new(&c, &s).unwrap();
+    let (r, _) = solve_thermal_area_cold(&mut r_solver, &problem, &relative).unwrap();
+    assert!(a.converged && r.converged);
+    let largest = r
+        .film_temperature_rise
+        .iter()
+        .cloned()
+        .fold(0.0f64, f64::max);
+    let rel = |u: f64, v: f64| (u / v - 1.0).abs();
+    let d_mu = rel(r.area.friction_coefficient, a.area.friction_coefficient);
+    let d_h = rel(r.area.central_film, a.area.central_film);
+    let d_t = rel(r.max_contact_temperature, a.max_contact_temperature);
+    eprintln!(
+        "fine couplings: absolute {} (residual {:.3} K), relative {} (residual {:.3} K, \
+         0.2 % of {largest:.1} K); mu {d_mu:.2e}, h_c {d_h:.2e}, T_max {d_t:.2e} apart",
+        a.iterations, a.last_change, r.iterations, r.last_change
+    );
+    assert!(r.last_change < 2e-3 * largest + 1e-12);
+    assert!(r.iterations <= a.iterations);
+    assert!(d_mu < 1e-4, "mu {d_mu:.2e} apart");
+    assert!(d_h < 1e-4, "h_c {d_h:.2e} apart");
+    assert!(d_t < 1e-4, "T_max {d_t:.2e} apart");
+}

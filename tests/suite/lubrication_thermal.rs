@@ -203,7 +203,8 @@ mod accelerated {
 
 /// The strip model at gear position B of problems/paper-dimples-strip.toml on a 256 x 32 grid,
 /// where the damped coupling stalled (60 iterations, residual still 35 K, relaxation cut to
-/// 1/16): it converges within 20 iterations (measured 15) and `cimt ehl` exits 0. Dimples
+/// 1/16): it converges within 20 iterations (measured 9) to its tolerance (0.2 % of the
+/// largest implied rise, 0.46 K; residual 0.093 K measured) and `cimt ehl` exits 0. Dimples
 /// vary across the face, so the strip solves them with mass-conserving cavitation and the
 /// limited Couette term by default; the film ruptures inside the dimples (film fraction 0.38
 /// measured, asserted within 0.2-0.6) and the central film is within 0.5 % of the same
@@ -250,8 +251,18 @@ fn dimpled_strip_at_b_on_256_by_32_converges() {
     );
     let it = j["thermal_iterations"].as_u64().unwrap();
     let change = j["thermal_last_change"].as_f64().unwrap();
+    let tolerance = j["thermal_tolerance"].as_f64().unwrap();
     assert!(it <= 20, "{it} iterations");
-    assert!(change < 0.05, "residual {change} K");
+    // The strip model's coupling ends at 0.2 % of the largest implied rise (the mid-film
+    // rise inside the dimples, 230 K here: 0.46 K), at least 0.05 K.
+    assert!(
+        (0.05..=0.002 * 250.0).contains(&tolerance),
+        "tolerance {tolerance} K"
+    );
+    assert!(
+        change < tolerance,
+        "residual {change} K, tolerance {tolerance} K"
+    );
     assert_eq!(j["cavitation"], "mass-conserving");
     assert_eq!(j["couette"], "limited");
     let theta = j["film_fraction_min"].as_f64().unwrap();

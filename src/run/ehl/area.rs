@@ -115,6 +115,9 @@ pub struct AreaReport {
     pub thermal_iterations: Option<usize>,
     /// Fixed-point residual of the thermal coupling, K (as in the line output).
     pub thermal_last_change: Option<f64>,
+    /// The tolerance that residual was held to, K: 0.05 K, or for the strip model 0.2 % of the
+    /// largest implied rise when that is larger (null: isothermal).
+    pub thermal_tolerance: Option<f64>,
     /// Maximum surface flash temperature rise, K (null when isothermal).
     pub flash_temperature_max: Option<f64>,
     /// Maximum contact temperature, K (null when isothermal).
@@ -628,6 +631,7 @@ fn solve_and_report(
         texture_ramp_steps: if textured { solve.ramp_steps } else { None },
         thermal_iterations: thermal.then_some(solve.thermal_iterations),
         thermal_last_change: solve.thermal_last_change,
+        thermal_tolerance: solve.thermal_tolerance,
         flash_temperature_max: thermal.then_some(solve.flash_temperature_max),
         max_contact_temperature: solve.max_contact_temperature,
         scuffing_safety: scuffing,
