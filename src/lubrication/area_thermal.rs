@@ -165,8 +165,9 @@ pub fn solve_thermal_area(
 /// On the dimpled gear strip at B (256 x 32, JFO) the fine grid needs 10 coupling iterations
 /// instead of 15. The coarser levels are iterated to the absolute tolerance
 /// (`thermal.tolerance`) even when `thermal` has a relative one: they only start this grid,
-/// and a looser start costs it more than they save. The largest residual left by the resampling, about 100 K, is the mid-film
-/// shear heating inside the dimples, which the coarser grid samples differently.
+/// and a looser start costs it more than they save. The largest residual left by the
+/// resampling, about 100 K, is the mid-film shear heating inside the dimples, which the
+/// coarser grid samples differently.
 pub fn solve_thermal_area_cold(
     solver: &mut AreaSolver,
     problem: &AreaProblem,
