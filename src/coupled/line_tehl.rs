@@ -18,7 +18,7 @@ use super::moving::{
     FlankFrame, MAX_WINDOW_DOUBLINGS, WINDOW_MEAN_TOLERANCE, beat_period, duration, flank_windows,
     warmup, window_settings,
 };
-use super::tehl::{TehlSolve, TehlState, ThermalOutcome, thermal_settings};
+use super::tehl::{TehlSolve, TehlState, ThermalOutcome, ThermalParts, thermal_settings};
 use crate::lubrication::line::SolveStatus;
 use crate::lubrication::thermal_window::{ThermalWindowSolution, solve_thermal_window};
 use crate::lubrication::transient::{
@@ -620,18 +620,17 @@ pub fn window_solution(w: &WindowResult) -> LineSolution {
 }
 
 impl ThermalOutcome<LineSolution> for ThermalWindowSolution {
-    fn into_parts(self) -> (LineSolution, Vec<f64>, Vec<f64>, f64, usize, f64, f64, bool) {
-        let converged = self.converged;
-        (
-            window_solution(&self.window),
-            self.film_temperature_rise,
-            self.surface_temperature_rise,
-            self.max_contact_temperature,
-            self.iterations,
-            self.last_change,
-            self.tolerance,
-            converged,
-        )
+    fn into_parts(self) -> ThermalParts<LineSolution> {
+        ThermalParts {
+            solution: window_solution(&self.window),
+            film_rise: self.film_temperature_rise,
+            surface_rise: self.surface_temperature_rise,
+            max_contact_temperature: self.max_contact_temperature,
+            iterations: self.iterations,
+            last_change: self.last_change,
+            tolerance: self.tolerance,
+            converged: self.converged,
+        }
     }
 }
 

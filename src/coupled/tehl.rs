@@ -85,42 +85,60 @@ impl TehlSolution for AreaSolution {
     }
 }
 
+/// The parts of a flash-temperature coupling's outcome that [`TehlSolve::thermal`] keeps.
+pub struct ThermalParts<S> {
+    /// The last EHL solution (solved with `film_rise`).
+    pub solution: S,
+    /// Temperature rise the viscosity saw (surface plus mid-film), K per node.
+    pub film_rise: Vec<f64>,
+    /// Surface flash temperature rise, K per node.
+    pub surface_rise: Vec<f64>,
+    /// Bulk temperature plus the largest surface rise, K.
+    pub max_contact_temperature: f64,
+    /// Coupling iterations.
+    pub iterations: usize,
+    /// Fixed-point residual of the last iteration, K.
+    pub last_change: f64,
+    /// The tolerance that residual was held to, K.
+    pub tolerance: f64,
+    /// The coupling met its tolerance and its last solve converged.
+    pub converged: bool,
+}
+
 /// The outcome of a flash-temperature coupling (line or area), as [`TehlSolve::thermal`]
 /// takes it.
 pub trait ThermalOutcome<S> {
-    /// `(solution, film rise K, surface rise K, max contact temperature K, iterations,
-    /// last change K, its tolerance K, converged)`.
-    #[allow(clippy::type_complexity)]
-    fn into_parts(self) -> (S, Vec<f64>, Vec<f64>, f64, usize, f64, f64, bool);
+    /// The outcome's parts.
+    fn into_parts(self) -> ThermalParts<S>;
 }
 
 impl ThermalOutcome<LineSolution> for ThermalLineSolution {
-    fn into_parts(self) -> (LineSolution, Vec<f64>, Vec<f64>, f64, usize, f64, f64, bool) {
-        (
-            self.line,
-            self.film_temperature_rise,
-            self.surface_temperature_rise,
-            self.max_contact_temperature,
-            self.iterations,
-            self.last_change,
-            self.tolerance,
-            self.converged,
-        )
+    fn into_parts(self) -> ThermalParts<LineSolution> {
+        ThermalParts {
+            solution: self.line,
+            film_rise: self.film_temperature_rise,
+            surface_rise: self.surface_temperature_rise,
+            max_contact_temperature: self.max_contact_temperature,
+            iterations: self.iterations,
+            last_change: self.last_change,
+            tolerance: self.tolerance,
+            converged: self.converged,
+        }
     }
 }
 
 impl ThermalOutcome<AreaSolution> for ThermalAreaSolution {
-    fn into_parts(self) -> (AreaSolution, Vec<f64>, Vec<f64>, f64, usize, f64, f64, bool) {
-        (
-            self.area,
-            self.film_temperature_rise,
-            self.surface_temperature_rise,
-            self.max_contact_temperature,
-            self.iterations,
-            self.last_change,
-            self.tolerance,
-            self.converged,
-        )
+    fn into_parts(self) -> ThermalParts<AreaSolution> {
+        ThermalParts {
+            solution: self.area,
+            film_rise: self.film_temperature_rise,
+            surface_rise: self.surface_temperature_rise,
+            max_contact_temperature: self.max_contact_temperature,
+            iterations: self.iterations,
+            last_change: self.last_change,
+            tolerance: self.tolerance,
+            converged: self.converged,
+        }
     }
 }
 
@@ -211,20 +229,19 @@ impl<S: TehlSolution> TehlSolve<S> {
         half_width: f64,
         warm: bool,
     ) -> Self {
-        let (solution, film, surface, max_contact, iterations, last_change, tolerance, converged) =
-            t.into_parts();
-        let flash = surface.iter().cloned().fold(0.0, f64::max);
+        let t = t.into_parts();
+        let flash = t.surface_rise.iter().cloned().fold(0.0, f64::max);
         TehlSolve {
-            solution,
-            film_temperature_rise: film,
-            surface_temperature_rise: surface,
+            solution: t.solution,
+            film_temperature_rise: t.film_rise,
+            surface_temperature_rise: t.surface_rise,
             flash_temperature_max: flash,
-            max_contact_temperature: Some(max_contact),
-            thermal_iterations: iterations,
-            thermal_last_change: Some(last_change),
-            thermal_tolerance: Some(tolerance),
+            max_contact_temperature: Some(t.max_contact_temperature),
+            thermal_iterations: t.iterations,
+            thermal_last_change: Some(t.last_change),
+            thermal_tolerance: Some(t.tolerance),
             ramp_steps,
-            converged,
+            converged: t.converged,
             half_width,
             warm,
             failure_note: None,
