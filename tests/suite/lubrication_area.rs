@@ -872,17 +872,12 @@ fn inexact_area_solve_is_close_and_an_exact_solve_from_it_is_exact() {
     assert!(d_theta < 1e-6, "film fraction off by {d_theta:.2e}");
 }
 
-/// The cold thermal start by grid sequencing (`solve_thermal_area_cold`: the coupling first
-/// converged on the next coarser grid, its temperature rise and film resampled onto this one)
-/// reaches the same thermal solution as the plain start (the amplitude ramp on this grid, then
-/// the coupling from zero rise) in fewer fine-grid coupling iterations: dimpled strip with
-/// mass-conserving cavitation, Ree–Eyring, 20 % slide-to-roll.
-#[test]
-fn sequenced_cold_thermal_start_reaches_the_plain_start_solution() {
-    use cimt::lubrication::area_thermal::{solve_thermal_area, solve_thermal_area_cold};
-    use cimt::lubrication::area_transient::amplitude_ramp;
+/// The dimpled strip of the thermal cold-start tests: the pitch-point line contact with 20 %
+/// slide-to-roll as a 40 um strip, 129 x 8 nodes, Ree–Eyring, limited Couette term,
+/// mass-conserving cavitation; spherical-cap dimples 30 um across and 0.5 um deep, one per
+/// strip row and every 80 um along x, the row centred on the strip.
+fn dimpled_thermal_strip() -> (AreaContact, AreaSolverSettings, AreaProblem) {
     use cimt::lubrication::line::CouetteScheme;
-    use cimt::lubrication::thermal::ThermalSettings;
     let lc = LineContact {
         u1: 2.18 * 1.1,
         u2: 2.18 * 0.9,
@@ -897,15 +892,8 @@ fn sequenced_cold_thermal_start_reaches_the_plain_start_solution() {
         cavitation: Cavitation::MassConserving,
         ..Default::default()
     };
-    let ts = ThermalSettings {
-        tolerance: 0.05,
-        max_iterations: 60,
-        ..ThermalSettings::default()
-    };
-    let mut plain = AreaSolver::new(&c, &s).unwrap();
-    let (x, y) = (plain.x(), plain.y());
-    // Spherical-cap dimples, 30 um across and 0.5 um deep, one per 40 um strip row and every
-    // 80 um along x, the row centred on the strip.
+    let grid = AreaSolver::new(&c, &s).unwrap();
+    let (x, y) = (grid.x(), grid.y());
     let (radius, depth, pitch) = (15e-6, 0.5e-6, 80e-6);
     let texture: Vec<f64> = (0..x.len() * y.len())
         .map(|k| {
@@ -918,6 +906,26 @@ fn sequenced_cold_thermal_start_reaches_the_plain_start_solution() {
         texture,
         ..AreaProblem::smooth(c.clone())
     };
+    (c, s, problem)
+}
+
+/// The cold thermal start by grid sequencing (`solve_thermal_area_cold`: the coupling first
+/// converged on the next coarser grid, its temperature rise and film resampled onto this one)
+/// reaches the same thermal solution as the plain start (the amplitude ramp on this grid, then
+/// the coupling from zero rise) in fewer fine-grid coupling iterations: dimpled strip with
+/// mass-conserving cavitation, Ree–Eyring, 20 % slide-to-roll.
+#[test]
+fn sequenced_cold_thermal_start_reaches_the_plain_start_solution() {
+    use cimt::lubrication::area_thermal::{solve_thermal_area, solve_thermal_area_cold};
+    use cimt::lubrication::area_transient::amplitude_ramp;
+    use cimt::lubrication::thermal::ThermalSettings;
+    let ts = ThermalSettings {
+        tolerance: 0.05,
+        max_iterations: 60,
+        ..ThermalSettings::default()
+    };
+    let (c, s, problem) = dimpled_thermal_strip();
+    let mut plain = AreaSolver::new(&c, &s).unwrap();
     let (ramped, _) = amplitude_ramp(&mut plain, &problem).unwrap();
     assert!(ramped.converged());
     let reference = solve_thermal_area(&mut plain, &problem, &ts, Some(&ramped)).unwrap();
@@ -981,22 +989,8 @@ fn sequenced_cold_thermal_start_reaches_the_plain_start_solution() {
 #[test]
 fn relative_thermal_tolerance_ends_the_strip_coupling_close_to_the_absolute_one() {
     use cimt::lubrication::area_thermal::solve_thermal_area_cold;
-    use cimt::lubrication::line::CouetteScheme;
     use cimt::lubrication::thermal::ThermalSettings;
-    let lc = LineContact {
-        u1: 2.18 * 1.1,
-        u2: 2.18 * 0.9,
-        ..pitch_point_line()
-    };
-    let c = AreaContact::strip(&lc, 40e-6);
-    let s = AreaSolverSettings {
-        nx: 129,
-        ny: 8,
-        rheology: Rheology::ReeEyring,
-        couette: CouetteScheme::Limited,
-        cavitation: Cavitation::MassConserving,
-        ..Default::default()
-    };
+    let (c, s, problem) = dimpled_thermal_strip();
     let absolute = ThermalSettings {
         tolerance: 0.05,
         max_iterations: 60,
@@ -1007,19 +1001,6 @@ fn relative_thermal_tolerance_ends_the_strip_coupling_close_to_the_absolute_one(
         ..absolute.clone()
     };
     let mut a_solver = AreaSolver::new(&c, &s).unwrap();
-    let (x, y) = (a_solver.x(), a_solver.y());
-    let (radius, depth, pitch) = (15e-6, 0.5e-6, 80e-6);
-    let texture: Vec<f64> = (0..x.len() * y.len())
-        .map(|k| {
-            let xr = x[k % x.len()].rem_euclid(pitch) - 0.5 * pitch;
-            let r2 = (xr * xr + y[k / x.len()].powi(2)) / (radius * radius);
-            if r2 < 1.0 { depth * (1.0 - r2) } else { 0.0 }
-        })
-        .collect();
-    let problem = AreaProblem {
-        texture,
-        ..AreaProblem::smooth(c.clone())
-    };
     let (a, _) = solve_thermal_area_cold(&mut a_solver, &problem, &absolute).unwrap();
     let mut r_solver = AreaSolver::new(&c, &s).unwrap();
     let (r, _) = solve_thermal_area_cold(&mut r_solver, &problem, &relative).unwrap();
