@@ -36,7 +36,9 @@ headline outputs are the window means and \"window\" holds the steps, duration, 
 doublings, mean, min, max, std. Textured contacts are solved by \
 continuation in the texture amplitude. Without [solver] nx or --nx the line grid follows \
 the texture: 48 nodes per shortest feature at the widest contact of the path (at least 256, \
-at most 16384); smooth contacts and the strip model take 256.
+at most 16384); the strip grid too: 11 nodes per feature along x (at least 256) and 8 rows \
+per feature across the strip (at least 32), [solver] ny or --ny overriding the rows; smooth \
+contacts take 256 (by 32 rows for a strip).
 ISO/TS 6336-20 (gear problems; null for a [contact]): \"iso_flash_temperature\" at the same \
 position (Blok's method as the standard states it, its mu_m and load sharing 1/3..2/3 in A-B and \
 D-E, 1 in B-D), \"iso_contact_temperature_max\" along the path (K) and \"iso_scuffing_safety\"; \
@@ -110,12 +112,13 @@ pub struct EhlArgs {
     /// Newtonian film (no Ree–Eyring shear thinning).
     #[arg(long)]
     pub newtonian: bool,
-    /// Grid nodes along x (overrides `[solver] nx`; default: the line model's texture rule,
-    /// 256 smooth and strip, 129 point contact).
+    /// Grid nodes along x (overrides `[solver] nx`; default: the line or strip model's
+    /// texture rule, 256 smooth, 129 point contact).
     #[arg(long, allow_hyphen_values = true, value_parser = super::flags::solver_nx)]
     pub nx: Option<usize>,
-    /// Grid nodes along y of the strip (overrides `[solver] ny`; at least 4) or the point
-    /// contact (default: the point contact's nx; at least 16). Unused by the line model.
+    /// Grid nodes along y of the strip (overrides `[solver] ny`; at least 4; default: 8 per
+    /// shortest feature across the strip, at least 32) or the point contact (default: the
+    /// point contact's nx; at least 16). Unused by the line model.
     #[arg(long, allow_hyphen_values = true, value_parser = super::flags::solver_ny)]
     pub ny: Option<usize>,
     /// Newton iteration limit per grid level of each EHL solve (default 80; strip and point

@@ -39,8 +39,9 @@ pub struct SimulateArgs {
     /// Output directory (created if missing).
     #[arg(short = 'o', long = "output")]
     pub output: PathBuf,
-    /// Grid nodes of each line solve (overrides `[solver] nx`; default: 48 per shortest
-    /// texture feature, at least 256; 256 smooth and strip).
+    /// Grid nodes along x of each contact solve (overrides `[solver] nx`; default: 48 per
+    /// shortest texture feature for the line model, 11 for the strip, at least 256; 256
+    /// smooth).
     #[arg(long, allow_hyphen_values = true, value_parser = super::flags::solver_nx)]
     pub nx: Option<usize>,
     /// Contact positions along the path (overrides `[solver] ehl_positions`).

@@ -127,8 +127,8 @@ pub fn strip_takes_pattern(name: &str) -> bool {
     )
 }
 
-/// The area solver settings of a gear strip with `options`: `options.nodes` by `[solver] ny`
-/// nodes, the `[solver]` domain, the cavitation model (`SolverSection::cavitation_for`), the
+/// The area solver settings of a gear strip with `options`: `options.nodes` by the strip's
+/// rows ([`Problem::strip_grid`]: `[solver] ny`, else the texture rule), the `[solver]` domain, the cavitation model (`SolverSection::cavitation_for`), the
 /// rheology, the Couette scheme of a `textured` contact or a smooth one
 /// (`area_couette_scheme`), the Newton limit and tolerance (the solver's defaults when not
 /// given).
@@ -143,7 +143,7 @@ pub fn strip_solver_settings(
         .cavitation_for(&problem.texture.spec, textured);
     AreaSolverSettings {
         nx: options.nodes,
-        ny: problem.solver.ny,
+        ny: problem.strip_grid(textured).ny,
         max_iterations: options.max_iterations.unwrap_or(defaults.max_iterations),
         tolerance: options.pressure_tolerance.unwrap_or(defaults.tolerance),
         x_start: -problem.solver.domain_inlet,
@@ -206,11 +206,11 @@ impl StripTehl {
         }
     }
 
-    /// Builds the model of `problem` (a gear problem) with `options` (`nodes` is nx; ny and
-    /// the strip width come from `[solver] ny` and `strip_periods`).
+    /// Builds the model of `problem` (a gear problem) with `options` (`nodes` is nx; ny
+    /// comes from [`Problem::strip_grid`], the strip width from `strip_periods`).
     pub fn new(problem: &Problem, options: LineTehlOptions) -> Result<Self> {
         let textured = !options.smooth && problem.texture.spec != TextureSpec::Smooth;
-        let ny = problem.solver.ny;
+        let ny = problem.strip_grid(textured).ny;
         let settings = strip_solver_settings(problem, &options, textured);
         let period = if textured {
             strip_period(&problem.texture.spec).ok_or_else(|| {

@@ -68,12 +68,14 @@ impl SimulationEvaluator {
             Fidelity::Line => Model::Line,
         };
         if level != 0 && problem.solver.model == Model::Strip {
-            let ny = problem.solver.ny;
-            problem.solver.ny = if level > 0 {
+            let ny = problem
+                .strip_grid(problem.texture.spec != TextureSpec::Smooth)
+                .ny;
+            problem.solver.ny = Some(if level > 0 {
                 ny << level
             } else {
                 (ny >> level.unsigned_abs()).max(2)
-            };
+            });
         }
         let nodes = refined_nodes(&problem, level);
         Ok((problem, nodes))

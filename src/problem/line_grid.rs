@@ -67,9 +67,10 @@ pub fn shortest_feature(spec: &TextureSpec) -> Option<f64> {
 pub enum GridRule {
     /// `--nx` or `[solver] nx`.
     Stated,
-    /// The line model's texture rule ([`NODES_PER_FEATURE`] nodes per shortest feature).
+    /// The texture rule: the line model's [`NODES_PER_FEATURE`] nodes per shortest feature,
+    /// or the strip model's ([`Problem::strip_grid`]).
     Texture,
-    /// The fixed default of a smooth contact or the strip model ([`SMOOTH_NODES`]).
+    /// The fixed default of a smooth contact ([`SMOOTH_NODES`]; the strip's 32 rows).
     Default,
 }
 
@@ -102,12 +103,13 @@ impl Problem {
     }
 
     /// Grid nodes along x of a run with `model` (`textured`: the texture is on): `[solver]
-    /// nx` when stated; else the texture rule for a textured line model, [`SMOOTH_NODES`]
-    /// otherwise (the strip model's grid is two-dimensional and keeps its fixed default).
+    /// nx` when stated; else the texture rule of a textured line model, the strip model's
+    /// rule ([`Problem::strip_grid`]), [`SMOOTH_NODES`] otherwise.
     pub fn solver_nodes(&self, model: Model, textured: bool) -> usize {
         match self.solver.nx {
             Some(n) => n,
             None if model == Model::Line && textured => self.line_nodes(),
+            None if model == Model::Strip => self.strip_grid(textured).nx,
             None => SMOOTH_NODES,
         }
     }
@@ -117,7 +119,9 @@ impl Problem {
     pub fn grid_rule(&self, model: Model, textured: bool, flag_nx: Option<usize>) -> GridRule {
         if flag_nx.is_some() || self.solver.nx.is_some() {
             GridRule::Stated
-        } else if model == Model::Line && textured && self.line_grid().needed.is_some() {
+        } else if (model == Model::Line && textured && self.line_grid().needed.is_some())
+            || (model == Model::Strip && self.strip_grid(textured).from_texture)
+        {
             GridRule::Texture
         } else {
             GridRule::Default
@@ -177,7 +181,7 @@ impl Problem {
 
     /// The largest static Hertz half-width of the line contact, m (None when the geometry
     /// or materials do not give one: validation reports those).
-    fn b_max(&self) -> Option<f64> {
+    pub(super) fn b_max(&self) -> Option<f64> {
         let e = self.reduced_modulus().ok()?;
         // None for an invalid load or radius (validation names the field).
         let half_width = |load_per_length: f64, radius: f64| {

@@ -32,6 +32,7 @@ pub mod overrides;
 mod per_gear;
 mod ranges;
 mod sections;
+mod strip_grid;
 mod texture_section;
 mod to_gear;
 mod to_lubrication;
@@ -54,6 +55,10 @@ pub use sections::{
     ContactKind, ContactSection, DEFAULT_TEMPERATURE_VISCOSITY_COEFF, GearSection, InertiaSection,
     LubricantSection, MaterialSection, Model, OperatingSection, SolverSection, SupportSection,
     TextureMotion,
+};
+pub use strip_grid::{
+    MAX_ROWS, STRIP_NODE_QUANTUM, STRIP_NODES_PER_FEATURE, STRIP_ROW_QUANTUM,
+    STRIP_ROWS_PER_FEATURE, STRIP_SMOOTH_ROWS, StripGrid,
 };
 pub use texture_section::{Flanks, TextureSection};
 pub use to_gear::{DEFAULT_MESH_DAMPING_RATIO, STIFFNESS_TABLE_POINTS};

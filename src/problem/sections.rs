@@ -248,11 +248,15 @@ pub struct SolverSection {
     pub model: Model,
     /// Grid points along x (rolling direction) over the domain. Absent: chosen from the
     /// texture for the line model (48 nodes per shortest feature at the largest Hertz width,
-    /// at least 256; `Problem::line_grid`), 256 for a smooth contact and the strip model.
+    /// at least 256; `Problem::line_grid`) and the strip model (11 per feature, at least
+    /// 256; `Problem::strip_grid`), 256 for a smooth contact.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub nx: Option<usize>,
-    /// Grid points along y for the strip model (the line model uses 1). Default 32.
-    pub ny: usize,
+    /// Grid points along y for the strip model (the line model uses 1). Absent: chosen from
+    /// the texture (8 rows per shortest feature across the strip, at least 32;
+    /// `Problem::strip_grid`), 32 for a smooth strip.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ny: Option<usize>,
     /// Domain start upstream of the contact centre, in Hertz half-widths. Default 4.
     pub domain_inlet: f64,
     /// Domain end downstream of the contact centre, in Hertz half-widths. Default 2.
@@ -369,7 +373,7 @@ impl Default for SolverSection {
         SolverSection {
             model: Model::Line,
             nx: None,
-            ny: 32,
+            ny: None,
             domain_inlet: 4.0,
             domain_outlet: 2.0,
             strip_periods: 4,

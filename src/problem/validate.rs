@@ -505,7 +505,9 @@ fn solver(s: &SolverSection) -> Result<()> {
     if let Some(nx) = s.nx {
         check("solver.nx", n(nx))?;
     }
-    check("solver.ny", n(s.ny))?;
+    if let Some(ny) = s.ny {
+        check("solver.ny", n(ny))?;
+    }
     check("solver.domain_inlet", s.domain_inlet)?;
     check("solver.domain_outlet", s.domain_outlet)?;
     check("solver.strip_periods", n(s.strip_periods))?;

@@ -56,7 +56,7 @@ pub struct RunDiscretization {
     /// Grid nodes along y (1 for the line model).
     pub nodes_y: usize,
     /// Where `nodes` came from: `"stated"` (`--nx`, `[solver] nx`), `"texture"` (the line
-    /// model's rule, 48 nodes per shortest feature) or `"default"` (256: smooth, strip).
+    /// or strip model's texture rule) or `"default"` (256: smooth).
     pub grid_rule: GridRule,
     /// Largest grid spacing along x over the loaded positions, m (the coarsest position).
     pub dx: f64,
@@ -71,6 +71,9 @@ pub struct RunDiscretization {
     /// Nodes along x of the half-resolution run the estimate was made with (None: no
     /// estimate).
     pub coarse_nodes: Option<usize>,
+    /// Nodes along y of that run (the strip model halves its rows too; 1 for the line
+    /// model; None: no estimate).
+    pub coarse_nodes_y: Option<usize>,
     /// Relative error estimates of the headline outputs (None: not estimated, or the coarse
     /// run failed).
     pub error_estimate: Option<RunErrorEstimate>,
@@ -113,19 +116,22 @@ impl RunDiscretization {
                 .map(|l| l / dx),
             dt: None,
             coarse_nodes: None,
+            coarse_nodes_y: None,
             error_estimate: None,
             estimate_failure: None,
             resolved: false,
         }
     }
 
-    /// Adds the estimate from the run on `coarse_nodes` nodes (`Err`: why it failed).
+    /// Adds the estimate from the run on `coarse_nodes` = `(nx, ny)` nodes (`Err`: why it
+    /// failed).
     pub fn with_estimate(
         mut self,
-        coarse_nodes: usize,
+        coarse_nodes: (usize, usize),
         estimate: std::result::Result<RunErrorEstimate, String>,
     ) -> Self {
-        self.coarse_nodes = Some(coarse_nodes);
+        self.coarse_nodes = Some(coarse_nodes.0);
+        self.coarse_nodes_y = Some(coarse_nodes.1);
         match estimate {
             Ok(e) => {
                 self.resolved = is_resolved(self.nodes_per_wavelength, e.max);

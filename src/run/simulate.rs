@@ -161,8 +161,16 @@ pub fn run_simulate(
         progress(CoupledProgress::ErrorEstimate {
             nodes: coarse_nodes,
         });
+        // The strip halves its rows too (as `cimt ehl` and the optimizer do): its x and y
+        // errors are of opposite signs, so halving x alone overstates the error.
+        let mut coarse_problem = problem.clone();
+        let mut coarse_rows = tehl.nodes().1;
+        if problem.solver.model == crate::problem::Model::Strip {
+            coarse_rows = (coarse_rows / 2).max(4);
+            coarse_problem.solver.ny = Some(coarse_rows);
+        }
         let coarse = ProblemTehl::new(
-            problem,
+            &coarse_problem,
             LineTehlOptions {
                 nodes: coarse_nodes,
                 ..tehl_options
@@ -185,7 +193,7 @@ pub fn run_simulate(
             Ok(_) => Err("it did not converge".to_string()),
             Err(e) => Err(e.to_string()),
         };
-        discretization = discretization.with_estimate(coarse_nodes, estimate);
+        discretization = discretization.with_estimate((coarse_nodes, coarse_rows), estimate);
         summary.stage_seconds.error_estimate = estimate_started.elapsed().as_secs_f64();
         summary.stage_seconds.total = started.elapsed().as_secs_f64();
         summary.seconds = summary.stage_seconds.total;

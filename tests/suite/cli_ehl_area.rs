@@ -179,7 +179,7 @@ fn gear_strip_matches_the_coupled_strip_model() {
     ]);
     assert_eq!(v["texture"], "on");
     let mut prob = Problem::load(&file).unwrap();
-    prob.solver.ny = 16;
+    prob.solver.ny = Some(16);
     let strip = StripTehl::new(
         &prob,
         LineTehlOptions {

@@ -243,3 +243,61 @@ fn strip_model_runs_and_matches_the_line_model_when_uniform() {
     eprintln!("mean friction strip {ms:.6} line {ml:.6}");
     assert!((ms / ml - 1.0).abs() < 1e-4, "{ms} vs {ml}");
 }
+
+/// The strip model's error estimate halves both axes (as `cimt ehl` and the optimizer do,
+/// docs/model.md §11): the dimpled strip on 128 x 16 nodes (4 positions) reports
+/// `coarse_nodes` 64 and `coarse_nodes_y` 8, and its estimate equals, to 1e-12, the relative
+/// change of mean friction and OLOA RMS to the same run on 64 x 8 nodes.
+#[test]
+fn strip_error_estimate_halves_both_axes() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string("problems/paper-dimples-strip.toml").unwrap();
+    let file = |nx: i64, ny: i64| {
+        let mut doc: toml::Table = text.parse().unwrap();
+        let solver = doc
+            .get_mut("solver")
+            .and_then(|v| v.as_table_mut())
+            .unwrap();
+        solver.insert("nx".into(), toml::Value::Integer(nx));
+        solver.insert("ny".into(), toml::Value::Integer(ny));
+        let path = dir.path().join(format!("strip-{nx}x{ny}.toml"));
+        std::fs::write(&path, toml::to_string(&doc).unwrap()).unwrap();
+        path
+    };
+    let run = |file: &std::path::Path, extra: &[&str], out: &str| -> serde_json::Value {
+        let o = cimt()
+            .arg("simulate")
+            .arg(file)
+            .args(["--positions", "4", "--quiet", "--json"])
+            .args(extra)
+            .arg("-o")
+            .arg(dir.path().join(out))
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_slice(&o.stdout).unwrap()
+    };
+    let fine = run(&file(128, 16), &[], "fine");
+    let half = run(&file(64, 8), &["--no-error-estimate"], "half");
+    let d = &fine["discretization"];
+    assert_eq!(
+        (d["nodes"].as_u64(), d["nodes_y"].as_u64()),
+        (Some(128), Some(16)),
+        "{d}"
+    );
+    assert_eq!(
+        (d["coarse_nodes"].as_u64(), d["coarse_nodes_y"].as_u64()),
+        (Some(64), Some(8)),
+        "{d}"
+    );
+    for key in ["mean_friction", "oloa_rms"] {
+        let (a, b) = (fine[key].as_f64().unwrap(), half[key].as_f64().unwrap());
+        let expected = (a - b).abs() / a.abs();
+        let got = d["error_estimate"][key].as_f64().unwrap();
+        eprintln!("{key}: 128 x 16 {a:.6e}, 64 x 8 {b:.6e}, estimate {got:.3e}");
+        assert!(
+            (got - expected).abs() <= 1e-12 * expected.max(1e-300),
+            "{key}: {got} vs {expected}"
+        );
+    }
+}

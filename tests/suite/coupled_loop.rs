@@ -292,7 +292,7 @@ fn strip_model_of_a_profile_texture_equals_the_line_model() {
         wavelength: 20e-6,
     });
     problem.solver.nx = Some(129);
-    problem.solver.ny = 4;
+    problem.solver.ny = Some(4);
     problem.solver.isothermal = true;
     let model = dynamics(&problem);
     let options = LineTehlOptions::of(&problem);

@@ -65,9 +65,15 @@ fn stated_smooth_strip_and_capped_grids() {
     assert_eq!(problem.line_nodes(), 300);
     assert!(problem.line_grid().stated);
     problem.solver.nx = None;
-    // The texture off (--smooth) and the strip model keep the fixed default.
+    // The texture off (--smooth) keeps the fixed default; the strip of a profile texture
+    // (uniform in y: the line model in x) takes the line rule's nodes and 32 rows.
     assert_eq!(problem.solver_nodes(Model::Line, false), SMOOTH_NODES);
-    assert_eq!(problem.solver_nodes(Model::Strip, true), SMOOTH_NODES);
+    assert_eq!(problem.solver_nodes(Model::Strip, false), SMOOTH_NODES);
+    assert_eq!(
+        problem.solver_nodes(Model::Strip, true),
+        problem.line_nodes()
+    );
+    assert_eq!(problem.strip_grid(true).ny, 32);
     assert_eq!(
         problem.solver_nodes(Model::Line, true),
         problem.line_nodes()

@@ -484,6 +484,7 @@ fn no_numeric_field_escapes_the_range_table() {
         solver.insert("load_tolerance".into(), Value::Float(1e-4));
         solver.insert("ehl_max_iterations".into(), Value::Integer(80));
         solver.insert("nx".into(), Value::Integer(1024));
+        solver.insert("ny".into(), Value::Integer(24));
         docs.push(t);
     }
     // Chevrons too (same fields as grooves).

@@ -332,12 +332,12 @@ pub(super) fn run_strip(
 ) -> Result<EhlRun> {
     let mut problem = problem.clone();
     if let Some(ny) = options.ny {
-        problem.solver.ny = ny;
+        problem.solver.ny = Some(ny);
     }
     let problem = &problem;
-    let nx = options
-        .nx
-        .unwrap_or_else(|| problem.solver_nodes(crate::problem::Model::Strip, false));
+    let nx = options.nx.unwrap_or_else(|| {
+        problem.solver_nodes(crate::problem::Model::Strip, options.textured(problem))
+    });
     let cond = conditions(problem, options.at.as_deref())?;
     let line = cond.contact.clone();
     line.validate()?;
@@ -666,10 +666,10 @@ fn solve_and_report(
         },
         discretization: Discretization {
             dt: window.as_ref().map(|w| w.dt),
-            // The strip reads [solver] nx; the point contact only --nx.
-            grid_rule: if options.nx.is_some()
-                || (case.model == "strip" && problem.solver.nx.is_some())
-            {
+            // The strip follows the texture unless told; the point contact reads only --nx.
+            grid_rule: if case.model == "strip" {
+                problem.grid_rule(crate::problem::Model::Strip, textured, options.nx)
+            } else if options.nx.is_some() {
                 crate::problem::GridRule::Stated
             } else {
                 crate::problem::GridRule::Default

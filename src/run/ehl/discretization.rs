@@ -79,7 +79,7 @@ pub struct Discretization {
     /// Grid nodes along y (1 for the line model).
     pub nodes_y: usize,
     /// Where `nodes` came from: `"stated"` (`--nx`, `[solver] nx`), `"texture"` (the line
-    /// model's rule) or `"default"` (256 smooth and strip, 129 point).
+    /// or strip model's rule) or `"default"` (256 smooth, 129 point).
     pub grid_rule: GridRule,
     /// Grid spacing along x, m.
     pub dx: f64,
