@@ -709,6 +709,7 @@ fn steady_results_report_their_discretization_and_error_estimate() {
     assert_eq!(d["nodes"].as_u64(), Some(256));
     assert_eq!(d["grid_rule"], "default");
     assert_eq!(d["coarse_nodes"].as_u64(), Some(128));
+    assert_eq!(d["coarse_nodes_y"].as_u64(), Some(1));
     assert!(d["nodes_per_wavelength"].is_null());
     assert_eq!(d["resolved"], true, "{d}");
     let coarse = run_ok(&[

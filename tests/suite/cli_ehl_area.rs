@@ -565,3 +565,51 @@ fn point_window_tells_its_progress_every_step() {
     let last = told.last().unwrap();
     assert!((last.t / last.end - 1.0).abs() < 1e-12, "{last:?}");
 }
+
+/// The strip's grid follows the texture when the file states none (docs/model.md §11): the
+/// shipped dimples without `[solver] nx`/`ny` are solved on 288 x 32 nodes (`grid_rule`
+/// "texture", at least 11 nodes per diameter), and the error estimate halves both axes
+/// (`coarse_nodes` 144, `coarse_nodes_y` 16) and calls the result resolved (measured: 1.5 %
+/// at most, in h_min); with the file's stated 128 x 16 the rule is "stated".
+#[test]
+fn strip_grid_follows_the_dimples_and_its_estimate_halves_both_axes() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(problem("paper-dimples-strip.toml")).unwrap();
+    let mut doc: toml::Table = text.parse().unwrap();
+    let solver = doc
+        .get_mut("solver")
+        .and_then(|v| v.as_table_mut())
+        .unwrap();
+    solver.remove("nx");
+    solver.remove("ny");
+    let file = dir.path().join("dimples-rule.toml");
+    std::fs::write(&file, toml::to_string(&doc).unwrap()).unwrap();
+    let v = run_ok(&[file.to_str().unwrap(), "--at", "B", "--json"]);
+    let d = &v["discretization"];
+    eprintln!("{d}");
+    assert_eq!(d["grid_rule"], "texture");
+    assert_eq!(
+        (d["nodes"].as_u64(), d["nodes_y"].as_u64()),
+        (Some(288), Some(32))
+    );
+    assert_eq!(
+        (d["coarse_nodes"].as_u64(), d["coarse_nodes_y"].as_u64()),
+        (Some(144), Some(16))
+    );
+    assert!(d["nodes_per_wavelength"].as_f64().unwrap() >= 11.0, "{d}");
+    assert!(d["error_estimate"]["max"].as_f64().unwrap() < 0.02, "{d}");
+    assert_eq!(d["resolved"], true);
+    let stated = run_ok(&[
+        problem("paper-dimples-strip.toml").to_str().unwrap(),
+        "--at",
+        "B",
+        "--json",
+        "--no-error-estimate",
+    ]);
+    let d = &stated["discretization"];
+    assert_eq!(d["grid_rule"], "stated");
+    assert_eq!(
+        (d["nodes"].as_u64(), d["nodes_y"].as_u64()),
+        (Some(128), Some(16))
+    );
+}

@@ -90,6 +90,9 @@ pub struct Discretization {
     pub dt: Option<f64>,
     /// Nodes along x of the coarser grid the estimate was made with (None: no estimate).
     pub coarse_nodes: Option<usize>,
+    /// Nodes along y of that grid (the strip and point models halve their rows too; 1 for
+    /// the line model; None: no estimate).
+    pub coarse_nodes_y: Option<usize>,
     /// Relative error estimates of the headline outputs (None: not estimated, or the coarse
     /// solve failed).
     pub error_estimate: Option<ErrorEstimate>,
@@ -109,14 +112,21 @@ impl Discretization {
             nodes_per_wavelength: spec.and_then(shortest_feature).map(|l| l / dx),
             dt: None,
             coarse_nodes: None,
+            coarse_nodes_y: None,
             error_estimate: None,
             resolved: false,
         }
     }
 
-    /// Adds the estimate from a coarse solve on `coarse_nodes` nodes (None when it failed).
-    pub fn with_estimate(mut self, coarse_nodes: usize, estimate: Option<ErrorEstimate>) -> Self {
-        self.coarse_nodes = Some(coarse_nodes);
+    /// Adds the estimate from a coarse solve on `coarse_nodes` = `(nx, ny)` nodes (None when
+    /// it failed).
+    pub fn with_estimate(
+        mut self,
+        coarse_nodes: (usize, usize),
+        estimate: Option<ErrorEstimate>,
+    ) -> Self {
+        self.coarse_nodes = Some(coarse_nodes.0);
+        self.coarse_nodes_y = Some(coarse_nodes.1);
         self.resolved = estimate.is_some_and(|e| is_resolved(self.nodes_per_wavelength, e.max));
         self.error_estimate = estimate;
         self
@@ -165,13 +175,13 @@ mod tests {
         assert_eq!(e.h_min, 0.0);
         assert!((e.mu - 0.03).abs() < 1e-12);
         assert!((e.max - 0.03).abs() < 1e-12);
-        let d = Discretization::grid(256, 1, 1e-6, None).with_estimate(128, Some(e));
+        let d = Discretization::grid(256, 1, 1e-6, None).with_estimate((128, 1), Some(e));
         assert!(!d.resolved);
         assert!(d.warning().unwrap().contains("3.0 %"));
         let small = ErrorEstimate::of([1.0; 4], [1.001; 4]);
-        let d = Discretization::grid(256, 1, 1e-6, None).with_estimate(128, Some(small));
+        let d = Discretization::grid(256, 1, 1e-6, None).with_estimate((128, 1), Some(small));
         assert!(d.resolved && d.warning().is_none());
-        let d = Discretization::grid(256, 1, 1e-6, None).with_estimate(128, None);
+        let d = Discretization::grid(256, 1, 1e-6, None).with_estimate((128, 1), None);
         assert!(!d.resolved && d.warning().unwrap().contains("did not converge"));
     }
 
@@ -187,10 +197,11 @@ mod tests {
         };
         let small = ErrorEstimate::of([1.0; 4], [1.001; 4]);
         let coarse =
-            Discretization::grid(128, 16, 8e-6, Some(&spec)).with_estimate(64, Some(small));
+            Discretization::grid(128, 16, 8e-6, Some(&spec)).with_estimate((64, 8), Some(small));
         assert!(!coarse.resolved);
         assert!(coarse.warning().unwrap().contains("5.0 nodes per shortest"));
-        let fine = Discretization::grid(512, 64, 2e-6, Some(&spec)).with_estimate(256, Some(small));
+        let fine =
+            Discretization::grid(512, 64, 2e-6, Some(&spec)).with_estimate((256, 32), Some(small));
         assert!(fine.resolved && fine.warning().is_none());
     }
 

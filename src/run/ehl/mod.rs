@@ -205,7 +205,7 @@ pub fn run_ehl_with_progress(
                 .ok()
                 .filter(|c| c.failure.is_none())
                 .map(|c| ErrorEstimate::of(run.report.headline(), c.report.headline()));
-            let d = d.with_estimate(coarse_nx, estimate);
+            let d = d.with_estimate((coarse_nx, coarse_ny.unwrap_or(1)), estimate);
             let warning = d.warning();
             *run.report.discretization_mut() = d;
             run.report.warnings_mut().extend(warning);
