@@ -5,7 +5,7 @@
 //! one textured thermal line position at B (`cimt ehl problems/paper-case.toml --at B --model
 //! line --nx N`, without the error estimate) from 1,024 to 8,192 nodes: the cost of the
 //! resolved grid (docs/model.md §7, the scalable exact-step fallback), and the strip model's
-//! dimpled thermal position at B from 128 x 16 to 512 x 64 nodes.
+//! dimpled thermal position at B from 128 x 16 to 512 x 64 nodes and on its default grid.
 use cimt::coupled::{ContactModel, LineTehl, LineTehlOptions, PositionInput, simulate_problem};
 use cimt::gear::GearPair;
 use cimt::problem::Problem;
@@ -105,6 +105,28 @@ fn resolution(c: &mut Criterion) {
             })
         });
     }
+    // The same position on the strip's default grid, which follows the dimples (288 x 32 for
+    // the shipped 40 µm dimples, docs/model.md §11): what `cimt ehl` and `cimt simulate` solve
+    // when the file states no grid.
+    let mut rule = dimples.clone();
+    rule.solver.nx = None;
+    rule.solver.ny = None;
+    let grid = rule.strip_grid(true);
+    let options = EhlOptions {
+        at: Some("B".into()),
+        error_estimate: false,
+        ..EhlOptions::new()
+    };
+    g.bench_function(
+        format!("ehl_strip_dimples_thermal_B_rule_{}x{}", grid.nx, grid.ny),
+        |b| {
+            b.iter(|| {
+                let run = run_ehl(black_box(&rule), &options).unwrap();
+                assert!(run.failure.is_none());
+                run
+            })
+        },
+    );
     g.finish();
 }
 
