@@ -128,10 +128,10 @@ pub fn strip_takes_pattern(name: &str) -> bool {
 }
 
 /// The area solver settings of a gear strip with `options`: `options.nodes` by the strip's
-/// rows ([`Problem::strip_grid`]: `[solver] ny`, else the texture rule), the `[solver]` domain, the cavitation model (`SolverSection::cavitation_for`), the
-/// rheology, the Couette scheme of a `textured` contact or a smooth one
-/// (`area_couette_scheme`), the Newton limit and tolerance (the solver's defaults when not
-/// given).
+/// rows ([`Problem::strip_grid`]: `[solver] ny`, else the texture rule), the `[solver]`
+/// domain, the cavitation model (`SolverSection::cavitation_for`), the rheology, the Couette
+/// scheme of a `textured` contact or a smooth one (`area_couette_scheme`), the Newton limit
+/// and tolerance (the solver's defaults when not given).
 pub fn strip_solver_settings(
     problem: &Problem,
     options: &LineTehlOptions,
