@@ -149,16 +149,8 @@ impl Problem {
             return smooth;
         };
         let span = self.solver.domain_inlet + self.solver.domain_outlet;
-        let cells = (NODES_PER_FEATURE * span * b_max / feature).ceil();
-        let needed = if cells.is_finite() && cells < 1e9 {
-            1 + cells as usize
-        } else {
-            usize::MAX
-        };
-        let nodes = needed
-            .div_ceil(NODE_QUANTUM)
-            .saturating_mul(NODE_QUANTUM)
-            .clamp(SMOOTH_NODES, MAX_NODES);
+        let needed = needed_count(NODES_PER_FEATURE * span * b_max / feature, 1);
+        let nodes = rounded_count(needed, NODE_QUANTUM, SMOOTH_NODES, MAX_NODES);
         LineGrid {
             nodes,
             stated: false,
@@ -206,4 +198,23 @@ impl Problem {
             .filter(|b| b.is_finite() && *b > 0.0)
             .reduce(f64::max)
     }
+}
+
+/// `extra + ceil(cells)`: the nodes (or rows) a grid rule asks for, `usize::MAX` when `cells`
+/// is not finite or absurdly large.
+pub(super) fn needed_count(cells: f64, extra: usize) -> usize {
+    let cells = cells.ceil();
+    if cells.is_finite() && cells < 1e9 {
+        extra + cells as usize
+    } else {
+        usize::MAX
+    }
+}
+
+/// `needed` rounded up to a multiple of `quantum`, within `[least, most]`.
+pub(super) fn rounded_count(needed: usize, quantum: usize, least: usize, most: usize) -> usize {
+    needed
+        .div_ceil(quantum)
+        .saturating_mul(quantum)
+        .clamp(least, most)
 }

@@ -20,7 +20,7 @@
 //! scaled down alike); `discretization.nodes_per_wavelength` then reports what was reached.
 
 use super::Problem;
-use super::line_grid::{MAX_NODES, SMOOTH_NODES, shortest_feature};
+use super::line_grid::{MAX_NODES, SMOOTH_NODES, needed_count, rounded_count, shortest_feature};
 use crate::lubrication::area::MAX_AREA_NODES;
 
 /// Nodes per shortest texture feature along x the strip's default grid aims at, at the
@@ -96,38 +96,13 @@ impl Problem {
         };
         let width = period * self.solver.strip_periods.max(1) as f64;
         let span = self.solver.domain_inlet + self.solver.domain_outlet;
-        // `extra + ceil(density length / feature)` rounded up to `quantum`, within bounds.
-        let count = |extra: usize, density: f64, length: f64, quantum: usize, least, most| {
-            let cells = (density * length / feature).ceil();
-            let needed = if cells.is_finite() && cells < 1e9 {
-                extra + cells as usize
-            } else {
-                usize::MAX
-            };
-            needed
-                .div_ceil(quantum)
-                .saturating_mul(quantum)
-                .clamp(least, most)
-        };
         let mut nx = stated_x.unwrap_or_else(|| {
-            count(
-                1,
-                STRIP_NODES_PER_FEATURE,
-                span * b_max,
-                STRIP_NODE_QUANTUM,
-                SMOOTH_NODES,
-                MAX_NODES,
-            )
+            let needed = needed_count(STRIP_NODES_PER_FEATURE * span * b_max / feature, 1);
+            rounded_count(needed, STRIP_NODE_QUANTUM, SMOOTH_NODES, MAX_NODES)
         });
         let mut ny = stated_y.unwrap_or_else(|| {
-            count(
-                0,
-                STRIP_ROWS_PER_FEATURE,
-                width,
-                STRIP_ROW_QUANTUM,
-                STRIP_SMOOTH_ROWS,
-                MAX_ROWS,
-            )
+            let needed = needed_count(STRIP_ROWS_PER_FEATURE * width / feature, 0);
+            rounded_count(needed, STRIP_ROW_QUANTUM, STRIP_SMOOTH_ROWS, MAX_ROWS)
         });
         if nx.saturating_mul(ny) > MAX_AREA_NODES {
             // Scale the rule's counts down alike (a stated count stays).

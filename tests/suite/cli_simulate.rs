@@ -6,6 +6,25 @@ fn cimt() -> Command {
     Command::new(env!("CARGO_BIN_EXE_cimt"))
 }
 
+/// Writes the problem file `source` to `target` with the `[solver]` keys `keys` set;
+/// returns `target`.
+fn with_solver_keys(
+    source: &str,
+    target: &std::path::Path,
+    keys: &[(&str, toml::Value)],
+) -> std::path::PathBuf {
+    let mut doc: toml::Table = std::fs::read_to_string(source).unwrap().parse().unwrap();
+    let solver = doc
+        .get_mut("solver")
+        .and_then(|v| v.as_table_mut())
+        .unwrap();
+    for (k, v) in keys {
+        solver.insert((*k).into(), v.clone());
+    }
+    std::fs::write(target, toml::to_string(&doc).unwrap()).unwrap();
+    target.to_path_buf()
+}
+
 /// The smooth paper case on a small grid (6 positions, 160 nodes) converges, prints one JSON
 /// object with the contract's keys and writes every file the manifest lists.
 #[test]
@@ -212,16 +231,14 @@ fn inconsistent_centre_distance_exits_2_naming_the_field() {
 #[test]
 fn strip_model_runs_and_matches_the_line_model_when_uniform() {
     let dir = tempfile::tempdir().unwrap();
-    let text = std::fs::read_to_string("problems/paper-smooth.toml").unwrap();
-    let mut doc: toml::Table = text.parse().unwrap();
-    let solver = doc
-        .get_mut("solver")
-        .and_then(|v| v.as_table_mut())
-        .unwrap();
-    solver.insert("model".into(), toml::Value::String("strip".into()));
-    solver.insert("ny".into(), toml::Value::Integer(4));
-    let strip = dir.path().join("strip.toml");
-    std::fs::write(&strip, toml::to_string(&doc).unwrap()).unwrap();
+    let strip = with_solver_keys(
+        "problems/paper-smooth.toml",
+        &dir.path().join("strip.toml"),
+        &[
+            ("model", toml::Value::String("strip".into())),
+            ("ny", toml::Value::Integer(4)),
+        ],
+    );
     let run = |file: &std::path::Path, out: &str| -> serde_json::Value {
         let o = cimt()
             .arg("simulate")
@@ -251,18 +268,15 @@ fn strip_model_runs_and_matches_the_line_model_when_uniform() {
 #[test]
 fn strip_error_estimate_halves_both_axes() {
     let dir = tempfile::tempdir().unwrap();
-    let text = std::fs::read_to_string("problems/paper-dimples-strip.toml").unwrap();
     let file = |nx: i64, ny: i64| {
-        let mut doc: toml::Table = text.parse().unwrap();
-        let solver = doc
-            .get_mut("solver")
-            .and_then(|v| v.as_table_mut())
-            .unwrap();
-        solver.insert("nx".into(), toml::Value::Integer(nx));
-        solver.insert("ny".into(), toml::Value::Integer(ny));
-        let path = dir.path().join(format!("strip-{nx}x{ny}.toml"));
-        std::fs::write(&path, toml::to_string(&doc).unwrap()).unwrap();
-        path
+        with_solver_keys(
+            "problems/paper-dimples-strip.toml",
+            &dir.path().join(format!("strip-{nx}x{ny}.toml")),
+            &[
+                ("nx", toml::Value::Integer(nx)),
+                ("ny", toml::Value::Integer(ny)),
+            ],
+        )
     };
     let run = |file: &std::path::Path, extra: &[&str], out: &str| -> serde_json::Value {
         let o = cimt()
