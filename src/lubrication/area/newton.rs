@@ -19,6 +19,14 @@ pub(super) const TRANSIENT_RESIDUAL: f64 = 1e-12;
 /// its round-off floor (the dimpled gear strip at B, 256 x 32: `theta` updates of 1e-4 at
 /// residuals of 1e-9, and 46 % of the Newton iterations spent below 1e-9).
 pub(super) const FILM_FRACTION_TOLERANCE: f64 = 1e-6;
+/// The film fraction's convergence in an inexact solve ([`AreaSolver::set_inexact`]): such
+/// iterates only steer the thermal coupling's temperature, which the film fraction of the
+/// ruptured nodes enters only through their shear heat (about its own relative error). At
+/// [`FILM_FRACTION_TOLERANCE`] they spent a third of the fine grid's GMRES products halving
+/// `theta`'s error (the dimpled gear strip at B, 288 x 32, cold: 2,150 products in its nine
+/// coupling iterations, 1,443 with this bound, and the exact last solve gives mu and the
+/// central film to 2e-8).
+pub(super) const INEXACT_FILM_FRACTION_TOLERANCE: f64 = 1e-4;
 /// Non-monotone (watchdog) full steps a JFO solve may take when its line search fails.
 pub(super) const JFO_WATCHDOG: usize = 8;
 /// Largest growth of the merit a watchdog step may cause.
@@ -217,23 +225,26 @@ impl AreaSolver {
                 }
             };
             let (error, theta_error) = (extrapolated(update), extrapolated(theta_update));
-            let (target, tolerance) = if problem.squeeze.is_some() {
+            let (target, tolerance, theta_tolerance) = if problem.squeeze.is_some() {
                 (
                     TRANSIENT_RESIDUAL.min(self.residual_target),
                     settings.tolerance,
+                    FILM_FRACTION_TOLERANCE.max(settings.tolerance),
                 )
             } else if self.inexact {
                 (
                     INEXACT_RESIDUAL.max(self.residual_target),
                     INEXACT_TOLERANCE.max(settings.tolerance),
+                    INEXACT_FILM_FRACTION_TOLERANCE.max(settings.tolerance),
                 )
             } else {
-                (self.residual_target, settings.tolerance)
+                (
+                    self.residual_target,
+                    settings.tolerance,
+                    FILM_FRACTION_TOLERANCE.max(settings.tolerance),
+                )
             };
-            if fnorm < target
-                && error < tolerance
-                && theta_error < FILM_FRACTION_TOLERANCE.max(tolerance)
-            {
+            if fnorm < target && error < tolerance && theta_error < theta_tolerance {
                 status = SolveStatus::Converged;
                 break;
             }

@@ -104,7 +104,7 @@ impl AreaSolver {
     }
 
     /// Makes the following solves inexact (`true`: scaled residual 1e-6, P error 1e-5 of
-    /// p_H) or exact again (`false`, the default). For an outer fixed point whose early
+    /// p_H, JFO film fraction error 1e-4) or exact again (`false`, the default). For an outer fixed point whose early
     /// iterates only need the film to a few digits: the thermal coupling solves loosely while
     /// its temperature residual is far above its tolerance, and always ends on an exact
     /// solve. Transient (squeeze) steps ignore it.
