@@ -1,9 +1,10 @@
 //! Benchmarks of the coupled gear–TEHL simulation: the whole Fig. 3 loop on the paper case
-//! (Case 2 texture and smooth) at the shipped settings (24 positions, 256 nodes, 4000 RK4
-//! steps per mesh period), and one position's thermal mixed EHL solve (cold and warm).
-//! The closing notes report these with the machine's core count. The `resolution` group times
+//! (Case 2 texture and smooth) at the shipped settings (24 positions, the default grid that
+//! follows the texture, 4000 RK4 steps per mesh period; no error estimate), and one
+//! position's thermal mixed EHL solve (cold and warm). `docs/performance.md` and the closing
+//! notes report these with the machine's core count. The `resolution` group times
 //! one textured thermal line position at B (`cimt ehl problems/paper-case.toml --at B --model
-//! line --nx N`, without the error estimate) from 1,024 to 8,192 nodes: the cost of the
+//! line --nx N`, without the error estimate) from 256 to 8,192 nodes: the cost of the
 //! resolved grid (docs/model.md §7, the scalable exact-step fallback), and the strip model's
 //! dimpled thermal position at B from 128 x 16 to 512 x 64 nodes and on its default grid.
 use cimt::coupled::{ContactModel, LineTehl, LineTehlOptions, PositionInput, simulate_problem};
@@ -24,7 +25,7 @@ fn bench(c: &mut Criterion) {
         ("paper_case_case2", &textured),
         ("paper_case_smooth", &smooth),
     ] {
-        g.bench_function(format!("simulate_{name}_24_positions_256_nodes"), |b| {
+        g.bench_function(format!("simulate_{name}_24_positions_default_grid"), |b| {
             b.iter(|| {
                 let r = simulate_problem(
                     black_box(problem),
@@ -69,7 +70,7 @@ fn resolution(c: &mut Criterion) {
     let mut g = c.benchmark_group("resolution");
     g.sample_size(10);
     let problem = Problem::paper_case();
-    for n in [1024usize, 2048, 4096, 8192] {
+    for n in [256usize, 512, 1024, 2048, 4096, 8192] {
         let options = EhlOptions {
             at: Some("B".into()),
             model: Some("line".into()),

@@ -1,6 +1,6 @@
 //! One time step of the moving-texture window, implicit Euler and characteristic (paper
-//! contact, SRR 0.2, 50 nm sine of L ≈ 100 µm on flank 1), DC-FFT deformation, warm-started
-//! from the previous step; and a whole window in the mixed regime (two sliding sines that
+//! contact, SRR 0.2, 50 nm sine of L ≈ 100 µm on flank 1, 256 to 8,192 nodes, and of 800 µm
+//! on 2,048 nodes), DC-FFT deformation, warm-started from the previous step; and a whole window in the mixed regime (two sliding sines that
 //! touch) with its warm-up on the window's grid or mostly on coarser grids.
 
 use std::f64::consts::PI;
@@ -35,14 +35,23 @@ fn bench_step(c: &mut Criterion) {
     let b = contact.hertz().unwrap().half_width;
     let mut group = c.benchmark_group("transient_step_fft");
     group.sample_size(10);
-    for &n in &[256usize, 1024, 2048] {
+    // (nodes, wavelength m): the step against N at L = 100 µm, and a long wave at 2,048 nodes
+    // (the 800 µm, 5 Hertz half-widths: the step should not depend on it).
+    for &(n, wavelength) in &[
+        (256usize, 100e-6),
+        (1024, 100e-6),
+        (2048, 100e-6),
+        (4096, 100e-6),
+        (8192, 100e-6),
+        (2048, 800e-6),
+    ] {
         let settings = LineSolverSettings {
             nodes: n,
             couette: CouetteScheme::FirstOrder,
             ..Default::default()
         };
         let dx = settings.dx() * b;
-        let cells = (100e-6 / dx).round() as usize;
+        let cells = (wavelength / dx).round() as usize;
         let tex = vec![MovingTexture {
             profile: (0..cells)
                 .map(|j| 50e-9 * 2f64.sqrt() * (2.0 * PI * j as f64 / cells as f64).sin())
@@ -72,12 +81,16 @@ fn bench_step(c: &mut Criterion) {
             };
             let step = line::solve(&problem, &settings, &mut def, Some(&r.last)).unwrap();
             println!(
-                "n {n} {}: step iterations {}, converged {}",
+                "n {n} L {:.0} um {}: step iterations {}, converged {}",
+                wavelength * 1e6,
                 scheme.name(),
                 step.iterations,
                 step.converged()
             );
-            let id = BenchmarkId::new(format!("step_{}", scheme.name()), n);
+            let id = BenchmarkId::new(
+                format!("step_{}_L{:.0}um", scheme.name(), wavelength * 1e6),
+                n,
+            );
             group.bench_with_input(id, &n, |bch, _| {
                 bch.iter(|| {
                     black_box(line::solve(&problem, &settings, &mut def, Some(&r.last)).unwrap())
