@@ -42,10 +42,16 @@ pub struct AreaSolver {
     pub(super) inexact: bool,
 }
 
-/// Residual target of an inexact solve (see [`AreaSolver::set_inexact`]).
-pub(super) const INEXACT_RESIDUAL: f64 = 1e-6;
-/// Error tolerance of P (units of p_H) of an inexact solve.
-pub(super) const INEXACT_TOLERANCE: f64 = 1e-5;
+/// Residual target of an inexact solve (see [`AreaSolver::set_inexact`]). Such a solve only
+/// steers a thermal coupling whose residual is still above ten tolerances (0.5 K or more),
+/// on which a relative error of 1e-4 in the pressure and the shear heat is a few
+/// hundredths of a kelvin. Tightened tenfold (1e-6 and 1e-5 for P), the cold dimpled strip
+/// at B, A and D (288 x 32) and at B with 20 µm dimples (544 x 32) took 10 to 14 % more
+/// GMRES products, with mu and the central film equal to 2e-5 (the coupling ends at another
+/// point inside its tolerance).
+pub(super) const INEXACT_RESIDUAL: f64 = 1e-5;
+/// Error tolerance of P (units of p_H) of an inexact solve (see [`INEXACT_RESIDUAL`]).
+pub(super) const INEXACT_TOLERANCE: f64 = 1e-4;
 
 /// Max-norm Newton residual (scaled rows) a solve must reach to count as converged.
 pub(super) const NEWTON_RESIDUAL: f64 = 1e-8;
@@ -103,7 +109,7 @@ impl AreaSolver {
         })
     }
 
-    /// Makes the following solves inexact (`true`: scaled residual 1e-6, P error 1e-5 of
+    /// Makes the following solves inexact (`true`: scaled residual 1e-5, P error 1e-4 of
     /// p_H, JFO film fraction error 1e-4) or exact again (`false`, the default). For an outer fixed point whose early
     /// iterates only need the film to a few digits: the thermal coupling solves loosely while
     /// its temperature residual is far above its tolerance, and always ends on an exact
