@@ -52,6 +52,9 @@ pub struct WindowFigures {
     pub mu_std: f64,
     /// Standard deviation of `C_m` over the window, N s/m (for the whole tooth pair).
     pub c_m_std: f64,
+    /// Time step of the window, s (one cell of the position's grid at the entrainment
+    /// speed, `dx / u_e`, model §7).
+    pub dt: f64,
 }
 
 /// The contact model's answer at one position. Forces are for the whole tooth pair (per-width

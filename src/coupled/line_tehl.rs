@@ -460,6 +460,7 @@ pub(crate) fn window_figures(w: &WindowResult, beat: Option<f64>) -> WindowFigur
         mu_max: w.mu.max,
         mu_std: w.mu.std,
         c_m_std: w.c_m.std,
+        dt: w.dt,
     }
 }
 

@@ -65,8 +65,10 @@ pub struct RunDiscretization {
     /// Nodes per shortest texture feature at the coarsest position ([`shortest_feature`] /
     /// `dx`; None when smooth or the pattern has none).
     pub nodes_per_wavelength: Option<f64>,
-    /// Time step of the moving-texture windows, s: None (the steps follow each position's
-    /// grid and entrainment speed, one cell per step, `dx / u_e`).
+    /// Largest time step of the moving-texture windows over the positions, s (each window
+    /// steps one cell of its position's grid at the entrainment speed, `dx / u_e`; the
+    /// positions' own are `positions.csv` `window_dt`); None without windows (stationary
+    /// textures, smooth).
     pub dt: Option<f64>,
     /// Nodes along x of the half-resolution run the estimate was made with (None: no
     /// estimate).
@@ -114,7 +116,11 @@ impl RunDiscretization {
                 .and_then(shortest_feature)
                 .filter(|_| dx.is_finite())
                 .map(|l| l / dx),
-            dt: None,
+            dt: positions
+                .iter()
+                .filter_map(|p| p.window.as_ref().map(|w| w.dt))
+                .filter(|dt| dt.is_finite())
+                .reduce(f64::max),
             coarse_nodes: None,
             coarse_nodes_y: None,
             error_estimate: None,
@@ -175,5 +181,53 @@ impl RunDiscretization {
         } else {
             None
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::coupled::{PositionInput, WindowFigures};
+
+    /// A loaded position with grid spacing `dx` and, when given, a window of time step `dt`.
+    fn position(dx: f64, dt: Option<f64>) -> PositionOutput {
+        let input = PositionInput {
+            s: 0.0,
+            force: 1000.0,
+            face_width: 0.01,
+            radius: 0.01,
+            u1: 2.0,
+            u2: 1.0,
+        };
+        PositionOutput {
+            grid_spacing: dx,
+            window: dt.map(|dt| WindowFigures {
+                steps: 100,
+                mean_change: 0.001,
+                beats: 2.0,
+                mu_min: 0.05,
+                mu_max: 0.06,
+                mu_std: 0.002,
+                c_m_std: 1.0,
+                dt,
+            }),
+            ..PositionOutput::unloaded(&input, 313.15)
+        }
+    }
+
+    /// `dt` is the largest window time step over the positions, like `dx` the largest
+    /// spacing; stationary positions count for nothing, and a run without windows has none.
+    #[test]
+    fn the_time_step_is_the_largest_window_step_over_the_positions() {
+        let moving = [
+            position(4e-7, Some(2e-7)),
+            position(6e-7, Some(3e-7)),
+            position(5e-7, None),
+        ];
+        let d = RunDiscretization::grid(1024, 1, &moving, None);
+        assert_eq!(d.dt, Some(3e-7));
+        assert_eq!((d.dx, d.dx_min), (6e-7, 4e-7));
+        let stationary = [position(4e-7, None), position(6e-7, None)];
+        assert_eq!(RunDiscretization::grid(1024, 1, &stationary, None).dt, None);
     }
 }

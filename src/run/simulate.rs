@@ -630,6 +630,7 @@ mod tests {
                 mu_max: 0.09,
                 mu_std: 0.01,
                 c_m_std: 3.0,
+                dt: 2.5e-7,
             }),
             ..PositionOutput::unloaded(&input, 313.15)
         }
@@ -695,7 +696,7 @@ mod tests {
         let text = std::fs::read_to_string(&path).unwrap();
         std::fs::remove_dir_all(&dir).ok();
         let rows: Vec<Vec<&str>> = text.lines().map(|l| l.split(',').collect()).collect();
-        let tail = &rows[0][rows[0].len() - 7..];
+        let tail = &rows[0][rows[0].len() - 8..];
         assert_eq!(
             tail,
             [
@@ -705,14 +706,15 @@ mod tests {
                 "mu_min",
                 "mu_max",
                 "mu_std",
-                "C_m_std"
+                "C_m_std",
+                "window_dt"
             ]
         );
-        let moving: Vec<f64> = rows[1][rows[1].len() - 7..]
+        let moving: Vec<f64> = rows[1][rows[1].len() - 8..]
             .iter()
             .map(|v| v.parse().unwrap())
             .collect();
-        assert_eq!(moving, [40.0, 0.02, 2.0, 0.05, 0.09, 0.01, 3.0]);
-        assert!(rows[2][rows[2].len() - 7..].iter().all(|v| *v == "NaN"));
+        assert_eq!(moving, [40.0, 0.02, 2.0, 0.05, 0.09, 0.01, 3.0, 2.5e-7]);
+        assert!(rows[2][rows[2].len() - 8..].iter().all(|v| *v == "NaN"));
     }
 }

@@ -103,6 +103,23 @@ fn moving_position_equals_the_window(nodes: Option<usize>) {
         );
     }
     assert!(spread.mu_min < out.mu && out.mu < spread.mu_max && spread.mu_std > 0.0);
+    // Its time step (positions.csv window_dt) is the window's: one cell of the position's
+    // grid at the entrainment speed.
+    let rpm = p.operating.as_ref().expect("a gear problem").speed_rpm;
+    let at_b = pair.point(pair.s_b, rpm);
+    let ue = 0.5 * (at_b.u1 + at_b.u2);
+    assert!(
+        rel(spread.dt, w.dt) < 1e-12,
+        "dt {:e} vs {:e}",
+        spread.dt,
+        w.dt
+    );
+    assert!(
+        rel(spread.dt, out.grid_spacing / ue) < 1e-9,
+        "dt {:e} against dx / u_e = {:e}",
+        spread.dt,
+        out.grid_spacing / ue
+    );
     // The window saw the texture: the film ripples by more than 10 % of its mean.
     assert!(
         w.max.h_central - w.min.h_central > 0.1 * w.mean.h_central,

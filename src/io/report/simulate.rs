@@ -44,6 +44,7 @@ pub fn write_positions(path: &Path, pos: &[PositionOutput]) -> Result<()> {
         "mu_max",
         "mu_std",
         "C_m_std",
+        "window_dt",
     ];
     let rows: Vec<Vec<f64>> = pos
         .iter()
@@ -80,6 +81,7 @@ pub fn write_positions(path: &Path, pos: &[PositionOutput]) -> Result<()> {
                 w.map_or(nan, |w| w.mu_max),
                 w.map_or(nan, |w| w.mu_std),
                 w.map_or(nan, |w| w.c_m_std),
+                w.map_or(nan, |w| w.dt),
             ]);
             row
         })
