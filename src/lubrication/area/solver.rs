@@ -48,7 +48,8 @@ pub struct AreaSolver {
 /// hundredths of a kelvin. Tightened tenfold (1e-6 and 1e-5 for P), the cold dimpled strip
 /// at B, A and D (288 x 32) and at B with 20 µm dimples (544 x 32) took 10 to 14 % more
 /// GMRES products, with mu and the central film equal to 2e-5 (the coupling ends at another
-/// point inside its tolerance).
+/// point inside its tolerance); on 128 x 16 at B 8 % fewer (the last inexact iterate left
+/// the exact solve a better start there).
 pub(super) const INEXACT_RESIDUAL: f64 = 1e-5;
 /// Error tolerance of P (units of p_H) of an inexact solve (see [`INEXACT_RESIDUAL`]).
 pub(super) const INEXACT_TOLERANCE: f64 = 1e-4;
