@@ -111,10 +111,10 @@ impl AreaSolver {
     }
 
     /// Makes the following solves inexact (`true`: scaled residual 1e-5, P error 1e-4 of
-    /// p_H, JFO film fraction error 1e-4) or exact again (`false`, the default). For an outer fixed point whose early
-    /// iterates only need the film to a few digits: the thermal coupling solves loosely while
-    /// its temperature residual is far above its tolerance, and always ends on an exact
-    /// solve. Transient (squeeze) steps ignore it.
+    /// p_H, JFO film fraction error 1e-4) or exact again (`false`, the default). For an outer
+    /// fixed point whose early iterates only need the film to a few digits: the thermal
+    /// coupling solves loosely while its temperature residual is far above its tolerance,
+    /// and always ends on an exact solve. Transient (squeeze) steps ignore it.
     pub fn set_inexact(&mut self, inexact: bool) {
         self.inexact = inexact;
     }
