@@ -187,32 +187,15 @@ impl RunDiscretization {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::coupled::{PositionInput, WindowFigures};
 
     /// A loaded position with grid spacing `dx` and, when given, a window of time step `dt`.
     fn position(dx: f64, dt: Option<f64>) -> PositionOutput {
-        let input = PositionInput {
-            s: 0.0,
-            force: 1000.0,
-            face_width: 0.01,
-            radius: 0.01,
-            u1: 2.0,
-            u2: 1.0,
-        };
-        PositionOutput {
-            grid_spacing: dx,
-            window: dt.map(|dt| WindowFigures {
-                steps: 100,
-                mean_change: 0.001,
-                beats: 2.0,
-                mu_min: 0.05,
-                mu_max: 0.06,
-                mu_std: 0.002,
-                c_m_std: 1.0,
-                dt,
-            }),
-            ..PositionOutput::unloaded(&input, 313.15)
+        let mut p = crate::run::simulate::tests::position(0.0, dt.map(|_| 0.001));
+        p.grid_spacing = dx;
+        if let (Some(w), Some(dt)) = (p.window.as_mut(), dt) {
+            w.dt = dt;
         }
+        p
     }
 
     /// `dt` is the largest window time step over the positions, like `dx` the largest

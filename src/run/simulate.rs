@@ -607,12 +607,14 @@ pub fn grid_cap_warning(
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::coupled::{PositionInput, PositionOutput, WindowFigures};
     use crate::io::report::simulate::write_positions;
 
-    fn position(s: f64, mean_change: Option<f64>) -> PositionOutput {
+    /// A loaded position at `s` (1 kN), with a moving-texture window of doubling change
+    /// `mean_change` (time step 2.5e-7 s) when given.
+    pub(crate) fn position(s: f64, mean_change: Option<f64>) -> PositionOutput {
         let input = PositionInput {
             s,
             force: 1000.0,
