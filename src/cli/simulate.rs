@@ -135,7 +135,15 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         } => bar.set_message(format!("iteration {iteration}: residual {residual:.2e}")),
         CoupledProgress::ErrorEstimate { nodes } => {
             bar.set_position(0);
-            bar.set_message(format!("error estimate: the run again on {nodes} nodes"));
+            bar.set_message(format!("error estimate: the run on {nodes} nodes first"));
+        }
+        CoupledProgress::ResolvedRun { nodes, from_coarse } => {
+            bar.set_position(0);
+            bar.set_message(if from_coarse {
+                format!("the run on {nodes} nodes, from the estimate's end")
+            } else {
+                format!("the run on {nodes} nodes")
+            });
         }
     };
     let run = run_simulate(&problem, &options, &report).map_err(super::as_flag_error)?;

@@ -229,6 +229,43 @@ impl PositionOutput {
     }
 }
 
+/// A start for a position's first solve carried over from the same problem solved by another
+/// model (the same model on a coarser grid): the film temperature rise that solve converged
+/// with, as a profile over the rolling coordinate. It only moves where a thermal coupling
+/// starts, not its fixed point.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct PositionSeed {
+    /// Node coordinates along the rolling direction, m, increasing (0 at the contact centre).
+    pub x: Vec<f64>,
+    /// Film temperature rise above the bulk temperature at `x`, K.
+    pub temperature_rise: Vec<f64>,
+}
+
+impl PositionSeed {
+    /// The rise at the coordinates `x` (m): linear between the seed's nodes, its end values
+    /// beyond its ends (zero everywhere for an empty seed).
+    pub fn rise_at(&self, x: &[f64]) -> Vec<f64> {
+        let (xs, r) = (&self.x, &self.temperature_rise);
+        let m = xs.len().min(r.len());
+        if m == 0 {
+            return vec![0.0; x.len()];
+        }
+        x.iter()
+            .map(|&xi| {
+                if xi <= xs[0] {
+                    return r[0];
+                }
+                if xi >= xs[m - 1] {
+                    return r[m - 1];
+                }
+                let j = xs[..m].partition_point(|&v| v <= xi).clamp(1, m - 1);
+                let t = (xi - xs[j - 1]) / (xs[j] - xs[j - 1]);
+                r[j - 1] + t * (r[j] - r[j - 1])
+            })
+            .collect()
+    }
+}
+
 /// A contact model of the coupled loop: solves one position, optionally warm-started from its
 /// own state of the previous iteration at the same position. Implementations must be
 /// deterministic (the same input and warm state give the same output) so that the loop gives
@@ -246,6 +283,24 @@ pub trait ContactModel: Sync {
 
     /// Bulk (inlet) temperature, K, reported for unloaded positions.
     fn bulk_temperature(&self) -> f64;
+
+    /// The seed a model of the same problem on another grid can start from
+    /// ([`ContactModel::solve_seeded`]), taken from a converged state of this one; `None`
+    /// (the default): the model has nothing to carry over.
+    fn seed(&self, _state: &Self::State) -> Option<PositionSeed> {
+        None
+    }
+
+    /// Solves the contact at `input` without a warm state of its own, starting from `seed`
+    /// (a converged state of another model of the same problem). The default ignores the
+    /// seed: [`ContactModel::solve`] without a warm state.
+    fn solve_seeded(
+        &self,
+        input: &PositionInput,
+        _seed: &PositionSeed,
+    ) -> Result<(PositionOutput, Option<Self::State>)> {
+        self.solve(input, None)
+    }
 }
 
 /// A contact model that returns a fixed friction table (interpolated at each position), in the
@@ -281,5 +336,28 @@ impl ContactModel for FixedFriction {
 
     fn bulk_temperature(&self) -> f64 {
         0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The seed's rise is linear between its nodes (exact at them and for a linear profile
+    /// anywhere inside), takes its end values beyond its ends, and is zero when empty.
+    #[test]
+    fn seed_rise_is_linear_between_nodes_and_held_beyond_the_ends() {
+        let x: Vec<f64> = (0..5).map(|i| -2e-4 + 1e-4 * i as f64).collect();
+        let seed = PositionSeed {
+            temperature_rise: x.iter().map(|v| 10.0 + 3e4 * v).collect(),
+            x: x.clone(),
+        };
+        assert_eq!(seed.rise_at(&x), seed.temperature_rise);
+        let inside = [-1.75e-4, -3e-5, 0.0, 1.2e-4, 1.999e-4];
+        for (r, xi) in seed.rise_at(&inside).iter().zip(inside) {
+            assert!((r - (10.0 + 3e4 * xi)).abs() < 1e-12, "{xi}: {r}");
+        }
+        assert_eq!(seed.rise_at(&[-1.0, 1.0]), vec![4.0, 16.0]);
+        assert_eq!(PositionSeed::default().rise_at(&[0.0, 1.0]), vec![0.0; 2]);
     }
 }

@@ -12,7 +12,9 @@ use crate::lubrication::{CouetteScheme, FftLineDeformation, Lubricant, Rheology}
 use crate::problem::Problem;
 use crate::texture::{MapGrid, TextureSpec};
 
-use super::contact_model::{ContactModel, PositionInput, PositionOutput, WindowFigures};
+use super::contact_model::{
+    ContactModel, PositionInput, PositionOutput, PositionSeed, WindowFigures,
+};
 use super::flank_grid::{FlankGrid, FlankSurface, flank_spacing, sample_clamped};
 use super::moving::{
     FlankFrame, MAX_WINDOW_DOUBLINGS, WINDOW_MEAN_TOLERANCE, beat_period, duration, flank_windows,
@@ -265,13 +267,42 @@ impl LineTehl {
         input: &PositionInput,
         warm: Option<&LineTehlState>,
     ) -> Result<TehlSolve<LineSolution>> {
-        TehlSolve::with_cold_retry(warm, |w| self.solve_once(input, w))
+        TehlSolve::with_cold_retry(warm, |w| self.solve_once(input, w, None))
+    }
+
+    /// Solves the position `input` without a warm state, a moving thermal position starting
+    /// its thermal coupling from the rise of `seed` (resampled onto this position's grid)
+    /// instead of zero, and retried from zero when that does not converge. Other positions
+    /// ignore the seed.
+    pub fn solve_position_seeded(
+        &self,
+        input: &PositionInput,
+        seed: &PositionSeed,
+    ) -> Result<TehlSolve<LineSolution>> {
+        if !self.seeds_moving_windows() {
+            return self.solve_position(input, None);
+        }
+        let attempt = self.solve_once(input, None, Some(seed))?;
+        if !attempt.converged {
+            let cold = self.solve_once(input, None, None)?;
+            if cold.converged {
+                return Ok(cold);
+            }
+        }
+        Ok(attempt)
+    }
+
+    /// True when this model's positions are moving thermal windows, the ones a
+    /// [`PositionSeed`] starts.
+    fn seeds_moving_windows(&self) -> bool {
+        self.textured && self.motion == TextureMotion::Moving && !self.options.isothermal
     }
 
     fn solve_once(
         &self,
         input: &PositionInput,
         warm: Option<&LineTehlState>,
+        seed: Option<&PositionSeed>,
     ) -> Result<TehlSolve<LineSolution>> {
         let contact = LineContact {
             load_per_length: input.force / input.face_width,
@@ -298,7 +329,14 @@ impl LineTehl {
             .map(|i| (settings.x_start + i as f64 * settings.dx()) * b)
             .collect();
         if self.textured && self.motion == TextureMotion::Moving {
-            return self.solve_moving(&contact, &window_settings(&settings), b_grid, warm);
+            let seed_rise = seed.map(|sd| sd.rise_at(&x));
+            return self.solve_moving(
+                &contact,
+                &window_settings(&settings),
+                b_grid,
+                warm,
+                seed_rise.as_deref(),
+            );
         }
         let texture = self.composite_texture(&x);
         let mut lp = LineProblem {
@@ -366,6 +404,7 @@ impl LineTehl {
         settings: &LineSolverSettings,
         b_grid: f64,
         warm: Option<&LineTehlState>,
+        seed_rise: Option<&[f64]>,
     ) -> Result<TehlSolve<LineSolution>> {
         let b = contact.hertz()?.half_width;
         let n = settings.nodes;
@@ -427,7 +466,8 @@ impl LineTehl {
                 )
             });
         }
-        let initial_rise = warm.map_or(&[][..], |w| &w.temperature_rise[..]);
+        // The warm state's rise, else the seed's (a coarser grid's converged rise), else zero.
+        let initial_rise = warm.map_or(seed_rise.unwrap_or(&[]), |w| &w.temperature_rise[..]);
         let t = solve_thermal_window(
             contact,
             settings,
@@ -657,6 +697,39 @@ impl ContactModel for LineTehl {
 
     fn bulk_temperature(&self) -> f64 {
         self.temperature
+    }
+
+    /// A moving thermal position's converged film temperature rise over its physical grid
+    /// (`x_i = b_grid (x_start + i dX)`); other positions carry nothing over.
+    fn seed(&self, state: &LineTehlState) -> Option<PositionSeed> {
+        let rise = &state.temperature_rise;
+        if !self.seeds_moving_windows() || rise.len() != self.settings.nodes {
+            return None;
+        }
+        let (x0, dx) = (self.settings.x_start, self.settings.dx());
+        Some(PositionSeed {
+            x: (0..rise.len())
+                .map(|i| state.half_width * (x0 + i as f64 * dx))
+                .collect(),
+            temperature_rise: rise.clone(),
+        })
+    }
+
+    fn solve_seeded(
+        &self,
+        input: &PositionInput,
+        seed: &PositionSeed,
+    ) -> Result<(PositionOutput, Option<LineTehlState>)> {
+        let started = Instant::now();
+        let solve = self.solve_position_seeded(input, seed)?;
+        let mut out = solve.output(
+            input,
+            self.options.isothermal,
+            self.temperature,
+            started.elapsed().as_secs_f64(),
+        );
+        out.grid_spacing = self.settings.dx() * solve.half_width;
+        Ok((out, solve.state()))
     }
 }
 

@@ -30,15 +30,16 @@ pub mod sweep;
 mod tehl;
 
 pub use contact_model::{
-    ContactModel, FixedFriction, PositionInput, PositionOutput, SolveFigures, WindowFigures,
+    ContactModel, FixedFriction, PositionInput, PositionOutput, PositionSeed, SolveFigures,
+    WindowFigures,
 };
 pub use flank_grid::{FlankGrid, FlankSurface};
 pub use line_tehl::{LineTehl, LineTehlOptions, LineTehlState, line_solver_settings};
 pub use metrics::{CoupledMetrics, coupled_settings, simulate_problem};
 pub use problem_tehl::{ProblemTehl, ProblemTehlState};
 pub use simulation::{
-    CoupledProgress, CoupledResult, CoupledSettings, StageSeconds, WarmStart, damping_limit,
-    simulate_coupled,
+    CoupledProgress, CoupledResult, CoupledSettings, CoupledStart, StageSeconds, WarmStart,
+    damping_limit, simulate_coupled, simulate_coupled_from,
 };
 pub use strip_tehl::{
     STRIP_THERMAL_RELATIVE_TOLERANCE, StripTehl, StripTehlState, strip_period,

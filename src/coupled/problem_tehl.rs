@@ -4,7 +4,7 @@ use crate::error::Result;
 use crate::lubrication::Rheology;
 use crate::problem::{Model, Problem, TextureMotion};
 
-use super::contact_model::{ContactModel, PositionInput, PositionOutput};
+use super::contact_model::{ContactModel, PositionInput, PositionOutput, PositionSeed};
 use super::flank_grid::FlankSurface;
 use super::line_tehl::{LineTehl, LineTehlOptions, LineTehlState};
 use super::strip_tehl::{StripTehl, StripTehlState};
@@ -121,6 +121,31 @@ impl ContactModel for ProblemTehl {
         match self {
             ProblemTehl::Line(m) => m.bulk_temperature(),
             ProblemTehl::Strip(m) => m.bulk_temperature(),
+        }
+    }
+
+    fn seed(&self, state: &ProblemTehlState) -> Option<PositionSeed> {
+        match (self, state) {
+            (ProblemTehl::Line(m), ProblemTehlState::Line(s)) => m.seed(s),
+            (ProblemTehl::Strip(m), ProblemTehlState::Strip(s)) => m.seed(s),
+            _ => None,
+        }
+    }
+
+    fn solve_seeded(
+        &self,
+        input: &PositionInput,
+        seed: &PositionSeed,
+    ) -> Result<(PositionOutput, Option<ProblemTehlState>)> {
+        match self {
+            ProblemTehl::Line(m) => {
+                let (out, st) = m.solve_seeded(input, seed)?;
+                Ok((out, st.map(ProblemTehlState::Line)))
+            }
+            ProblemTehl::Strip(m) => {
+                let (out, st) = m.solve_seeded(input, seed)?;
+                Ok((out, st.map(ProblemTehlState::Strip)))
+            }
         }
     }
 }

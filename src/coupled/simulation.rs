@@ -9,7 +9,7 @@ use serde::Serialize;
 use crate::error::{CimtError, Result};
 use crate::gear::{DynamicsResult, FrictionModel, FrictionTable, GearDynamics, SolverSettings};
 
-use super::contact_model::{ContactModel, PositionInput, PositionOutput};
+use super::contact_model::{ContactModel, PositionInput, PositionOutput, PositionSeed};
 
 /// Settings of the coupled loop.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -74,11 +74,19 @@ pub enum CoupledProgress {
         /// The residual.
         residual: f64,
     },
-    /// The run is done and its discretisation error estimate starts: the same run on
-    /// `nodes` nodes follows, with its own events.
+    /// The discretisation error estimate's run starts: the same run on `nodes` nodes (half
+    /// the problem's), with its own events. It goes first, and its converged end starts the
+    /// run on the problem's grid ([`CoupledProgress::ResolvedRun`]).
     ErrorEstimate {
         /// Grid nodes of the estimate's run.
         nodes: usize,
+    },
+    /// The run on the problem's own grid starts, with its own events.
+    ResolvedRun {
+        /// Grid nodes.
+        nodes: usize,
+        /// True when it starts from the error estimate's converged run ([`CoupledStart`]).
+        from_coarse: bool,
     },
 }
 
@@ -137,6 +145,11 @@ pub struct CoupledResult {
     pub dynamics: DynamicsResult,
     /// Wall-clock seconds per stage.
     pub stage_seconds: StageSeconds,
+    /// Per position, the seed of its last converged solve ([`ContactModel::seed`]; `None`:
+    /// none, or the model carries none over), for a run of the same problem on another grid
+    /// ([`CoupledStart`]).
+    #[serde(skip)]
+    pub seeds: Vec<Option<PositionSeed>>,
 }
 
 impl CoupledResult {
@@ -267,12 +280,62 @@ fn residual(new: &[f64], old: &[f64]) -> f64 {
     if den > 0.0 { num / den } else { f64::INFINITY }
 }
 
+/// Where a coupled run's first dynamics run starts: a friction table and the dynamics state
+/// at the end of a run that was periodic with it, such as the converged end of the same
+/// problem on a coarser grid ([`CoupledStart::of`]).
+///
+/// The loop's fixed point does not depend on its start (each position's result is a
+/// function of its load alone, [`WarmStart::FirstPass`]); a start near it only saves passes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CoupledStart {
+    /// The friction table the first dynamics run takes (x-forces on the pinion, N; `C_m` in
+    /// N s/m), interpolated in `s` onto the run's own positions.
+    pub table: FrictionTable,
+    /// The dynamics state to integrate from (that run's final state).
+    pub state: [f64; crate::gear::dynamics::STATE],
+    /// Per position, where its first solve starts ([`ContactModel::solve_seeded`]), used when
+    /// there is one for each of the run's positions (the same `positions` count); `None`: a
+    /// cold first solve.
+    pub seeds: Vec<Option<PositionSeed>>,
+}
+
+impl CoupledStart {
+    /// The start at the end of `result`: its last friction table, final dynamics state and
+    /// the seeds of its positions' last converged solves.
+    pub fn of(result: &CoupledResult) -> Self {
+        Self {
+            table: result.table.clone(),
+            state: result.dynamics.final_state,
+            seeds: result.seeds.clone(),
+        }
+    }
+}
+
 /// Runs the loop of Fig. 3 for `model` (the dynamics, whose friction model is replaced) with
-/// the contact model `contact`. `progress` is called from worker threads.
+/// the contact model `contact`, from the friction-free dynamics. `progress` is called from
+/// worker threads.
 pub fn simulate_coupled<M: ContactModel>(
     model: &GearDynamics,
     contact: &M,
     settings: &CoupledSettings,
+    progress: &(dyn Fn(CoupledProgress) + Sync),
+) -> Result<CoupledResult> {
+    simulate_coupled_from(model, contact, settings, None, progress)
+}
+
+/// [`simulate_coupled`] whose first dynamics run (iteration 0) takes the friction table of
+/// `start` and integrates from its state, instead of the friction-free dynamics from rest;
+/// `None` is [`simulate_coupled`]. The first pass's loads are that run's, so a start near
+/// the fixed point (the same run converged on a coarser grid) leaves the later passes
+/// little to change, and more positions keep their solves (`reuse_load_change`).
+///
+/// Errors: as [`simulate_coupled`]; a start table that is not a valid friction table (its
+/// positions not increasing) as the dynamics reports it.
+pub fn simulate_coupled_from<M: ContactModel>(
+    model: &GearDynamics,
+    contact: &M,
+    settings: &CoupledSettings,
+    start: Option<&CoupledStart>,
     progress: &(dyn Fn(CoupledProgress) + Sync),
 ) -> Result<CoupledResult> {
     if settings.positions < 2 {
@@ -316,13 +379,29 @@ pub fn simulate_coupled<M: ContactModel>(
     let mut stages = StageSeconds::default();
 
     let t0 = Instant::now();
-    let mut current = model.with_friction(FrictionModel::None)?;
-    let mut result = current.simulate(&settings.dynamics)?;
+    let (mut current, mut result) = match start {
+        None => {
+            let current = model.with_friction(FrictionModel::None)?;
+            let result = current.simulate(&settings.dynamics)?;
+            (current, result)
+        }
+        Some(start) => {
+            let current = model.with_friction(FrictionModel::Table(start.table.clone()))?;
+            let result = current.simulate_from(start.state, &settings.dynamics)?;
+            (current, result)
+        }
+    };
     stages.dynamics += t0.elapsed().as_secs_f64();
     progress(CoupledProgress::Dynamics { iteration: 0 });
     let mut all_periodic = result.converged;
 
     let mut states: Vec<Option<M::State>> = vec![None; n];
+    let no_seeds = vec![None; n];
+    let start_seeds = start
+        .map(|st| &st.seeds)
+        .filter(|v| v.len() == n)
+        .unwrap_or(&no_seeds);
+    let mut seeds: Vec<Option<PositionSeed>> = vec![None; n];
     let mut history = Vec::new();
     let mut outputs: Vec<PositionOutput> = Vec::new();
     let mut table = FrictionTable {
@@ -385,7 +464,10 @@ pub fn simulate_coupled<M: ContactModel>(
                         None,
                     ))
                 } else {
-                    contact.solve(inp, warm.as_ref())
+                    match (warm, &start_seeds[k]) {
+                        (None, Some(seed)) => contact.solve_seeded(inp, seed),
+                        _ => contact.solve(inp, warm.as_ref()),
+                    }
                 };
                 let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
                 progress(CoupledProgress::Position {
@@ -428,6 +510,9 @@ pub fn simulate_coupled<M: ContactModel>(
                 kept.push(out.s);
             }
             stages.contact_cpu += out.seconds;
+            if let Some(st) = state.as_ref().filter(|_| out.converged) {
+                seeds[k] = contact.seed(st);
+            }
             if state.is_some()
                 && (settings.warm_start == WarmStart::Previous || states[k].is_none())
             {
@@ -507,6 +592,7 @@ pub fn simulate_coupled<M: ContactModel>(
         interpolated_at: interpolated,
         dynamics: result,
         stage_seconds: stages,
+        seeds,
     })
 }
 

@@ -7,8 +7,8 @@ use std::path::Path;
 use serde::Serialize;
 
 use crate::coupled::{
-    CoupledMetrics, CoupledProgress, CoupledResult, LineTehlOptions, ProblemTehl, coupled_settings,
-    simulate_coupled,
+    CoupledMetrics, CoupledProgress, CoupledResult, CoupledStart, LineTehlOptions, ProblemTehl,
+    coupled_settings, simulate_coupled, simulate_coupled_from,
 };
 use crate::error::{CimtError, Result};
 use crate::gear::{FrictionModel, GearDynamics, GearPair};
@@ -147,15 +147,11 @@ pub fn run_simulate(
         .num_threads(threads)
         .build()
         .map_err(|e| CimtError::Numerical(format!("building the thread pool: {e}")))?;
-    let result = pool.install(|| simulate_coupled(&model, &tehl, &settings, progress))?;
-    let mut summary = summarize(problem, &pair, &result, &tehl, threads, started);
-    let mut discretization = RunDiscretization::grid(
-        tehl.nodes().0,
-        tehl.nodes().1,
-        &result.positions,
-        tehl.textured().then_some(&problem.texture.spec),
-    );
-    if options.error_estimate && summary.converged {
+    // The error estimate's run on half the nodes goes first: its converged end starts the
+    // resolved run near the fixed point, which then needs fewer passes (the fixed point does
+    // not depend on the start, model §13). A coarse run that fails starts nothing.
+    let mut coarse_run = None;
+    if options.error_estimate {
         let estimate_started = std::time::Instant::now();
         let coarse_nodes = (nodes / 2).max(16);
         progress(CoupledProgress::ErrorEstimate {
@@ -177,27 +173,56 @@ pub fn run_simulate(
             },
         )
         .and_then(|t| pool.install(|| simulate_coupled(&model, &t, &settings, progress)));
-        let estimate = match coarse {
-            Ok(c) if c.converged => {
-                let m = CoupledMetrics::of(
-                    &c,
-                    &pair,
-                    problem.lubricant.temperature,
-                    problem.lubricant.scuffing_temperature,
-                );
-                Ok(RunErrorEstimate::of(
-                    [summary.mean_friction, summary.oloa_rms],
-                    [m.mean_friction, m.oloa_rms],
-                ))
-            }
-            Ok(_) => Err("it did not converge".to_string()),
-            Err(e) => Err(e.to_string()),
-        };
-        discretization = discretization.with_estimate((coarse_nodes, coarse_rows), estimate);
-        summary.stage_seconds.error_estimate = estimate_started.elapsed().as_secs_f64();
-        summary.stage_seconds.total = started.elapsed().as_secs_f64();
-        summary.seconds = summary.stage_seconds.total;
+        coarse_run = Some((
+            coarse_nodes,
+            coarse_rows,
+            coarse,
+            estimate_started.elapsed().as_secs_f64(),
+        ));
     }
+    let start = match &coarse_run {
+        Some((_, _, Ok(c), _)) if c.converged => Some(CoupledStart::of(c)),
+        _ => None,
+    };
+    progress(CoupledProgress::ResolvedRun {
+        nodes,
+        from_coarse: start.is_some(),
+    });
+    let resolved_started = std::time::Instant::now();
+    let result =
+        pool.install(|| simulate_coupled_from(&model, &tehl, &settings, start.as_ref(), progress))?;
+    let mut summary = summarize(problem, &pair, &result, &tehl, threads, resolved_started);
+    let mut discretization = RunDiscretization::grid(
+        tehl.nodes().0,
+        tehl.nodes().1,
+        &result.positions,
+        tehl.textured().then_some(&problem.texture.spec),
+    );
+    if let Some((coarse_nodes, coarse_rows, coarse, seconds)) = coarse_run {
+        summary.stage_seconds.error_estimate = seconds;
+        // An unconverged run has no error to estimate (its failure is the report).
+        if summary.converged {
+            let estimate = match coarse {
+                Ok(c) if c.converged => {
+                    let m = CoupledMetrics::of(
+                        &c,
+                        &pair,
+                        problem.lubricant.temperature,
+                        problem.lubricant.scuffing_temperature,
+                    );
+                    Ok(RunErrorEstimate::of(
+                        [summary.mean_friction, summary.oloa_rms],
+                        [m.mean_friction, m.oloa_rms],
+                    ))
+                }
+                Ok(_) => Err("it did not converge".to_string()),
+                Err(e) => Err(e.to_string()),
+            };
+            discretization = discretization.with_estimate((coarse_nodes, coarse_rows), estimate);
+        }
+    }
+    summary.stage_seconds.total = started.elapsed().as_secs_f64();
+    summary.seconds = summary.stage_seconds.total;
     summary.warnings.extend(discretization.warning());
     summary
         .warnings

@@ -2,8 +2,8 @@
 //! independence and physical consistency, on small grids.
 
 use cimt::coupled::{
-    ContactModel, CoupledResult, CoupledSettings, FixedFriction, LineTehl, LineTehlOptions,
-    PositionInput, WarmStart, simulate_coupled,
+    ContactModel, CoupledResult, CoupledSettings, CoupledStart, FixedFriction, LineTehl,
+    LineTehlOptions, PositionInput, WarmStart, simulate_coupled, simulate_coupled_from,
 };
 use cimt::gear::{FrictionModel, FrictionTable, GearDynamics, GearPair};
 use cimt::problem::Problem;
@@ -150,6 +150,58 @@ fn settled_positions_keep_their_solve_and_the_answer() {
 /// the dynamics run with that table (x-forces -F_s, -F_r on the pinion) to within the
 /// periodicity tolerance (measured 1e-9 relative; asserted 1e-7), and the second pass's
 /// residual is at round-off level.
+/// A run started from the converged end of the same run on half the nodes (what `cimt
+/// simulate` does with its error estimate's run) reaches the same fixed point: on the smooth
+/// paper case (8 positions, 192 nodes, every position solved in every pass) the mean |mu|
+/// and the OLOA RMS equal the run from the friction-free start to 5e-4 relative, in fewer
+/// passes. The bound is the positions' thermal coupling, which stops within 0.05 K of its
+/// fixed point wherever it starts (measured: 8e-5 in mu, 1.5e-4 in OLOA RMS; 4 passes
+/// against 2).
+#[test]
+fn a_start_from_the_coarse_run_reaches_the_same_fixed_point_in_fewer_passes() {
+    let problem = small_problem(TextureSpec::Smooth);
+    let model = dynamics(&problem);
+    let options = LineTehlOptions::of(&problem);
+    let tehl = LineTehl::new(&problem, options).unwrap();
+    let coarse_tehl = LineTehl::new(
+        &problem,
+        LineTehlOptions {
+            nodes: options.nodes / 2,
+            ..options
+        },
+    )
+    .unwrap();
+    let set = settings(&problem, 8);
+    let cold = simulate_coupled(&model, &tehl, &set, &|_| {}).unwrap();
+    let coarse = simulate_coupled(&model, &coarse_tehl, &set, &|_| {}).unwrap();
+    assert!(cold.converged && coarse.converged);
+    let start = CoupledStart::of(&coarse);
+    let warm = simulate_coupled_from(&model, &tehl, &set, Some(&start), &|_| {}).unwrap();
+    assert!(warm.converged, "{:?}", warm.residual_history);
+    eprintln!(
+        "passes: cold {:?}, from the coarse run {:?}",
+        cold.residual_history, warm.residual_history
+    );
+    assert!(
+        warm.iterations < cold.iterations,
+        "{} vs {} passes",
+        warm.iterations,
+        cold.iterations
+    );
+    let mean = |r: &CoupledResult| {
+        r.positions.iter().map(|p| p.mu.abs()).sum::<f64>() / r.positions.len() as f64
+    };
+    let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
+    let (a, b) = (mean(&warm), mean(&cold));
+    eprintln!("mean |mu| {a:.8} vs {b:.8}: {:.2e}", rel(a, b));
+    assert!(rel(a, b) < 5e-4, "mean |mu| {a} vs {b}");
+    let (a, b) = (warm.dynamics.summary.x_p.rms, cold.dynamics.summary.x_p.rms);
+    eprintln!("OLOA rms {a:.6e} vs {b:.6e}: {:.2e}", rel(a, b));
+    assert!(rel(a, b) < 5e-4, "OLOA rms {a} vs {b}");
+    // The coarse grid's friction table is not the fine one's: the start is not a copy.
+    assert!(coarse.table != warm.table);
+}
+
 #[test]
 fn fixed_friction_table_reproduces_the_table_dynamics_run() {
     let problem = small_problem(TextureSpec::Smooth);
