@@ -231,39 +231,60 @@ impl PositionOutput {
 
 /// A start for a position's first solve carried over from the same problem solved by another
 /// model (the same model on a coarser grid): the film temperature rise that solve converged
-/// with, as a profile over the rolling coordinate. It only moves where a thermal coupling
-/// starts, not its fixed point.
+/// with, as a profile over the rolling coordinate, and for the line model its converged
+/// steady solution. It only moves where the solve starts, not its fixed point.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct PositionSeed {
     /// Node coordinates along the rolling direction, m, increasing (0 at the contact centre).
     pub x: Vec<f64>,
     /// Film temperature rise above the bulk temperature at `x`, K.
     pub temperature_rise: Vec<f64>,
+    /// Line model: the converged steady solution on the nodes `x` (a moving position's
+    /// steady start), whose pressure and film constant start the new grid's solve
+    /// ([`PositionSeed::line_start_on`]); `None`: none.
+    pub line: Option<crate::lubrication::line::LineSolution>,
 }
 
 impl PositionSeed {
     /// The rise at the coordinates `x` (m): linear between the seed's nodes, its end values
     /// beyond its ends (zero everywhere for an empty seed).
     pub fn rise_at(&self, x: &[f64]) -> Vec<f64> {
-        let (xs, r) = (&self.x, &self.temperature_rise);
-        let m = xs.len().min(r.len());
-        if m == 0 {
-            return vec![0.0; x.len()];
-        }
-        x.iter()
-            .map(|&xi| {
-                if xi <= xs[0] {
-                    return r[0];
-                }
-                if xi >= xs[m - 1] {
-                    return r[m - 1];
-                }
-                let j = xs[..m].partition_point(|&v| v <= xi).clamp(1, m - 1);
-                let t = (xi - xs[j - 1]) / (xs[j] - xs[j - 1]);
-                r[j - 1] + t * (r[j] - r[j - 1])
-            })
-            .collect()
+        resample_linear(&self.x, &self.temperature_rise, x)
     }
+
+    /// A warm start of a line solve on the nodes `x` (m) from [`PositionSeed::line`]: its
+    /// pressure resampled linearly onto `x`, its film constant `h0` (the only fields a warm
+    /// start reads; the others stay the seed's). `None` without a line solution.
+    pub fn line_start_on(&self, x: &[f64]) -> Option<crate::lubrication::line::LineSolution> {
+        let line = self.line.as_ref()?;
+        Some(crate::lubrication::line::LineSolution {
+            pressure: resample_linear(&line.x, &line.pressure, x),
+            x: x.to_vec(),
+            ..line.clone()
+        })
+    }
+}
+
+/// `values` given at the increasing nodes `xs`, at `x`: linear between nodes, the end values
+/// beyond the ends (zeros when there are no nodes).
+fn resample_linear(xs: &[f64], values: &[f64], x: &[f64]) -> Vec<f64> {
+    let m = xs.len().min(values.len());
+    if m == 0 {
+        return vec![0.0; x.len()];
+    }
+    x.iter()
+        .map(|&xi| {
+            if xi <= xs[0] {
+                return values[0];
+            }
+            if xi >= xs[m - 1] {
+                return values[m - 1];
+            }
+            let j = xs[..m].partition_point(|&v| v <= xi).clamp(1, m - 1);
+            let t = (xi - xs[j - 1]) / (xs[j] - xs[j - 1]);
+            values[j - 1] + t * (values[j] - values[j - 1])
+        })
+        .collect()
 }
 
 /// A contact model of the coupled loop: solves one position, optionally warm-started from its
@@ -351,8 +372,10 @@ mod tests {
         let seed = PositionSeed {
             temperature_rise: x.iter().map(|v| 10.0 + 3e4 * v).collect(),
             x: x.clone(),
+            line: None,
         };
         assert_eq!(seed.rise_at(&x), seed.temperature_rise);
+        assert!(seed.line_start_on(&x).is_none());
         let inside = [-1.75e-4, -3e-5, 0.0, 1.2e-4, 1.999e-4];
         for (r, xi) in seed.rise_at(&inside).iter().zip(inside) {
             assert!((r - (10.0 + 3e4 * xi)).abs() < 1e-12, "{xi}: {r}");

@@ -270,16 +270,18 @@ impl LineTehl {
         TehlSolve::with_cold_retry(warm, |w| self.solve_once(input, w, None))
     }
 
-    /// Solves the position `input` without a warm state, a moving thermal position starting
-    /// its thermal coupling from the rise of `seed` (resampled onto this position's grid)
-    /// instead of zero, and retried from zero when that does not converge. Other positions
-    /// ignore the seed.
+    /// Solves the position `input` without a warm state of its own, a thermal position
+    /// starting from `seed` (a coarser grid's converged solve of the same position, resampled
+    /// linearly onto this position's grid): its thermal coupling from the seed's rise instead
+    /// of zero, its steady solve (a moving position's steady start) from the seed's pressure
+    /// instead of the cold start's continuation. Retried cold when that does not converge.
+    /// Isothermal positions ignore the seed.
     pub fn solve_position_seeded(
         &self,
         input: &PositionInput,
         seed: &PositionSeed,
     ) -> Result<TehlSolve<LineSolution>> {
-        if !self.seeds_moving_windows() {
+        if !self.takes_seeds() {
             return self.solve_position(input, None);
         }
         let attempt = self.solve_once(input, None, Some(seed))?;
@@ -292,10 +294,9 @@ impl LineTehl {
         Ok(attempt)
     }
 
-    /// True when this model's positions are moving thermal windows, the ones a
-    /// [`PositionSeed`] starts.
-    fn seeds_moving_windows(&self) -> bool {
-        self.textured && self.motion == TextureMotion::Moving && !self.options.isothermal
+    /// True when this model's positions are thermal, the ones a [`PositionSeed`] starts.
+    fn takes_seeds(&self) -> bool {
+        !self.options.isothermal
     }
 
     fn solve_once(
@@ -328,14 +329,17 @@ impl LineTehl {
         let x: Vec<f64> = (0..n)
             .map(|i| (settings.x_start + i as f64 * settings.dx()) * b)
             .collect();
+        // A seed (only without a warm state): the rise and steady solution it starts from.
+        let seed = seed.filter(|_| warm.is_none());
+        let seed_rise = seed.map(|sd| sd.rise_at(&x));
+        let seed_start = seed.and_then(|sd| sd.line_start_on(&x));
         if self.textured && self.motion == TextureMotion::Moving {
-            let seed_rise = seed.map(|sd| sd.rise_at(&x));
             return self.solve_moving(
                 &contact,
                 &window_settings(&settings),
                 b_grid,
                 warm,
-                seed_rise.as_deref(),
+                seed_rise.as_deref().zip(seed_start.as_ref()),
             );
         }
         let texture = self.composite_texture(&x);
@@ -345,6 +349,12 @@ impl LineTehl {
         };
         let mut def = FftLineDeformation::hertzian(n, settings.dx())?;
         let thermal = !self.options.isothermal;
+        if let (true, Some(rise), Some(start)) = (thermal, seed_rise, seed_start.as_ref()) {
+            lp.temperature_rise = rise;
+            let t =
+                solve_thermal_line_with(&lp, &settings, &self.thermal(), &mut def, Some(start))?;
+            return Ok(TehlSolve::thermal(t, None, b_grid, false));
+        }
         if thermal && warm.is_none() {
             let (t, ramp_steps) =
                 solve_thermal_line_cold(&lp, &settings, &self.thermal(), &mut def)?;
@@ -404,7 +414,7 @@ impl LineTehl {
         settings: &LineSolverSettings,
         b_grid: f64,
         warm: Option<&LineTehlState>,
-        seed_rise: Option<&[f64]>,
+        seed: Option<(&[f64], &LineSolution)>,
     ) -> Result<TehlSolve<LineSolution>> {
         let b = contact.hertz()?.half_width;
         let n = settings.nodes;
@@ -427,7 +437,7 @@ impl LineTehl {
             ..WindowSettings::default()
         };
         let mut def = FftLineDeformation::hertzian(n, settings.dx())?;
-        let warm_solution = warm.map(|w| &w.solution);
+        let warm_solution = warm.map(|w| &w.solution).or(seed.map(|sd| sd.1));
         if self.options.isothermal {
             // The window of `cimt ehl --transient` (its warm-up mostly on coarser grids); the
             // thermal windows below keep theirs on the position's grid (model §13).
@@ -467,7 +477,8 @@ impl LineTehl {
             });
         }
         // The warm state's rise, else the seed's (a coarser grid's converged rise), else zero.
-        let initial_rise = warm.map_or(seed_rise.unwrap_or(&[]), |w| &w.temperature_rise[..]);
+        let initial_rise =
+            warm.map_or(seed.map_or(&[][..], |sd| sd.0), |w| &w.temperature_rise[..]);
         let t = solve_thermal_window(
             contact,
             settings,
@@ -699,19 +710,19 @@ impl ContactModel for LineTehl {
         self.temperature
     }
 
-    /// A moving thermal position's converged film temperature rise over its physical grid
-    /// (`x_i = b_grid (x_start + i dX)`); other positions carry nothing over.
+    /// A thermal position's converged film temperature rise and steady solution (a moving
+    /// position's steady start) over its physical grid (`x_i = b_grid (x_start + i dX)`, the
+    /// solution's own nodes); isothermal positions carry nothing over.
     fn seed(&self, state: &LineTehlState) -> Option<PositionSeed> {
         let rise = &state.temperature_rise;
-        if !self.seeds_moving_windows() || rise.len() != self.settings.nodes {
+        let n = self.settings.nodes;
+        if !self.takes_seeds() || rise.len() != n || state.solution.x.len() != n {
             return None;
         }
-        let (x0, dx) = (self.settings.x_start, self.settings.dx());
         Some(PositionSeed {
-            x: (0..rise.len())
-                .map(|i| state.half_width * (x0 + i as f64 * dx))
-                .collect(),
+            x: state.solution.x.clone(),
             temperature_rise: rise.clone(),
+            line: Some(state.solution.clone()),
         })
     }
 

@@ -596,3 +596,55 @@ fn stochastic_flanks_do_not_change_with_the_solver_grid() {
         }
     }
 }
+
+/// A stationary thermal textured position started from the converged solve of the same
+/// position on half the nodes (`ContactModel::seed` / `solve_seeded`: its rise starts the
+/// thermal coupling, its pressure the steady solve, in place of the cold start's coarser
+/// levels and amplitude ramp) reaches the cold start's fixed point: the paper case's texture
+/// at B on 1,024 nodes seeded from 512 gives the friction, the central film and `C_m` of the
+/// cold solve to 1e-4 relative and the flash temperature to the coupling's 0.05 K.
+#[test]
+fn a_seeded_stationary_thermal_position_reaches_the_cold_fixed_point() {
+    let problem = Problem::paper_case();
+    let pair = GearPair::new(problem.gear_pair_spec().unwrap()).unwrap();
+    let input = cimt::run::static_position(&problem, pair.s_b)
+        .unwrap()
+        .input;
+    let model = |nodes: usize| {
+        LineTehl::new(
+            &problem,
+            LineTehlOptions {
+                nodes,
+                ..LineTehlOptions::of(&problem)
+            },
+        )
+        .unwrap()
+    };
+    let (fine, coarse) = (model(1024), model(512));
+    let (c_out, c_state) = coarse.solve(&input, None).unwrap();
+    assert!(c_out.converged, "{}", c_out.note);
+    let seed = coarse.seed(&c_state.unwrap()).expect("a thermal seed");
+    assert!(seed.line.is_some() && seed.x.len() == 512);
+    let (cold, _) = fine.solve(&input, None).unwrap();
+    let (seeded, state) = fine.solve_seeded(&input, &seed).unwrap();
+    assert!(cold.converged && seeded.converged && state.is_some());
+    eprintln!(
+        "thermal iterations cold {} seeded {}; mu {:.8} vs {:.8}; flash {:.4} vs {:.4} K",
+        cold.thermal_iterations,
+        seeded.thermal_iterations,
+        cold.mu,
+        seeded.mu,
+        cold.flash_temperature_max,
+        seeded.flash_temperature_max
+    );
+    let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
+    for (name, a, b) in [
+        ("friction", seeded.friction, cold.friction),
+        ("h_central", seeded.h_central, cold.h_central),
+        ("C_m", seeded.c_m, cold.c_m),
+    ] {
+        assert!(rel(a, b) < 1e-4, "{name}: seeded {a:e} vs cold {b:e}");
+    }
+    let d = (seeded.flash_temperature_max - cold.flash_temperature_max).abs();
+    assert!(d < 0.05, "flash temperature differs by {d} K");
+}
