@@ -1,6 +1,8 @@
 //! Benchmarks of the coupled gear–TEHL simulation: the whole Fig. 3 loop on the paper case
 //! (Case 2 texture and smooth) at the shipped settings (24 positions, the default grid that
-//! follows the texture, 4000 RK4 steps per mesh period; no error estimate), and one
+//! follows the texture, 4000 RK4 steps per mesh period; no error estimate), the main job
+//! (`cimt simulate problems/paper-case.toml`: the same with its error estimate, whose run on
+//! half the nodes goes first and starts the run on the default grid), and one
 //! position's thermal mixed EHL solve (cold and warm). `docs/performance.md` and the closing
 //! notes report these with the machine's core count. The `resolution` group times
 //! one textured thermal line position at B (`cimt ehl problems/paper-case.toml --at B --model
@@ -11,6 +13,7 @@ use cimt::coupled::{ContactModel, LineTehl, LineTehlOptions, PositionInput, simu
 use cimt::gear::GearPair;
 use cimt::problem::Problem;
 use cimt::run::ehl::{EhlOptions, run_ehl};
+use cimt::run::{SimulateOptions, run_simulate};
 use cimt::texture::TextureSpec;
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -39,6 +42,16 @@ fn bench(c: &mut Criterion) {
             })
         });
     }
+    // The main job as README runs it: `cimt simulate problems/paper-case.toml`, its error
+    // estimate's run on half the nodes first and the run on the default grid from its end.
+    g.bench_function("main_job_paper_case_case2_with_error_estimate", |b| {
+        b.iter(|| {
+            let run =
+                run_simulate(black_box(&textured), &SimulateOptions::default(), &|_| {}).unwrap();
+            assert!(run.summary.converged);
+            run.summary.mean_friction
+        })
+    });
     // One position half-way between B and the pitch point, static single-pair load.
     let pair = GearPair::new(textured.gear_pair_spec().unwrap()).unwrap();
     let s = 0.5 * pair.s_b;

@@ -294,6 +294,24 @@ impl LineTehl {
         Ok(attempt)
     }
 
+    /// The coupled loop's output of `solve` at `input` (solved since `started`) and the state
+    /// it leaves.
+    fn position_output(
+        &self,
+        input: &PositionInput,
+        solve: TehlSolve<LineSolution>,
+        started: Instant,
+    ) -> (PositionOutput, Option<LineTehlState>) {
+        let mut out = solve.output(
+            input,
+            self.options.isothermal,
+            self.temperature,
+            started.elapsed().as_secs_f64(),
+        );
+        out.grid_spacing = self.settings.dx() * solve.half_width;
+        (out, solve.state())
+    }
+
     /// True when this model's positions are thermal, the ones a [`PositionSeed`] starts.
     fn takes_seeds(&self) -> bool {
         !self.options.isothermal
@@ -696,14 +714,7 @@ impl ContactModel for LineTehl {
     ) -> Result<(PositionOutput, Option<LineTehlState>)> {
         let started = Instant::now();
         let solve = self.solve_position(input, warm)?;
-        let mut out = solve.output(
-            input,
-            self.options.isothermal,
-            self.temperature,
-            started.elapsed().as_secs_f64(),
-        );
-        out.grid_spacing = self.settings.dx() * solve.half_width;
-        Ok((out, solve.state()))
+        Ok(self.position_output(input, solve, started))
     }
 
     fn bulk_temperature(&self) -> f64 {
@@ -733,14 +744,7 @@ impl ContactModel for LineTehl {
     ) -> Result<(PositionOutput, Option<LineTehlState>)> {
         let started = Instant::now();
         let solve = self.solve_position_seeded(input, seed)?;
-        let mut out = solve.output(
-            input,
-            self.options.isothermal,
-            self.temperature,
-            started.elapsed().as_secs_f64(),
-        );
-        out.grid_spacing = self.settings.dx() * solve.half_width;
-        Ok((out, solve.state()))
+        Ok(self.position_output(input, solve, started))
     }
 }
 
