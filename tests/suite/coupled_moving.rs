@@ -187,22 +187,17 @@ fn a_seeded_moving_thermal_position_reaches_the_cold_fixed_point_in_fewer_window
     let p = moving_problem(0.3e-6);
     let pair = GearPair::new(p.gear_pair_spec().unwrap()).unwrap();
     let input = static_position(&p, pair.s_b).unwrap().input;
-    let fine = ProblemTehl::new(
-        &p,
-        LineTehlOptions {
-            nodes: 256,
-            ..LineTehlOptions::of(&p)
-        },
-    )
-    .unwrap();
-    let coarse = ProblemTehl::new(
-        &p,
-        LineTehlOptions {
-            nodes: 128,
-            ..LineTehlOptions::of(&p)
-        },
-    )
-    .unwrap();
+    let model = |nodes: usize| {
+        ProblemTehl::new(
+            &p,
+            LineTehlOptions {
+                nodes,
+                ..LineTehlOptions::of(&p)
+            },
+        )
+        .unwrap()
+    };
+    let (fine, coarse) = (model(256), model(128));
     let (c_out, c_state) = coarse.solve(&input, None).unwrap();
     assert!(c_out.converged, "{}", c_out.note);
     let seed = coarse
