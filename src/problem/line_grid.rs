@@ -30,7 +30,7 @@ use crate::texture::TextureSpec;
 /// nodes per feature (1,536 nodes) that estimate is 2.3 % in friction, above the 2 %
 /// resolution tolerance, because the half grid of 16 nodes per feature is outside the
 /// asymptotic range. At 48 (2,304 nodes) it is 1.0 % and 0.9 %, so the run is resolved by its
-/// own measure, in about 9 s on 2 cores with the estimate (docs/model.md §11).
+/// own measure, in about 3 s on 2 cores with the estimate (docs/model.md §11).
 pub const NODES_PER_FEATURE: f64 = 48.0;
 /// Nodes of the default grid of a smooth line contact (and the fewest of a textured one).
 pub const SMOOTH_NODES: usize = 256;
