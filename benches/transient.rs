@@ -1,6 +1,7 @@
 //! One time step of the moving-texture window, implicit Euler and characteristic (paper
 //! contact, SRR 0.2, 50 nm sine of L ≈ 100 µm on flank 1, 256 to 8,192 nodes, and of 800 µm
-//! on 2,048 nodes), DC-FFT deformation, warm-started from the previous step; and a whole window in the mixed regime (two sliding sines that
+//! on 2,048 nodes), DC-FFT deformation, warm-started from the previous step and solved as the
+//! window solves its steps (to its step residual, with the contact constraint); and a whole window in the mixed regime (two sliding sines that
 //! touch) with its warm-up on the window's grid or mostly on coarser grids.
 
 use std::f64::consts::PI;
@@ -78,6 +79,13 @@ fn bench_step(c: &mut Criterion) {
                     ..Squeeze::implicit_euler(dt, r.last.mass_per_area.clone())
                 }),
                 ..LineProblem::smooth(contact.clone())
+            };
+            // The step as the window solves it: to the window's step residual, with the
+            // contact constraint.
+            let settings = LineSolverSettings {
+                residual_tolerance: w.step_residual,
+                contact_constraint: w.contact_constraint,
+                ..settings.clone()
             };
             let step = line::solve(&problem, &settings, &mut def, Some(&r.last)).unwrap();
             println!(

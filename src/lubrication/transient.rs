@@ -144,6 +144,10 @@ pub struct WindowSettings {
     pub contact_constraint: bool,
     /// Where each step's Newton solve starts (default [`StepStart::Advected`]).
     pub step_start: StepStart,
+    /// The scaled residual (max norm, in units of P = p/p_H) at which a time step's Newton
+    /// solve has converged ([`LineSolverSettings::residual_tolerance`] of the steps; default
+    /// [`STEP_RESIDUAL`]).
+    pub step_residual: f64,
     /// Re-warm-up of a resumed window, s (default `None`: no march state is kept). With
     /// `Some(r)`, `r < warmup`, the march keeps its state `r` before the window starts
     /// ([`WindowResult::resume_state`]), and a later window of the same contact, grid,
@@ -219,6 +223,19 @@ pub enum StepStart {
     Advected,
 }
 
+/// The residual a moving-texture time step is solved to ([`WindowSettings::step_residual`]).
+/// A step's own error is of the order of its time step (first or second order in `dt`), so
+/// the steady solve's 1e-10 buys nothing: measured on the paper case at B (2,304 nodes,
+/// Ree–Eyring, isothermal, touching textures; one window, 1,105 steps), 1e-6 against 1e-10
+/// moved the window means of mu by 6e-7, the central film by 4e-8 and the asperity load
+/// share by 5e-6 (relative), with 30 % fewer Newton iterations and 40 % fewer GMRES
+/// products (14.6 s -> 11.0 s). 1e-5 moved them by 2e-6, 1e-6 and 1.2e-5, 1e-4 by 4e-5 and
+/// 3e-4 (load share), 1e-3 by 2e-3: 1e-6 keeps a thousandth of the window's own 0.5 %
+/// doubling tolerance. Single steps move more than the means: in the first 200 steps at B
+/// (1,536 nodes) mu by up to 1.1e-4 of its mean, the central film by 1.3e-6, the window
+/// means by 1.9e-5 and 2.9e-7 (`paper_case_steps_are_rescued_from_the_previous_start_and_agree`).
+pub const STEP_RESIDUAL: f64 = 1e-6;
+
 /// Steps in a row on which [`StepStart::Advected`] compares both starts after the advected one
 /// last won; after that it compares them on every this-many-th step only. A march whose
 /// pressure does not travel with the textures (a small texture on a Hertzian envelope, which
@@ -261,6 +278,7 @@ impl Default for WindowSettings {
             max_doublings: 3,
             contact_constraint: true,
             step_start: StepStart::Advected,
+            step_residual: STEP_RESIDUAL,
             rewarm: None,
             coarse_warmup: None,
         }
@@ -886,6 +904,13 @@ pub fn solve_window_from<D: LineDeformation>(
             "must be finite and >= 0 s",
         ));
     }
+    if !(window.step_residual.is_finite() && window.step_residual > 0.0) {
+        return Err(CimtError::invalid(
+            "window.step_residual",
+            window.step_residual,
+            "must be finite and > 0",
+        ));
+    }
     let nsteps = (duration / dt - 1e-9).ceil().max(0.0) as usize;
     let nwarm = (window.warmup / dt - 1e-9).ceil().max(0.0) as usize;
     // The step whose state a later window may resume from, and whether this one resumes.
@@ -959,6 +984,7 @@ pub fn solve_window_from<D: LineDeformation>(
     let mut failed_steps = 0;
     let step_settings = LineSolverSettings {
         contact_constraint: window.contact_constraint,
+        residual_tolerance: window.step_residual,
         ..settings.clone()
     };
     let mut steps = Vec::with_capacity(nsteps);

@@ -572,7 +572,12 @@ isothermal = true
     assert_eq!(w["coarse_warmup_steps"].as_u64(), Some(0));
     assert_eq!(w["coarse_warmup_nodes"].as_u64(), Some(0));
     assert_eq!(w["converged_all"], true);
-    assert!(num(w, "mass_balance_error") < 1e-6);
+    // Each step is solved to the window's step residual (1e-6 in units of P, max norm):
+    // the step's mass balance is what that residual leaves, summed over the pressurized
+    // nodes (measured 2.8e-5; below 1e-6 with the steps solved to 1e-8, and to round-off
+    // at 1e-10, `every_step_conserves_mass_in_the_solver_discretization`).
+    let balance = num(w, "mass_balance_error");
+    assert!(balance < 1e-4, "{balance}");
     for key in ["h_central", "mu", "C_m", "F_s", "F_r", "contact_load_ratio"] {
         assert_eq!(num(&j, key), num(&w["mean"], key), "{key}");
         assert!(num(&w["min"], key) <= num(&w["mean"], key));

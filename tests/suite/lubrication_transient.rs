@@ -7,7 +7,7 @@ use cimt::lubrication::line::{
     self, CouetteScheme, LineContact, LineProblem, LineSolverSettings, Squeeze, TimeScheme,
 };
 use cimt::lubrication::transient::{
-    MovingTexture, WindowSettings, solve_window, step_mass_balance,
+    MovingTexture, STEP_RESIDUAL, WindowSettings, solve_window, step_mass_balance,
 };
 use cimt::lubrication::{DenseLineDeformation, Lubricant};
 
@@ -93,11 +93,15 @@ fn smooth_window_reproduces_the_steady_solution_every_step() {
 #[test]
 fn every_step_conserves_mass_in_the_solver_discretization() {
     for scheme in [TimeScheme::Characteristic, TimeScheme::ImplicitEuler] {
-        conserves_mass(scheme);
+        // Solved to the steady solver's residual the steps conserve mass to round-off
+        // (measured 2.0e-12 and 1.3e-12); to the window's own step residual, to what that
+        // residual leaves (6.8e-8 and 2.0e-8).
+        conserves_mass(scheme, 1e-10, 1e-10);
+        conserves_mass(scheme, STEP_RESIDUAL, 1e-6);
     }
 }
 
-fn conserves_mass(scheme: TimeScheme) {
+fn conserves_mass(scheme: TimeScheme, step_residual: f64, bound: f64) {
     // Sliding, a 50 nm sine on flank 1 (27 cells per period at 256 nodes).
     let c = contact(0.2);
     let s = settings(256);
@@ -108,6 +112,7 @@ fn conserves_mass(scheme: TimeScheme) {
     let w = WindowSettings {
         duration: Some(12.0 * dx / c.entrainment_speed()),
         scheme,
+        step_residual,
         ..Default::default()
     };
     let r = solve_window(&c, &s, &[tex, smooth_flank(c.u2)], &w, &mut d).unwrap();
@@ -119,8 +124,11 @@ fn conserves_mass(scheme: TimeScheme) {
             st.t, st.mass_balance_error
         );
     }
-    println!("max mass balance error {:.2e}", r.mass_balance_error);
-    assert!(r.mass_balance_error < 1e-6, "{:.2e}", r.mass_balance_error);
+    println!(
+        "step residual {step_residual:e}: max mass balance error {:.2e}",
+        r.mass_balance_error
+    );
+    assert!(r.mass_balance_error < bound, "{:.2e}", r.mass_balance_error);
     // The check sees the squeeze term: the film changes by much more than the tolerance.
     let dg: f64 = r
         .initial

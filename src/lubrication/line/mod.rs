@@ -250,6 +250,14 @@ pub struct LineSolverSettings {
     pub couette: CouetteScheme,
     /// Convergence: max |Newton update of P| (P = p/p_H) below this (default 1e-9).
     pub tolerance: f64,
+    /// Convergence whatever the last update: the scaled residual (max norm, in units of
+    /// P) below this (default 1e-10). The update test lags one iteration behind the
+    /// residual (near the solution the step that brings the residual to 1e-11 still moves
+    /// the pressure by about 1e-5, the next by 1e-11), and that extra iteration, the
+    /// costliest in GMRES products, changes the solution by less than 1e-10. Moving-texture
+    /// time steps take a looser one
+    /// ([`crate::lubrication::transient::WindowSettings::step_residual`]).
+    pub residual_tolerance: f64,
     /// Maximum Newton iterations per grid level (default 80).
     pub max_iterations: usize,
     /// Film below which a cell counts as asperity contact (boundary friction, excluded from
@@ -280,6 +288,7 @@ impl Default for LineSolverSettings {
             rheology: Rheology::ReeEyring,
             couette: CouetteScheme::SecondOrder,
             tolerance: 1e-9,
+            residual_tolerance: 1e-10,
             max_iterations: 80,
             contact_film: 5e-9,
             grid_sequencing: true,
@@ -310,6 +319,13 @@ impl LineSolverSettings {
             return Err(CimtError::invalid(
                 "tolerance",
                 self.tolerance,
+                "must be > 0",
+            ));
+        }
+        if !(self.residual_tolerance.is_finite() && self.residual_tolerance > 0.0) {
+            return Err(CimtError::invalid(
+                "residual_tolerance",
+                self.residual_tolerance,
                 "must be > 0",
             ));
         }

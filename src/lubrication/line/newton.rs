@@ -31,12 +31,6 @@ pub(super) struct NewtonOut {
 /// Half-width of the kernel band kept in the GMRES preconditioner (measured fastest at 256 to
 /// 1024 nodes among 2, 3, 4, 6, 8, 16, 24, 32: 4 and 3 tie).
 pub(super) const PRECONDITIONER_BAND: usize = 4;
-/// Scaled residual below which a Newton solve has converged whatever its last update: the
-/// update test lags one iteration behind the residual (near the solution the step that brings
-/// the residual to 1e-11 still moves the pressure by about 1e-5, the next by 1e-11), and
-/// that extra iteration, the costliest in GMRES products, changes the solution by less than
-/// 1e-10.
-pub(super) const RESIDUAL_CONVERGED: f64 = 1e-10;
 /// Smallest Eisenstat–Walker forcing term (and the forcing of a retried step).
 pub(super) const EW_MIN: f64 = 1e-10;
 /// Krylov basis size before a restart.
@@ -390,7 +384,7 @@ pub(super) fn newton<D: LineDeformation>(
         fnorm = norm(&f);
         prev_merit = fmerit;
         fmerit = merit(&f);
-        if (update < settings.tolerance && fnorm < 1e-8) || fnorm < RESIDUAL_CONVERGED {
+        if (update < settings.tolerance && fnorm < 1e-8) || fnorm < settings.residual_tolerance {
             status = SolveStatus::Converged;
             break;
         }

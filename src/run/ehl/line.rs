@@ -690,7 +690,9 @@ mod tests {
     /// tolerance. This keeps the retry under test now that the default start no longer needs
     /// it on the shipped case (whether the previous start needs it at the default budget
     /// turns on the last bits of the linear solves: once in 200 steps before the band solve's
-    /// summation order changed, never after).
+    /// summation order changed, never after). These marches solve each step to the steady
+    /// solver's residual (1e-10); the window's own, looser step residual is then checked
+    /// against them.
     #[test]
     fn paper_case_steps_are_rescued_from_the_previous_start_and_agree() {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/paper-case.toml");
@@ -703,7 +705,7 @@ mod tests {
         let case = window_case(&problem, &cond, &settings, true, options.seed).unwrap();
         let dt = case.settings.dx() * cond.contact.hertz().unwrap().half_width
             / cond.contact.entrainment_speed();
-        let run = |step_start: StepStart, newton_budget: usize| {
+        let run_to = |step_start: StepStart, newton_budget: usize, step_residual: f64| {
             let settings = LineSolverSettings {
                 max_iterations: newton_budget,
                 ..case.settings.clone()
@@ -713,12 +715,17 @@ mod tests {
                 duration: Some(200.0 * dt),
                 doubling_tolerance: None,
                 step_start,
+                step_residual,
                 ..case.window.clone()
             };
             let mut def =
                 FftLineDeformation::hertzian(case.settings.nodes, case.settings.dx()).unwrap();
             transient::solve_window(&cond.contact, &settings, &case.textures, &w, &mut def).unwrap()
         };
+        // Each step solved to the steady solver's residual, so that two starts of a step
+        // must meet to round-off.
+        let run =
+            |step_start: StepStart, newton_budget: usize| run_to(step_start, newton_budget, 1e-10);
         let budget = case.settings.max_iterations;
         let previous = run(StepStart::Previous, budget);
         let rescued = run(StepStart::Previous, 24);
@@ -779,5 +786,33 @@ mod tests {
                 "{label}: mu {dmu:.1e}, h_c {dh:.1e}"
             );
         }
+        // The window's own step residual (transient::STEP_RESIDUAL): fewer Newton
+        // iterations, and each step within a few 1e-4 of the step solved to 1e-10.
+        let loose = run_to(StepStart::Advected, budget, transient::STEP_RESIDUAL);
+        let dmu = diff(&loose, |s| s.mu, loose.mu.mean);
+        let dh = diff(&loose, |s| s.h_central, loose.h_central.mean);
+        let dmean = (loose.mu.mean / advected.mu.mean - 1.0).abs();
+        let dh_mean = (loose.h_central.mean / advected.h_central.mean - 1.0).abs();
+        eprintln!(
+            "step residual {:e}: {:?}; largest step differences mu {dmu:.1e}, h_c {dh:.1e}; \
+             window means mu {dmean:.1e}, h_c {dh_mean:.1e}",
+            transient::STEP_RESIDUAL,
+            loose.effort
+        );
+        assert!(loose.converged_all);
+        assert!(
+            (loose.effort.newton_iterations as f64)
+                < 0.9 * advected.effort.newton_iterations as f64,
+            "{:?} against {:?}",
+            loose.effort,
+            advected.effort
+        );
+        // Measured: 1,019 against 1,428 Newton iterations; steps 1.1e-4 (mu) and 1.3e-6
+        // (h_c) apart, window means 1.9e-5 and 2.9e-7.
+        assert!(dmu < 5e-4 && dh < 1e-5, "mu {dmu:.1e}, h_c {dh:.1e}");
+        assert!(
+            dmean < 1e-4 && dh_mean < 2e-6,
+            "mu {dmean:.1e}, h_c {dh_mean:.1e}"
+        );
     }
 }
