@@ -730,11 +730,17 @@ pub fn step_mass_balance(
 /// of the paper case at B, docs/model.md §7).
 pub const RETRY_SHIFTS: [usize; 3] = [2, 4, 8];
 
+/// Largest scaled residual of an unconverged intermediate texture position of
+/// [`RETRY_SHIFTS`] that still starts the next position (the step itself, the last
+/// position, must converge).
+pub const RETRY_START_RESIDUAL: f64 = 1e-3;
+
 /// The retry of a time step whose solve from the previous step failed: a homotopy in the
 /// texture position, the same step (its squeeze term fixed) solved with the textures at
 /// `t0 + dt j / m`, `j = 1..=m`, each warm-started from the last, for `m` in
 /// [`RETRY_SHIFTS`]. The last solve is the step itself, so a converged retry is the step's
-/// solution, not an approximation of it. Measured: the failures are active-set cycles
+/// solution, not an approximation of it; an intermediate one need only come within
+/// [`RETRY_START_RESIDUAL`] of its solution. Measured: the failures are active-set cycles
 /// where a texture ridge enters contact within one step; `None` when no retry converges.
 fn shifted_retry<D: LineDeformation>(
     t0: f64,
@@ -756,7 +762,11 @@ fn shifted_retry<D: LineDeformation>(
             )?;
             effort.add(&sol);
             effort.retry_solves += 1;
-            if !sol.converged() {
+            // An intermediate position only starts the next one: near its solution
+            // (measured: Newton stopping at 5e-6 after 95 iterations, the final position
+            // then out of reach from the previous step) it is a start as good as any.
+            let near = sol.residual.is_finite() && sol.residual <= RETRY_START_RESIDUAL;
+            if !(sol.converged() || (j < m && near)) {
                 continue 'shifts;
             }
             warm = sol;

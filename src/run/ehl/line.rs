@@ -690,7 +690,7 @@ mod tests {
     /// tolerance. This keeps the retry under test now that the default start no longer needs
     /// it on the shipped case (whether the previous start needs it at the default budget
     /// turns on the last bits of the linear solves: once in 200 steps before the band solve's
-    /// summation order changed, never after). These marches solve each step to the steady
+    /// summation order changed, never after); with 18 some are not rescued. These marches solve each step to the steady
     /// solver's residual (1e-10); the window's own, looser step residual is then checked
     /// against them.
     #[test]
@@ -753,6 +753,21 @@ mod tests {
             rescued.effort
         );
         assert!(rescued.effort.retry_solves >= 2 * rescued.rescued_steps);
+        // With 18 iterations the retry's intermediate texture positions themselves stop
+        // short: one that ends near its solution (scaled residual at most
+        // RETRY_START_RESIDUAL) still starts the next position. Measured: 7 steps rescued and
+        // 1 failed; 6 and 3 when every intermediate position had to converge.
+        let starved = run(StepStart::Previous, 18);
+        eprintln!(
+            "previous, budget 18: failed {}, rescued {}, {:?}",
+            starved.failed_steps, starved.rescued_steps, starved.effort
+        );
+        assert!(
+            starved.failed_steps <= 1 && starved.rescued_steps >= 7,
+            "failed {}, rescued {}",
+            starved.failed_steps,
+            starved.rescued_steps
+        );
         assert_eq!(advected.rescued_steps, 0, "{:?}", advected.effort);
         assert!(
             advected.effort.advected_starts >= 150,
