@@ -690,9 +690,9 @@ mod tests {
     /// tolerance. This keeps the retry under test now that the default start no longer needs
     /// it on the shipped case (whether the previous start needs it at the default budget
     /// turns on the last bits of the linear solves: once in 200 steps before the band solve's
-    /// summation order changed, never after); with 18 some are not rescued. These marches solve each step to the steady
-    /// solver's residual (1e-10); the window's own, looser step residual is then checked
-    /// against them.
+    /// summation order changed, never after); with 18 some are not rescued. These marches
+    /// solve each step to the steady solver's residual (1e-10); the window's own, looser
+    /// step residual is then checked against them.
     #[test]
     fn paper_case_steps_are_rescued_from_the_previous_start_and_agree() {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/paper-case.toml");
