@@ -227,9 +227,9 @@ pub enum StepStart {
 /// A step's own error is of the order of its time step (first or second order in `dt`), so
 /// the steady solve's 1e-10 buys nothing: measured on the paper case at B (2,304 nodes,
 /// Ree–Eyring, isothermal, touching textures; one window, 1,105 steps), 1e-6 against 1e-10
-/// moved the window means of mu by 6e-7, the central film by 4e-8 and the asperity load
+/// moved the window means of mu by 6e-7, the central film by 5e-8 and the asperity load
 /// share by 5e-6 (relative), with 30 % fewer Newton iterations and 40 % fewer GMRES
-/// products (14.6 s -> 11.0 s). 1e-5 moved them by 2e-6, 1e-6 and 1.2e-5, 1e-4 by 4e-5 and
+/// products (14.6 s -> 11.0 s). 1e-5 moved them by 2e-6, 1.4e-6 and 1.5e-5, 1e-4 by 4e-5 and
 /// 3e-4 (load share), 1e-3 by 2e-3: 1e-6 keeps a thousandth of the window's own 0.5 %
 /// doubling tolerance. Single steps move more than the means: in the first 200 steps at B
 /// (1,536 nodes) mu by up to 1.1e-4 of its mean, the central film by 1.3e-6, the window
